@@ -1,0 +1,27 @@
+# Cosmos biped stack: offline gait optimiser, firmware-style controller,
+# MuJoCo-hosted simulated robot and SocketCAN motor layer.
+cmake_minimum_required(VERSION 3.20)
+project(cosmos VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+set(COSMOS_MODEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models)
+set(COSMOS_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+include(cmake/CosmosDeps.cmake)
+enable_testing()
+
+# Each part is its own folder with its own CMakeLists.txt.
+add_subdirectory(lcm_types)
+add_subdirectory(rt_control)
+add_subdirectory(sim_bridge)
+add_subdirectory(offline_opt)
+add_subdirectory(tests)

@@ -1,0 +1,1 @@
+# lcm_types: see docs/CONVENTIONS.md

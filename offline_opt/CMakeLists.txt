@@ -1,0 +1,1 @@
+# offline_opt: see docs/CONVENTIONS.md
