@@ -1,0 +1,55 @@
+"""Reads LCM event logs (the files lcm-logger writes and lcm-logplayer replays).
+
+Format (LCM's eventlog): per event, big-endian
+  int32 sync 0xEDA1DA01, int64 event number, int64 timestamp (us),
+  int32 channel length, int32 data length, channel bytes, data bytes.
+Messages decode with the lcm-gen Python types (build/lcm_types/python), which need no
+LCM Python binding.
+"""
+import struct
+
+SYNC = 0xEDA1DA01
+_HDR = struct.Struct(">IqqII")
+
+
+class LogError(Exception):
+    pass
+
+
+def events(path):
+    """Yields (timestamp_us, channel, data) for every event in the log at `path`."""
+    with open(path, "rb") as f:
+        while True:
+            hdr = f.read(_HDR.size)
+            if not hdr:
+                return
+            if len(hdr) < _HDR.size:
+                return  # a truncated tail (logger killed mid-write) ends the log
+            sync, _num, ts, clen, dlen = _HDR.unpack(hdr)
+            if sync != SYNC:
+                raise LogError(f"{path}: bad sync word 0x{sync:08x} at offset {f.tell() - _HDR.size}")
+            chan = f.read(clen)
+            data = f.read(dlen)
+            if len(chan) < clen or len(data) < dlen:
+                return
+            yield ts, chan.decode("utf-8", "replace"), data
+
+
+def decode_channels(path, types):
+    """Decodes the channels named in `types` ({channel: lcm type class}).
+
+    Returns {channel: [message, ...]} in log order. Messages whose fingerprint does not
+    match the type are counted in the returned dict under key None.
+    """
+    out = {c: [] for c in types}
+    bad = 0
+    for _ts, chan, data in events(path):
+        t = types.get(chan)
+        if t is None:
+            continue
+        try:
+            out[chan].append(t.decode(data))
+        except ValueError:
+            bad += 1
+    out[None] = bad
+    return out
