@@ -22,7 +22,7 @@
           friction="0.7 0.005 0.0001" condim="3"/>
     <body name="torso" pos="0 0 0.56605">
       <freejoint name="root"/>
-      <camera name="track" mode="trackcom" pos="0.4 -2.2 0.3" xyaxes="1 0 0 0 0.15 1"/>
+      <camera name="track" mode="trackcom" pos="0 -2.0 0.3" xyaxes="1 0 0 0 0.2 1"/>
       <include file="cosmos_body.xml"/>
     </body>
   </worldbody>

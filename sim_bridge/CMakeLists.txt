@@ -1,1 +1,47 @@
-# sim_bridge: see docs/CONVENTIONS.md
+# sim_bridge: MuJoCo 2.2.2 hosting the Cosmos biped over LCM (README.md), its commanders
+# (tools/) and its benchmark (bench/). See docs/CONVENTIONS.md for channels and lockstep.
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(OpenGL QUIET COMPONENTS OpenGL EGL)
+if(NOT TARGET OpenGL::EGL)
+  cosmos_missing("EGL" "libegl-dev")
+endif()
+if(NOT TARGET OpenGL::OpenGL)
+  cosmos_missing("OpenGL (libOpenGL)" "libgl-dev")
+endif()
+find_program(FFMPEG_EXECUTABLE ffmpeg)
+find_program(FFPROBE_EXECUTABLE ffprobe)
+
+set(SIM_BRIDGE_DEFAULT_MODEL "${COSMOS_MODEL_DIR}/cosmos.xml")
+
+add_library(sim_bridge_core STATIC
+  src/options.cpp src/cmd_check.cpp src/world.cpp src/summary.cpp src/renderer.cpp
+  src/bridge.cpp)
+target_include_directories(sim_bridge_core PUBLIC src)
+target_compile_definitions(sim_bridge_core PRIVATE
+  COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}")
+target_compile_options(sim_bridge_core PRIVATE -Wall -Wextra)
+target_link_libraries(sim_bridge_core PUBLIC mujoco::mujoco cosmos_lcm_c cosmos_lcm
+  OpenGL::EGL OpenGL::OpenGL)
+
+add_executable(sim_bridge src/main.cpp)
+target_link_libraries(sim_bridge PRIVATE sim_bridge_core)
+
+add_library(sim_commander STATIC tools/commander.cpp)
+target_include_directories(sim_commander PUBLIC tools src)
+target_compile_options(sim_commander PRIVATE -Wall -Wextra)
+target_link_libraries(sim_commander PUBLIC cosmos_lcm_c cosmos_lcm)
+
+add_executable(pd_hold tools/pd_hold.cpp)
+target_compile_definitions(pd_hold PRIVATE COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}")
+target_link_libraries(pd_hold PRIVATE sim_commander mujoco::mujoco)
+
+add_executable(null_cmd tools/null_cmd.cpp)
+target_link_libraries(null_cmd PRIVATE sim_commander)
+
+add_executable(sim_bench bench/sim_bench.cpp)
+target_compile_definitions(sim_bench PRIVATE
+  COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}"
+  SIM_BRIDGE_EXE="$<TARGET_FILE:sim_bridge>"
+  NULL_CMD_EXE="$<TARGET_FILE:null_cmd>")
+target_link_libraries(sim_bench PRIVATE sim_bridge_core)
+add_dependencies(sim_bench sim_bridge null_cmd)

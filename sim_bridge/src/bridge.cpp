@@ -1,0 +1,305 @@
+#include "bridge.hpp"
+
+#include <signal.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "cosmos_sim_status_t.h"
+
+#ifndef COSMOS_DEFAULT_MODEL
+#define COSMOS_DEFAULT_MODEL "models/cosmos.xml"
+#endif
+
+namespace simb {
+namespace {
+
+volatile sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+// Encode buffers: static, so publishing never allocates.
+uint8_t g_state_buf[2048], g_gt_buf[4096], g_status_buf[512];
+cosmos_robot_state_t g_state;
+cosmos_sim_ground_truth_t g_gt;
+
+// Lockstep: while no answer comes, the same state is sent again this often, so a
+// commander that starts late, or a lost datagram, does not stall the run.
+constexpr double kResendS = 0.02;
+
+std::string exe_dir() {
+  char buf[PATH_MAX];
+  ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  buf[n] = '\0';
+  std::string p(buf);
+  return p.substr(0, p.rfind('/'));
+}
+
+// models/cosmos.xml next to an installed executable, else the source tree's.
+std::string default_model() {
+  std::string beside = exe_dir() + "/models/cosmos.xml";
+  if (access(beside.c_str(), R_OK) == 0) return beside;
+  return COSMOS_DEFAULT_MODEL;
+}
+
+void sleep_until(double t) {
+  timespec ts;
+  ts.tv_sec = static_cast<time_t>(t);
+  ts.tv_nsec = static_cast<long>((t - static_cast<double>(ts.tv_sec)) * 1e9);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && !g_stop) {
+  }
+}
+
+}  // namespace
+
+double mono_now() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+Bridge::~Bridge() {
+  if (lcm_) lcm_destroy(lcm_);
+}
+
+std::string Bridge::setup() {
+  if (opt_.model.empty()) opt_.model = default_model();
+  WorldConfig wc;
+  wc.slope_rad = opt_.slope_deg * M_PI / 180.0;
+  wc.mass_scale = opt_.mass_scale;
+  wc.pushes = opt_.pushes;
+  wc.gyro_noise = opt_.gyro_noise;
+  wc.accel_noise = opt_.accel_noise;
+  wc.enc_noise = opt_.enc_noise;
+  wc.encvel_noise = opt_.encvel_noise;
+  wc.seed = opt_.seed;
+  std::string err;
+  world_ = World::create(opt_.model, wc, &err);
+  if (!world_) return err;
+  const double period = 1.0 / opt_.rate_hz;
+  substeps_ = static_cast<int>(std::lround(period / world_->timestep()));
+  if (substeps_ < 1 || std::fabs(substeps_ * world_->timestep() - period) > 1e-9)
+    return "the control period must be a whole number of model timesteps";
+  lcm_ = lcm_create(opt_.lcm_url.c_str());
+  if (!lcm_) return "cannot open LCM at '" + opt_.lcm_url + "'";
+  ch_state_ = opt_.prefix + "STATE";
+  ch_cmd_ = opt_.prefix + "CMD";
+  ch_gt_ = opt_.prefix + "GROUND_TRUTH";
+  ch_status_ = opt_.prefix + "SIM_STATUS";
+  lcm_subscription_t* sub = lcm_subscribe(lcm_, ch_cmd_.c_str(), &Bridge::on_cmd, this);
+  if (!sub) return "cannot subscribe to " + ch_cmd_;
+  lcm_subscription_set_queue_capacity(sub, 1000);
+  ring_.resize(static_cast<size_t>(opt_.latency_periods) + 1);
+  for (Queued& q : ring_) {
+    safe_cmd(opt_.safe_kd, 0, &q.cmd);
+    q.safe = true;
+  }
+  if (!opt_.video.empty()) {
+    video_.reset(new Renderer());
+    err = video_->open(world_->model(), opt_.video, opt_.video_w, opt_.video_h, opt_.video_fps);
+    if (!err.empty()) return "video: " + err;
+  }
+  return "";
+}
+
+// Sorts an incoming CMD: a good one answering the pending seq settles the tick; a
+// rejected one settles it with the safe command (a garbled message has no usable seq).
+void Bridge::on_cmd(const lcm_recv_buf_t* rbuf, const char*, void* self_v) {
+  Bridge* self = static_cast<Bridge*>(self_v);
+  Counters& c = self->sum_.c;
+  cosmos_joint_cmd_t msg;
+  const int size = rbuf->data_size > INT_MAX ? -1 : static_cast<int>(rbuf->data_size);
+  CmdVerdict v = check_cmd(rbuf->data, size, &msg);
+  if (v == CmdVerdict::kBadDecode || v == CmdVerdict::kNonFinite) {
+    ++(v == CmdVerdict::kBadDecode ? c.rejected_decode : c.rejected_nonfinite);
+    self->rejected_this_period_ = true;
+    if (!self->answered_ && !self->opt_.realtime) {
+      self->answered_ = true;
+      self->answer_safe_ = true;
+    }
+    return;
+  }
+  if (self->opt_.realtime) {  // newest good command wins, whatever state it answered
+    ++c.cmds_ok;
+    self->answer_ = msg;
+    self->last_ok_wall_ = mono_now();
+    return;
+  }
+  if (msg.seq != self->seq_ || self->answered_) {
+    ++c.rejected_stale;
+    return;
+  }
+  ++c.cmds_ok;
+  self->answer_ = msg;
+  self->answered_ = true;
+  self->answer_safe_ = false;
+}
+
+void Bridge::publish_state() {
+  world_->read_state(seq_, &g_state);
+  int n = cosmos_robot_state_t_encode(g_state_buf, 0, sizeof g_state_buf, &g_state);
+  if (n > 0) lcm_publish(lcm_, ch_state_.c_str(), g_state_buf, n);
+  world_->read_ground_truth(seq_, &g_gt);
+  n = cosmos_sim_ground_truth_t_encode(g_gt_buf, 0, sizeof g_gt_buf, &g_gt);
+  if (n > 0) lcm_publish(lcm_, ch_gt_.c_str(), g_gt_buf, n);
+}
+
+void Bridge::publish_status() {
+  cosmos_sim_status_t st;
+  const Counters& c = sum_.c;
+  st.utime = std::llround(world_->time() * 1e6);
+  st.steps = c.steps;
+  st.cmds_ok = c.cmds_ok;
+  st.rejected_decode = c.rejected_decode;
+  st.rejected_nonfinite = c.rejected_nonfinite;
+  st.rejected_stale = c.rejected_stale;
+  st.damping_fallbacks = c.damping_fallbacks;
+  const double wall = mono_now() - wall_start_;
+  st.realtime_factor = wall > 0 ? world_->time() / wall : 0;
+  int n = cosmos_sim_status_t_encode(g_status_buf, 0, sizeof g_status_buf, &st);
+  if (n > 0) lcm_publish(lcm_, ch_status_.c_str(), g_status_buf, n);
+}
+
+void Bridge::maybe_render() {
+  if (!video_ || world_->time() + 1e-9 < next_frame_t_) return;
+  next_frame_t_ += 1.0 / opt_.video_fps;
+  std::string err = video_->frame(world_->model(), const_cast<mjData*>(world_->data()));
+  if (err.empty()) ++sum_.c.video_frames;
+}
+
+// Runs one control period on the command that has waited latency_periods ticks.
+void Bridge::step_period(const cosmos_joint_cmd_t& chosen, bool chosen_safe) {
+  ring_[ring_pos_] = {chosen, chosen_safe};
+  ring_pos_ = (ring_pos_ + 1) % ring_.size();
+  const Queued& applied = ring_[ring_pos_];  // the oldest entry
+  if (applied.safe) ++sum_.c.damping_fallbacks;
+  world_->advance(applied.cmd, substeps_);
+  ++sum_.c.steps;
+  ++seq_;
+  const double z = world_->torso_height();
+  if (z < sum_.min_torso_z) sum_.min_torso_z = z;
+  if (z > sum_.max_torso_z) sum_.max_torso_z = z;
+  if (opt_.rate_hz >= 10 && sum_.c.steps % static_cast<long long>(opt_.rate_hz / 10) == 0)
+    publish_status();
+  maybe_render();
+}
+
+bool Bridge::wait_for_answer(long long seq) {
+  const double deadline = mono_now() + 1e-3 * opt_.timeout_ms;
+  double next_resend = mono_now() + kResendS;
+  while (!answered_ && !g_stop) {
+    const double now = mono_now();
+    if (now >= deadline) return false;
+    if (now >= next_resend) {  // the same bytes again: the stream stays deterministic
+      lcm_publish(lcm_, ch_state_.c_str(), g_state_buf,
+                  cosmos_robot_state_t_encoded_size(&g_state));
+      ++sum_.c.state_resends;
+      next_resend = now + kResendS;
+    }
+    const double wait = std::min(deadline, next_resend) - now;
+    if (lcm_handle_timeout(lcm_, 1 + static_cast<int>(wait * 1e3)) < 0) return false;
+  }
+  (void)seq;
+  return true;
+}
+
+int Bridge::run_lockstep() {
+  cosmos_joint_cmd_t safe;
+  while (!g_stop) {
+    if (opt_.duration > 0 && world_->time() >= opt_.duration - 1e-9) break;
+    answered_ = false;
+    publish_state();
+    if (!wait_for_answer(seq_)) {
+      if (g_stop) break;
+      char b[256];
+      std::snprintf(b, sizeof b,
+                    "lockstep timeout: no command answering seq %lld on %s within %d ms",
+                    seq_, ch_cmd_.c_str(), opt_.timeout_ms);
+      return finish(kExitTimeout, b);
+    }
+    safe_cmd(opt_.safe_kd, seq_, &safe);
+    step_period(answer_safe_ ? safe : answer_, answer_safe_);
+  }
+  publish_state();
+  return finish(kExitOk, "");
+}
+
+// Wall-clock paced: publish the state at the start of each period, sleep to its end,
+// take the newest good command (damping if none came for cmd_timeout_ms), step.
+int Bridge::run_realtime() {
+  const double period = 1.0 / opt_.rate_hz;
+  cosmos_joint_cmd_t safe;
+  double t_next = mono_now();
+  last_ok_wall_ = -1;
+  while (!g_stop) {
+    if (opt_.duration > 0 && world_->time() >= opt_.duration - 1e-9) break;
+    rejected_this_period_ = false;
+    publish_state();
+    t_next += period;
+    sleep_until(t_next);
+    while (lcm_handle_timeout(lcm_, 0) > 0) {
+    }
+    const bool fresh =
+        last_ok_wall_ >= 0 && mono_now() - last_ok_wall_ <= 1e-3 * opt_.cmd_timeout_ms;
+    if (!fresh) ++sum_.c.cmd_timeouts;
+    const bool use_safe = !fresh || rejected_this_period_;
+    safe_cmd(opt_.safe_kd, seq_, &safe);
+    step_period(use_safe ? safe : answer_, use_safe);
+    if (mono_now() > t_next + 0.1) t_next = mono_now();  // far behind: do not burst
+  }
+  publish_state();
+  return finish(kExitOk, "");
+}
+
+int Bridge::finish(int code, const std::string& error) {
+  sum_.sim_time = world_->time();
+  sum_.wall_s = mono_now() - wall_start_;
+  sum_.rtf = sum_.wall_s > 0 ? sum_.sim_time / sum_.wall_s : 0;
+  sum_.final_torso_z = world_->torso_height();
+  sum_.c.vel_limit_clips = world_->vel_limit_clips();
+  sum_.result = error.empty() ? "ok" : error;
+  publish_status();
+  if (video_) {
+    std::string err = video_->close();
+    if (!err.empty() && code == kExitOk) {
+      sum_.result = "video: " + err;
+      code = kExitRuntime;
+    }
+  }
+  if (code != kExitOk) std::fprintf(stderr, "sim_bridge: %s\n", sum_.result.c_str());
+  if (!opt_.quiet) std::printf("%s\n", summary_line(sum_).c_str());
+  if (!opt_.summary.empty()) {
+    std::string err = write_summary_json(opt_.summary, sum_);
+    if (!err.empty()) {
+      std::fprintf(stderr, "sim_bridge: summary: %s\n", err.c_str());
+      if (code == kExitOk) code = kExitRuntime;
+    }
+  }
+  std::fflush(stdout);
+  return code;
+}
+
+int Bridge::run() {
+  std::string err = setup();
+  if (!err.empty()) {
+    std::fprintf(stderr, "sim_bridge: %s\n", err.c_str());
+    return kExitSetup;
+  }
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg must not kill the bridge
+  sum_.mode = opt_.realtime ? "realtime" : "lockstep";
+  sum_.torso_z0 = sum_.min_torso_z = sum_.max_torso_z = world_->torso_height();
+  wall_start_ = mono_now();
+  maybe_render();
+  return opt_.realtime ? run_realtime() : run_lockstep();
+}
+
+}  // namespace simb

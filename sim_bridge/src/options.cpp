@@ -1,0 +1,106 @@
+#include "options.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace simb {
+namespace {
+
+bool to_double(const char* s, double* v) {
+  char* end = nullptr;
+  *v = std::strtod(s, &end);
+  return end != s && *end == '\0' && std::isfinite(*v);
+}
+
+bool to_int(const char* s, int* v) {
+  double d;
+  if (!to_double(s, &d) || d != std::floor(d) || std::fabs(d) > 1e9) return false;
+  *v = static_cast<int>(d);
+  return true;
+}
+
+// "t,fx,fy,fz,duration"
+bool to_push(const char* s, Push* p) {
+  char extra;
+  int n = std::sscanf(s, "%lf,%lf,%lf,%lf,%lf%c", &p->t_start, &p->force[0], &p->force[1],
+                      &p->force[2], &p->duration, &extra);
+  return n == 5 && p->t_start >= 0 && p->duration > 0 && std::isfinite(p->force[0]) &&
+         std::isfinite(p->force[1]) && std::isfinite(p->force[2]);
+}
+
+bool to_size(const char* s, int* w, int* h) {
+  char extra;
+  return std::sscanf(s, "%dx%d%c", w, h, &extra) == 2 && *w >= 16 && *h >= 16 && *w <= 4096 &&
+         *h <= 4096;
+}
+
+std::string bad(const char* opt, const char* val) {
+  return std::string("bad value for ") + opt + ": '" + val + "'";
+}
+
+}  // namespace
+
+const char* usage() {
+  return "usage: sim_bridge [options]\n"
+         "  --model FILE          MJCF model (default: models/cosmos.xml)\n"
+         "  --lcm-url URL         default udpm://239.255.76.67:7667?ttl=0\n"
+         "  --prefix P            channel prefix (default COSMOS_)\n"
+         "  --duration S          sim seconds to run (default 0 = until SIGINT/SIGTERM)\n"
+         "  --rate HZ             control rate (default 1000)\n"
+         "  --realtime            wall-clock paced (default: lockstep)\n"
+         "  --timeout-ms N        lockstep: error out after N ms without a command (2000)\n"
+         "  --cmd-timeout-ms N    real time: damping fallback after N ms without one (50)\n"
+         "  --latency-ms N        apply each command N ms (rounded to periods) late\n"
+         "  --slope DEG           floor tilt about y, + = uphill along +x\n"
+         "  --mass-scale S        scale every body's mass and inertia\n"
+         "  --push t,fx,fy,fz,d   force (N, world) on the torso from t for d seconds; repeatable\n"
+         "  --gyro-noise S --accel-noise S --enc-noise S --encvel-noise S   noise std devs\n"
+         "  --seed N              noise seed (default 1)\n"
+         "  --video FILE          render headless (EGL) to FILE (.mp4, or pattern %04d.png)\n"
+         "  --video-fps F         default 30    --video-size WxH  default 640x480\n"
+         "  --safe-kd KD          damping gain of the safe command (default 2)\n"
+         "  --summary FILE        write the exit summary as JSON (atomically)\n"
+         "  --quiet               no summary line on stdout\n";
+}
+
+std::string parse_options(int argc, char** argv, Options* o) {
+  for (int i = 1; i < argc; ++i) {
+    const char* a = argv[i];
+    if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h")) return "--help";
+    if (!std::strcmp(a, "--realtime")) { o->realtime = true; continue; }
+    if (!std::strcmp(a, "--quiet")) { o->quiet = true; continue; }
+    if (i + 1 >= argc) return std::string("unknown option or missing value: ") + a;
+    const char* v = argv[++i];
+    int n = 0;
+    bool ok = true;
+    if (!std::strcmp(a, "--model")) o->model = v;
+    else if (!std::strcmp(a, "--lcm-url")) o->lcm_url = v;
+    else if (!std::strcmp(a, "--prefix")) o->prefix = v;
+    else if (!std::strcmp(a, "--video")) o->video = v;
+    else if (!std::strcmp(a, "--summary")) o->summary = v;
+    else if (!std::strcmp(a, "--duration")) ok = to_double(v, &o->duration) && o->duration >= 0;
+    else if (!std::strcmp(a, "--rate")) ok = to_double(v, &o->rate_hz) && o->rate_hz >= 1 && o->rate_hz <= 20000;
+    else if (!std::strcmp(a, "--slope")) ok = to_double(v, &o->slope_deg) && std::fabs(o->slope_deg) <= 30;
+    else if (!std::strcmp(a, "--mass-scale")) ok = to_double(v, &o->mass_scale) && o->mass_scale > 0.1 && o->mass_scale < 10;
+    else if (!std::strcmp(a, "--timeout-ms")) ok = to_int(v, &o->timeout_ms) && o->timeout_ms > 0;
+    else if (!std::strcmp(a, "--cmd-timeout-ms")) ok = to_int(v, &o->cmd_timeout_ms) && o->cmd_timeout_ms > 0;
+    else if (!std::strcmp(a, "--latency-ms")) ok = to_double(v, &o->latency_ms) && o->latency_ms >= 0 && o->latency_ms <= 1000;
+    else if (!std::strcmp(a, "--gyro-noise")) ok = to_double(v, &o->gyro_noise) && o->gyro_noise >= 0;
+    else if (!std::strcmp(a, "--accel-noise")) ok = to_double(v, &o->accel_noise) && o->accel_noise >= 0;
+    else if (!std::strcmp(a, "--enc-noise")) ok = to_double(v, &o->enc_noise) && o->enc_noise >= 0;
+    else if (!std::strcmp(a, "--encvel-noise")) ok = to_double(v, &o->encvel_noise) && o->encvel_noise >= 0;
+    else if (!std::strcmp(a, "--seed")) { ok = to_int(v, &n) && n >= 0; o->seed = static_cast<unsigned long long>(n); }
+    else if (!std::strcmp(a, "--video-fps")) ok = to_double(v, &o->video_fps) && o->video_fps >= 1 && o->video_fps <= 240;
+    else if (!std::strcmp(a, "--video-size")) ok = to_size(v, &o->video_w, &o->video_h);
+    else if (!std::strcmp(a, "--safe-kd")) ok = to_double(v, &o->safe_kd) && o->safe_kd >= 0;
+    else if (!std::strcmp(a, "--push")) { Push p; ok = to_push(v, &p); if (ok) o->pushes.push_back(p); }
+    else return std::string("unknown option: ") + a;
+    if (!ok) return bad(a, v);
+  }
+  o->latency_periods = static_cast<int>(std::lround(o->latency_ms * 1e-3 * o->rate_hz));
+  return "";
+}
+
+}  // namespace simb

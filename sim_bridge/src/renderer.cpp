@@ -1,0 +1,117 @@
+#include "renderer.hpp"
+
+#include <EGL/egl.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+
+namespace simb {
+
+Renderer::~Renderer() {
+  if (ffmpeg_) pclose(ffmpeg_);
+  if (have_scene_) {
+    mjr_freeContext(&con_);
+    mjv_freeScene(&scn_);
+  }
+  if (context_) eglDestroyContext(display_, context_);
+  if (display_) eglTerminate(display_);
+}
+
+std::string Renderer::init_egl() {
+  // Mesa's surfaceless platform needs no display server and no pbuffer.
+  setenv("EGL_PLATFORM", "surfaceless", 0);
+  EGLDisplay dpy = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+  EGLint major = 0, minor = 0;
+  if (dpy == EGL_NO_DISPLAY || !eglInitialize(dpy, &major, &minor))
+    return "EGL: no display could be initialised (EGL_PLATFORM=surfaceless)";
+  display_ = dpy;
+  const EGLint attribs[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8,
+                            EGL_ALPHA_SIZE, 8, EGL_DEPTH_SIZE, 24, EGL_STENCIL_SIZE, 8,
+                            EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+  EGLConfig cfg;
+  EGLint n = 0;
+  if (!eglChooseConfig(dpy, attribs, &cfg, 1, &n) || n < 1) {
+    const EGLint any[] = {EGL_SURFACE_TYPE, EGL_DONT_CARE, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+                          EGL_NONE};
+    if (!eglChooseConfig(dpy, any, &cfg, 1, &n) || n < 1)
+      return "EGL: no config with EGL_OPENGL_BIT";
+  }
+  if (!eglBindAPI(EGL_OPENGL_API)) return "EGL: eglBindAPI(EGL_OPENGL_API) failed";
+  EGLContext ctx = eglCreateContext(dpy, cfg, EGL_NO_CONTEXT, nullptr);
+  if (ctx == EGL_NO_CONTEXT) return "EGL: eglCreateContext failed";
+  context_ = ctx;
+  if (!eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx))
+    return "EGL: eglMakeCurrent without a surface failed";
+  return "";
+}
+
+static bool is_pattern(const std::string& p) { return p.find('%') != std::string::npos; }
+
+std::string Renderer::open(const mjModel* m, const std::string& path, int w, int h,
+                           double fps) {
+  std::string err = init_egl();
+  if (!err.empty()) return err;
+  mjv_defaultScene(&scn_);
+  mjv_defaultCamera(&cam_);
+  mjv_defaultOption(&opt_);
+  mjr_defaultContext(&con_);
+  mjv_makeScene(m, &scn_, 2000);
+  mjr_makeContext(m, &con_, mjFONTSCALE_100);
+  have_scene_ = true;
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+  if (con_.currentBuffer != mjFB_OFFSCREEN) return "mjr: no offscreen buffer";
+  // The frame is capped by the model's offscreen buffer (visual/global offwidth/height).
+  rect_ = {0, 0, std::min(w, con_.offWidth), std::min(h, con_.offHeight)};
+  rect_.width -= rect_.width % 2;  // yuv420p wants even sizes
+  rect_.height -= rect_.height % 2;
+  int cam = mj_name2id(m, mjOBJ_CAMERA, "track");
+  if (cam >= 0) {
+    cam_.type = mjCAMERA_FIXED;
+    cam_.fixedcamid = cam;
+  }
+  rgb_.resize(3 * rect_.width * rect_.height);
+  flipped_.resize(rgb_.size());
+  path_ = path;
+  tmp_ = path;
+  if (!is_pattern(path)) {  // write beside the target, keep the extension for ffmpeg
+    size_t slash = path.rfind('/');
+    size_t at = slash == std::string::npos ? 0 : slash + 1;
+    tmp_.insert(at, ".tmp.");
+  }
+  char cmd[2048];
+  std::snprintf(cmd, sizeof cmd,
+                "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s %dx%d -r %.6g -i - "
+                "%s '%s'",
+                rect_.width, rect_.height, fps,
+                is_pattern(path) ? "" : "-c:v libx264 -pix_fmt yuv420p -preset veryfast",
+                tmp_.c_str());
+  ffmpeg_ = popen(cmd, "w");
+  if (!ffmpeg_) return "cannot start ffmpeg";
+  return "";
+}
+
+std::string Renderer::frame(const mjModel* m, mjData* d) {
+  mjv_updateScene(m, d, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
+  mjr_render(rect_, &scn_, &con_);
+  mjr_readPixels(rgb_.data(), nullptr, rect_, &con_);
+  // OpenGL's rows run bottom-up.
+  const size_t row = 3 * rect_.width;
+  for (int y = 0; y < rect_.height; ++y)
+    std::memcpy(&flipped_[y * row], &rgb_[(rect_.height - 1 - y) * row], row);
+  if (std::fwrite(flipped_.data(), 1, flipped_.size(), ffmpeg_) != flipped_.size())
+    return "ffmpeg stopped accepting frames";
+  return "";
+}
+
+std::string Renderer::close() {
+  if (!ffmpeg_) return "";
+  int rc = pclose(ffmpeg_);
+  ffmpeg_ = nullptr;
+  if (rc != 0) return "ffmpeg failed writing '" + path_ + "'";
+  if (tmp_ != path_ && std::rename(tmp_.c_str(), path_.c_str()) != 0)
+    return "cannot rename video to '" + path_ + "'";
+  return "";
+}
+
+}  // namespace simb

@@ -1,0 +1,42 @@
+// Headless rendering through Mesa's surfaceless EGL into an offscreen MuJoCo buffer,
+// frames piped to ffmpeg. Only reads mjData, so rendering never changes the simulation.
+#pragma once
+#include <mujoco/mujoco.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace simb {
+
+class Renderer {
+ public:
+  Renderer() = default;
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Creates the GL context and starts ffmpeg writing `path` (.mp4 or an image pattern).
+  // Returns "" or a one-line error.
+  std::string open(const mjModel* m, const std::string& path, int w, int h, double fps);
+  // Renders the current state from the tracking camera and sends the frame to ffmpeg.
+  std::string frame(const mjModel* m, mjData* d);
+  // Ends the stream; on success the output file is renamed into place.
+  std::string close();
+
+ private:
+  std::string init_egl();
+  void* display_ = nullptr;
+  void* context_ = nullptr;
+  bool have_scene_ = false;
+  mjvScene scn_;
+  mjvCamera cam_;
+  mjvOption opt_;
+  mjrContext con_;
+  mjrRect rect_ = {0, 0, 0, 0};
+  std::vector<unsigned char> rgb_, flipped_;
+  FILE* ffmpeg_ = nullptr;
+  std::string path_, tmp_;
+};
+
+}  // namespace simb

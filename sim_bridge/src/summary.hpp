@@ -1,0 +1,31 @@
+// The bridge's run counters, its exit summary line and the JSON summary file.
+#pragma once
+#include <string>
+
+namespace simb {
+
+struct Counters {
+  long long steps = 0;              // control periods simulated
+  long long cmds_ok = 0;
+  long long rejected_decode = 0;    // wrong size / fingerprint / malformed
+  long long rejected_nonfinite = 0; // NaN or Inf in a field
+  long long rejected_stale = 0;     // seq did not answer the last state
+  long long damping_fallbacks = 0;  // periods run on the safe command
+  long long cmd_timeouts = 0;       // real time: periods without a fresh command
+  long long state_resends = 0;      // lockstep: STATE published again while waiting
+  long long vel_limit_clips = 0;    // joint torques cut at the velocity limit
+  long long video_frames = 0;
+};
+
+struct Summary {
+  Counters c;
+  double sim_time = 0, wall_s = 0, rtf = 0;
+  double torso_z0 = 0, min_torso_z = 0, max_torso_z = 0, final_torso_z = 0;  // m
+  std::string mode, result = "ok";  // result: "ok" or the error
+};
+
+std::string summary_line(const Summary& s);
+// Writes JSON to path via a temp file + rename. Returns "" or an error.
+std::string write_summary_json(const std::string& path, const Summary& s);
+
+}  // namespace simb

@@ -1,0 +1,22 @@
+# sim_bridge tests: wire-level command checks (unit), then the daemon and its commanders
+# as separate processes over real LCM, each test on its own udpm port and channel prefix.
+add_executable(test_sim_cmd_check test_cmd_check.cpp)
+target_link_libraries(test_sim_cmd_check PRIVATE sim_bridge_core GTest::gtest_main)
+
+set(_exes
+  SIM_BRIDGE_EXE="$<TARGET_FILE:sim_bridge>"
+  PD_HOLD_EXE="$<TARGET_FILE:pd_hold>"
+  FFPROBE_EXE="${FFPROBE_EXECUTABLE}")
+foreach(t test_bridge_run test_bridge_bad_input test_bridge_video)
+  add_executable(${t} ${t}.cpp)
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${t} PRIVATE ${_exes})
+  target_link_libraries(${t} PRIVATE cosmos_lcm_c cosmos_lcm GTest::gtest_main Threads::Threads)
+  add_dependencies(${t} sim_bridge pd_hold)
+endforeach()
+
+include(GoogleTest)
+gtest_discover_tests(test_sim_cmd_check TEST_PREFIX "sim_bridge.")
+gtest_discover_tests(test_bridge_run TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_bridge_bad_input TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 120)
+gtest_discover_tests(test_bridge_video TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 300)

@@ -1,0 +1,139 @@
+// Bad input at sim_bridge's boundaries: model files, options, and malformed, wrong-
+// fingerprint, short, non-finite and stale commands on the wire, and the lockstep timeout.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "cosmos_joint_cmd_t.h"
+#include "cosmos_robot_state_t.h"
+#include "proc_helpers.hpp"
+
+using namespace simtest;
+
+namespace {
+
+struct Outcome {
+  int rc;
+  std::string err;
+};
+
+Outcome run_sim(const std::vector<std::string>& extra, double timeout_s = 30) {
+  static int n = 0;
+  const std::string err = tmp_path("bad" + std::to_string(n++) + ".err");
+  std::vector<std::string> a = {SIM_BRIDGE_EXE, "--quiet"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  Proc p(a, "/dev/null", err);
+  Outcome o{p.wait(timeout_s), slurp(err)};
+  std::remove(err.c_str());
+  return o;
+}
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+std::vector<uint8_t> encode(const cosmos_joint_cmd_t& c) {
+  std::vector<uint8_t> b(cosmos_joint_cmd_t_encoded_size(&c));
+  cosmos_joint_cmd_t_encode(b.data(), 0, static_cast<int>(b.size()), &c);
+  return b;
+}
+
+cosmos_joint_cmd_t decode(const std::vector<uint8_t>& b) {
+  cosmos_joint_cmd_t c;
+  cosmos_joint_cmd_t_decode(b.data(), 0, static_cast<int>(b.size()), &c);
+  return c;
+}
+
+}  // namespace
+
+TEST(SimBridgeBadInput, MissingModelGivesOneLineAndNonZeroExit) {
+  Outcome o = run_sim({"--model", "/nonexistent/cosmos.xml"});
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("cannot load model"), std::string::npos) << o.err;
+}
+
+TEST(SimBridgeBadInput, BrokenModelFileGivesOneLineAndNonZeroExit) {
+  const std::string f = tmp_path("broken.xml");
+  { std::ofstream(f) << "<mujoco><worldbody><body name=\"a\"><geom type=\"sphere\""; }
+  Outcome o = run_sim({"--model", f});
+  std::remove(f.c_str());
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("cannot load model"), std::string::npos) << o.err;
+}
+
+TEST(SimBridgeBadInput, ModelWithoutCosmosJointsIsRejected) {
+  const std::string f = tmp_path("other.xml");
+  { std::ofstream(f) << "<mujoco><worldbody><body><freejoint/><geom size=\"0.1\"/></body>"
+                        "</worldbody></mujoco>"; }
+  Outcome o = run_sim({"--model", f});
+  std::remove(f.c_str());
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("l_hip_roll"), std::string::npos) << o.err;
+}
+
+TEST(SimBridgeBadInput, BadOptionValuesGiveOneLineAndUsageExit) {
+  for (auto args : std::vector<std::vector<std::string>>{{"--rate", "abc"},
+                                                         {"--push", "1,2,3"},
+                                                         {"--slope", "nan"},
+                                                         {"--bogus"}}) {
+    Outcome o = run_sim(args);
+    EXPECT_EQ(o.rc, 1) << args[0];
+    EXPECT_EQ(lines(o.err), 1) << o.err;
+  }
+}
+
+TEST(SimBridgeBadInput, LockstepTimeoutEndsTheRunWithAClearError) {
+  const std::string sum = tmp_path("timeout.json");
+  Outcome o = run_sim({"--lcm-url", url_for(7721), "--prefix", prefix_for("to"),
+                       "--timeout-ms", "300", "--summary", sum}, 20);
+  EXPECT_EQ(o.rc, 3);
+  EXPECT_NE(o.err.find("lockstep timeout"), std::string::npos) << o.err;
+  const std::string js = slurp(sum);
+  EXPECT_EQ(json_number(js, "steps"), 0);
+  EXPECT_NE(js.find("lockstep timeout"), std::string::npos);
+  EXPECT_GT(json_number(js, "state_resends"), 5);  // it kept offering seq 0
+  std::remove(sum.c_str());
+}
+
+TEST(SimBridgeBadInput, RejectsEveryBadCommandCountsItAndRunsThatTickOnDamping) {
+  const std::string url = url_for(7722), pre = prefix_for("rej");
+  const std::string sum = tmp_path("rej.json");
+  Commander cmd(url, pre, [](long long seq, const std::vector<uint8_t>& good)
+                              -> std::vector<std::vector<uint8_t>> {
+    std::vector<uint8_t> b = good;
+    switch (seq) {
+      case 100: b[0] ^= 0x5a; return {b};                   // wrong fingerprint
+      case 200: b.resize(10); return {b};                   // short
+      case 300: for (auto& x : b) x = static_cast<uint8_t>(x * 31 + 7); return {b};  // garbage
+      case 400: b.push_back(0); return {b};                 // too long
+      case 500: { auto c = decode(good); c.kp[3] = NAN; return {encode(c)}; }
+      case 600: { auto c = decode(good); c.tau_ff[0] = INFINITY; return {encode(c)}; }
+      case 700: { auto c = decode(good); c.qd_des[9] = -INFINITY; return {encode(c)}; }
+      case 800: { auto c = decode(good); c.seq = 799; return {encode(c), good}; }  // stale first
+      default: return {};
+    }
+  });
+  Outcome o = run_sim({"--lcm-url", url, "--prefix", pre, "--duration", "1", "--summary",
+                       sum, "--safe-kd", "2"});
+  ASSERT_EQ(o.rc, 0) << o.err;
+  const std::string js = slurp(sum);
+  EXPECT_EQ(json_number(js, "steps"), 1000);
+  EXPECT_EQ(json_number(js, "rejected_decode"), 4);
+  EXPECT_EQ(json_number(js, "rejected_nonfinite"), 3);
+  EXPECT_GE(json_number(js, "rejected_stale"), 1);
+  EXPECT_EQ(json_number(js, "damping_fallbacks"), 7);
+  EXPECT_EQ(json_number(js, "cmds_ok"), 1000 - 7);
+  // The tick after a rejection ran on damping only: small torques where the hold needs
+  // several N m at the knees; and the robot is still standing, every value finite.
+  auto states = cmd.states();
+  ASSERT_TRUE(states.count(501) && states.count(499) && states.count(999));
+  EXPECT_GT(std::fabs(states[499].tau[3]), 3.0);
+  for (int j = 0; j < 10; ++j) {
+    EXPECT_LT(std::fabs(states[501].tau[j]), 1.0) << "joint " << j;
+    EXPECT_TRUE(std::isfinite(states[999].q[j]));
+  }
+  EXPECT_GT(json_number(js, "min_torso_z"), 0.5);
+  std::remove(sum.c_str());
+}

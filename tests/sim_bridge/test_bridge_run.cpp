@@ -1,0 +1,196 @@
+// sim_bridge as a separate process over real LCM: standing under pd_hold, lockstep
+// determinism, the slope option and the real-time damping fallback.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "cosmos_robot_state_t.h"
+#include "cosmos_sim_ground_truth_t.h"
+#include "proc_helpers.hpp"
+
+using namespace simtest;
+
+namespace {
+
+struct RunResult {
+  int rc = -1;
+  std::string summary;
+  std::vector<std::vector<uint8_t>> states, truths;
+};
+
+// Keeps the first message of each seq (a lockstep resend repeats the same bytes) and
+// checks that repeats are byte-identical.
+template <typename Decode>
+std::vector<std::vector<uint8_t>> unique_by_seq(const std::vector<std::vector<uint8_t>>& in,
+                                                Decode seq_of) {
+  std::map<long long, std::vector<uint8_t>> by;
+  for (const auto& m : in) {
+    long long s = seq_of(m);
+    auto it = by.find(s);
+    if (it == by.end()) by[s] = m;
+    else EXPECT_EQ(it->second, m) << "a resent state differs, seq " << s;
+  }
+  std::vector<std::vector<uint8_t>> out;
+  for (auto& kv : by) out.push_back(kv.second);
+  return out;
+}
+
+long long state_seq(const std::vector<uint8_t>& m) {
+  cosmos_robot_state_t s;
+  return cosmos_robot_state_t_decode(m.data(), 0, static_cast<int>(m.size()), &s) > 0 ? s.seq
+                                                                                     : -1;
+}
+long long gt_seq(const std::vector<uint8_t>& m) {
+  cosmos_sim_ground_truth_t g;
+  return cosmos_sim_ground_truth_t_decode(m.data(), 0, static_cast<int>(m.size()), &g) > 0
+             ? g.seq
+             : -1;
+}
+
+RunResult run_with_pd_hold(int port, const char* tag, std::vector<std::string> sim_args,
+                     std::vector<std::string> hold_args = {}) {
+  const std::string url = url_for(port), pre = prefix_for(tag);
+  const std::string sum = tmp_path(std::string(tag) + ".json");
+  RunResult r;
+  Recorder rec(url, {pre + "STATE", pre + "GROUND_TRUTH"});
+  std::vector<std::string> h = {PD_HOLD_EXE, "--lcm-url", url, "--prefix", pre};
+  h.insert(h.end(), hold_args.begin(), hold_args.end());
+  Proc hold(h);
+  std::vector<std::string> s = {SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre,
+                                "--summary", sum, "--quiet"};
+  s.insert(s.end(), sim_args.begin(), sim_args.end());
+  Proc sim(s, "/dev/null", tmp_path(std::string(tag) + ".err"));
+  r.rc = sim.wait(120);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // last datagrams
+  r.summary = slurp(sum);
+  r.states = unique_by_seq(rec.messages(pre + "STATE"), state_seq);
+  r.truths = unique_by_seq(rec.messages(pre + "GROUND_TRUTH"), gt_seq);
+  std::remove(sum.c_str());
+  return r;
+}
+
+cosmos_sim_ground_truth_t gt(const std::vector<uint8_t>& m) {
+  cosmos_sim_ground_truth_t g;
+  EXPECT_GT(cosmos_sim_ground_truth_t_decode(m.data(), 0, static_cast<int>(m.size()), &g), 0);
+  return g;
+}
+
+}  // namespace
+
+TEST(SimBridgeRun, StandsFiveSecondsUnderPdHoldWithinTwoCentimetres) {
+  RunResult r = run_with_pd_hold(7711, "stand", {"--duration", "5"});
+  ASSERT_EQ(r.rc, 0) << r.summary;
+  EXPECT_EQ(json_number(r.summary, "steps"), 5000);
+  EXPECT_EQ(json_number(r.summary, "rejected_decode"), 0);
+  EXPECT_EQ(json_number(r.summary, "damping_fallbacks"), 0);
+  // Every period, as the bridge saw it.
+  const double z0 = json_number(r.summary, "torso_z0");
+  EXPECT_NEAR(z0, 0.56605, 1e-3);
+  EXPECT_LT(z0 - json_number(r.summary, "min_torso_z"), 0.02);
+  EXPECT_LT(json_number(r.summary, "max_torso_z") - z0, 0.02);
+  // The same from the ground truth received over UDP (which may drop a few datagrams when
+  // the machine is busy: a lockstep commander gets resends, a listener does not).
+  ASSERT_GT(r.truths.size(), 4500u) << "ground truth stream lost too many messages";
+  double worst = 0;
+  for (const auto& m : r.truths) worst = std::max(worst, std::fabs(gt(m).base_pos[2] - z0));
+  EXPECT_LT(worst, 0.02) << "torso height left the 2 cm band";
+  const cosmos_sim_ground_truth_t last = gt(r.truths.back());
+  EXPECT_TRUE(last.foot_contact[0] && last.foot_contact[1]);
+  // Both feet carry the whole weight (about 28 kg) at rest.
+  EXPECT_NEAR(last.foot_force[0][2] + last.foot_force[1][2], 27.9 * 9.81, 10.0);
+}
+
+// The recorder is the lockstep commander itself, so it receives every state (a lost
+// datagram is resent) and the comparison covers the whole stream.
+struct Recorded {
+  int rc;
+  std::vector<std::vector<uint8_t>> states, truths;
+};
+
+Recorded record_lockstep(int port, const char* tag, const std::vector<std::string>& args) {
+  const std::string url = url_for(port), pre = prefix_for(tag);
+  Recorder gt_rec(url, {pre + "GROUND_TRUTH"});
+  Commander cmd(url, pre, [](long long, const std::vector<uint8_t>&) {
+    return std::vector<std::vector<uint8_t>>{};
+  });
+  std::vector<std::string> a = {SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre, "--quiet"};
+  a.insert(a.end(), args.begin(), args.end());
+  Proc sim(a);
+  Recorded r{sim.wait(120), {}, {}};
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  r.states = cmd.raw_states();
+  r.truths = unique_by_seq(gt_rec.messages(pre + "GROUND_TRUTH"), gt_seq);
+  return r;
+}
+
+TEST(SimBridgeRun, LockstepRunsGiveByteIdenticalStateStreams) {
+  const std::vector<std::string> args = {"--duration", "1", "--gyro-noise", "0.01",
+                                         "--enc-noise", "0.001", "--seed", "7",
+                                         "--push", "0.3,30,0,0,0.1"};
+  Recorded a = record_lockstep(7712, "det", args);
+  Recorded b = record_lockstep(7712, "det", args);
+  ASSERT_EQ(a.rc, 0);
+  ASSERT_EQ(b.rc, 0);
+  ASSERT_EQ(a.states.size(), 1001u);
+  ASSERT_EQ(b.states.size(), 1001u);
+  EXPECT_TRUE(a.states == b.states) << "state streams differ";
+  // Ground truth: every seq both listeners heard carries the same bytes.
+  std::map<long long, std::vector<uint8_t>> gb;
+  for (auto& m : b.truths) gb[gt_seq(m)] = m;
+  size_t common = 0;
+  for (auto& m : a.truths) {
+    auto it = gb.find(gt_seq(m));
+    if (it == gb.end()) continue;
+    ++common;
+    EXPECT_EQ(it->second, m) << "ground truth differs at seq " << gt_seq(m);
+  }
+  EXPECT_GT(common, 900u);
+  // The comparison can fail: another noise seed gives another stream.
+  std::vector<std::string> other = args;
+  other[7] = "8";
+  Recorded c = record_lockstep(7712, "det", other);
+  ASSERT_EQ(c.rc, 0);
+  EXPECT_FALSE(a.states == c.states);
+  // The push shows in the ground truth during its window only.
+  for (auto& m : a.truths) {
+    const cosmos_sim_ground_truth_t g = gt(m);
+    const bool in_window = g.sim_time > 0.3005 && g.sim_time < 0.3995;
+    const bool outside = g.sim_time < 0.2995 || g.sim_time > 0.4005;
+    if (in_window) EXPECT_DOUBLE_EQ(g.push_force[0], 30.0) << g.sim_time;
+    if (outside) EXPECT_DOUBLE_EQ(g.push_force[0], 0.0) << g.sim_time;
+  }
+}
+
+TEST(SimBridgeRun, SlopeOptionPutsFeetOnTheTiltedPlane) {
+  const double slope = 5.0 * M_PI / 180.0;
+  RunResult r = run_with_pd_hold(7713, "slope", {"--duration", "1", "--slope", "5"},
+                           {"--slope", "5"});
+  ASSERT_EQ(r.rc, 0) << r.summary;
+  ASSERT_EQ(r.truths.size(), 1001u);
+  const cosmos_sim_ground_truth_t g0 = gt(r.truths.front()), g1 = gt(r.truths.back());
+  EXPECT_NEAR(g0.slope, slope, 1e-12);
+  for (int f = 0; f < 2; ++f) {
+    // Sole centre on the plane z = x tan(slope), at the start and after 1 s.
+    EXPECT_NEAR(g0.foot_pos[f][2], g0.foot_pos[f][0] * std::tan(slope), 1e-3);
+    EXPECT_NEAR(g1.foot_pos[f][2], g1.foot_pos[f][0] * std::tan(slope), 2e-3);
+    EXPECT_TRUE(g1.foot_contact[f]);
+    // Each foot carries about half the weight.
+    EXPECT_GT(g1.foot_force[f][2], 100.0);
+  }
+  EXPECT_NEAR(g1.base_pos[2], g0.base_pos[2], 0.02);
+}
+
+TEST(SimBridgeRun, RealtimeFallsBackToDampingWithoutCommands) {
+  const std::string url = url_for(7714), pre = prefix_for("rt");
+  const std::string sum = tmp_path("rt.json");
+  Proc sim({SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre, "--realtime", "--duration",
+            "0.3", "--cmd-timeout-ms", "20", "--summary", sum, "--quiet"});
+  ASSERT_EQ(sim.wait(30), 0);
+  const std::string js = slurp(sum);
+  EXPECT_EQ(json_number(js, "steps"), 300);
+  EXPECT_EQ(json_number(js, "cmd_timeouts"), 300);
+  EXPECT_EQ(json_number(js, "damping_fallbacks"), 300);
+  EXPECT_GT(json_number(js, "realtime_factor"), 0.0);
+  std::remove(sum.c_str());
+}

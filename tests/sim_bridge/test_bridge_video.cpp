@@ -1,0 +1,74 @@
+// Headless EGL rendering: a 1 s run writes an MP4 that ffprobe reads, and rendering
+// leaves the simulated state stream unchanged. Skips loudly when EGL has no context.
+#include <gtest/gtest.h>
+
+#include "proc_helpers.hpp"
+
+using namespace simtest;
+
+namespace {
+
+std::string run_capture(const std::string& cmd) {
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return out;
+  char buf[256];
+  while (fgets(buf, sizeof buf, p)) out += buf;
+  pclose(p);
+  return out;
+}
+
+struct VideoRun {
+  int rc;
+  std::string err;
+  std::vector<std::vector<uint8_t>> states;
+};
+
+VideoRun run(int port, const char* tag, const std::string& video) {
+  const std::string url = url_for(port), pre = prefix_for(tag);
+  const std::string err = tmp_path(std::string(tag) + ".err");
+  Recorder rec(url, {pre + "STATE"});
+  Proc hold({PD_HOLD_EXE, "--lcm-url", url, "--prefix", pre});
+  std::vector<std::string> a = {SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre,
+                                "--duration", "1", "--quiet"};
+  if (!video.empty()) {
+    a.push_back("--video");
+    a.push_back(video);
+    a.push_back("--video-size");
+    a.push_back("320x240");
+  }
+  Proc sim(a, "/dev/null", err);
+  VideoRun r{sim.wait(120), "", {}};
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  r.err = slurp(err);
+  std::remove(err.c_str());
+  // First copy of each seq (resends repeat identical bytes).
+  std::map<long long, std::vector<uint8_t>> by;
+  for (auto& m : rec.messages(pre + "STATE")) {
+    long long seq = 0;
+    for (int i = 0; i < 8; ++i) seq = (seq << 8) | m[16 + i];  // after hash and utime
+    by.emplace(seq, m);
+  }
+  for (auto& kv : by) r.states.push_back(kv.second);
+  return r;
+}
+
+}  // namespace
+
+TEST(SimBridgeVideo, OneSecondRunWritesAnMp4WithFramesAndSameStates) {
+  const std::string mp4 = tmp_path("stand.mp4");
+  VideoRun v = run(7731, "vid", mp4);
+  if (v.rc == 2 && v.err.find("EGL") != std::string::npos) {
+    GTEST_SKIP() << "SKIPPED LOUDLY: EGL cannot create a context here: " << v.err;
+  }
+  ASSERT_EQ(v.rc, 0) << v.err;
+  std::string frames = run_capture(std::string(FFPROBE_EXE) +
+                                   " -v error -count_frames -select_streams v:0 -show_entries "
+                                   "stream=nb_read_frames -of csv=p=0 '" + mp4 + "'");
+  EXPECT_GE(std::atoi(frames.c_str()), 30) << "ffprobe: " << frames;
+  std::remove(mp4.c_str());
+  VideoRun plain = run(7731, "vid", "");
+  ASSERT_EQ(plain.rc, 0);
+  ASSERT_EQ(v.states.size(), 1001u);
+  EXPECT_TRUE(v.states == plain.states) << "rendering changed the simulation";
+}
