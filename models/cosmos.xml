@@ -3,7 +3,10 @@
      Floating base (free joint) + 10 hinges. docs/robot.md records every number. -->
 <mujoco model="cosmos">
   <include file="cosmos_common.xml"/>
-  <option timestep="0.0005" gravity="0 0 -9.81" integrator="Euler"/>
+  <!-- Elliptic friction cones with impratio 10 make friction stiff: with the default
+       pyramidal cone a foot held on the 5 deg slope creeps ~11 mm in 3 s, with these 0.4 mm. -->
+  <option timestep="0.0005" gravity="0 0 -9.81" integrator="Euler" cone="elliptic"
+          impratio="10"/>
   <visual>
     <global offwidth="1280" offheight="720"/>
     <quality shadowsize="2048"/>

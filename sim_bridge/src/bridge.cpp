@@ -140,12 +140,16 @@ void Bridge::on_cmd(const lcm_recv_buf_t* rbuf, const char*, void* self_v) {
 }
 
 void Bridge::publish_state() {
+  const double t0 = mono_now();
   world_->read_state(seq_, &g_state);
   int n = cosmos_robot_state_t_encode(g_state_buf, 0, sizeof g_state_buf, &g_state);
   if (n > 0) lcm_publish(lcm_, ch_state_.c_str(), g_state_buf, n);
-  world_->read_ground_truth(seq_, &g_gt);
-  n = cosmos_sim_ground_truth_t_encode(g_gt_buf, 0, sizeof g_gt_buf, &g_gt);
-  if (n > 0) lcm_publish(lcm_, ch_gt_.c_str(), g_gt_buf, n);
+  if (opt_.gt_every > 0 && seq_ % opt_.gt_every == 0) {
+    world_->read_ground_truth(seq_, &g_gt);
+    n = cosmos_sim_ground_truth_t_encode(g_gt_buf, 0, sizeof g_gt_buf, &g_gt);
+    if (n > 0) lcm_publish(lcm_, ch_gt_.c_str(), g_gt_buf, n);
+  }
+  sum_.publish_s += mono_now() - t0;
 }
 
 void Bridge::publish_status() {
@@ -177,7 +181,9 @@ void Bridge::step_period(const cosmos_joint_cmd_t& chosen, bool chosen_safe) {
   ring_pos_ = (ring_pos_ + 1) % ring_.size();
   const Queued& applied = ring_[ring_pos_];  // the oldest entry
   if (applied.safe) ++sum_.c.damping_fallbacks;
+  const double t0 = mono_now();
   world_->advance(applied.cmd, substeps_);
+  sum_.step_s += mono_now() - t0;
   ++sum_.c.steps;
   ++seq_;
   const double z = world_->torso_height();
@@ -213,7 +219,10 @@ int Bridge::run_lockstep() {
     if (opt_.duration > 0 && world_->time() >= opt_.duration - 1e-9) break;
     answered_ = false;
     publish_state();
-    if (!wait_for_answer(seq_)) {
+    const double t0 = mono_now();
+    const bool answered = wait_for_answer(seq_);
+    sum_.wait_s += mono_now() - t0;
+    if (!answered) {
       if (g_stop) break;
       char b[256];
       std::snprintf(b, sizeof b,

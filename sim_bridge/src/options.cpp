@@ -60,6 +60,7 @@ const char* usage() {
          "  --seed N              noise seed (default 1)\n"
          "  --video FILE          render headless (EGL) to FILE (.mp4, or pattern %04d.png)\n"
          "  --video-fps F         default 30    --video-size WxH  default 640x480\n"
+         "  --gt-every N          ground truth every N periods (default 1; 0 = never)\n"
          "  --safe-kd KD          damping gain of the safe command (default 2)\n"
          "  --summary FILE        write the exit summary as JSON (atomically)\n"
          "  --quiet               no summary line on stdout\n";
@@ -94,6 +95,7 @@ std::string parse_options(int argc, char** argv, Options* o) {
     else if (!std::strcmp(a, "--seed")) { ok = to_int(v, &n) && n >= 0; o->seed = static_cast<unsigned long long>(n); }
     else if (!std::strcmp(a, "--video-fps")) ok = to_double(v, &o->video_fps) && o->video_fps >= 1 && o->video_fps <= 240;
     else if (!std::strcmp(a, "--video-size")) ok = to_size(v, &o->video_w, &o->video_h);
+    else if (!std::strcmp(a, "--gt-every")) ok = to_int(v, &o->gt_every) && o->gt_every >= 0;
     else if (!std::strcmp(a, "--safe-kd")) ok = to_double(v, &o->safe_kd) && o->safe_kd >= 0;
     else if (!std::strcmp(a, "--push")) { Push p; ok = to_push(v, &p); if (ok) o->pushes.push_back(p); }
     else return std::string("unknown option: ") + a;

@@ -33,6 +33,7 @@ struct Options {
   double video_fps = 30;
   int video_w = 640, video_h = 480;
   std::string summary;                // JSON summary path
+  int gt_every = 1;                   // ground truth every N periods (0: never)
   double safe_kd = 2.0;               // N m s/rad, damping of the safe command
   bool quiet = false;
 };

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <unistd.h>
 
 namespace simb {
 
@@ -50,6 +51,9 @@ static bool is_pattern(const std::string& p) { return p.find('%') != std::string
 
 std::string Renderer::open(const mjModel* m, const std::string& path, int w, int h,
                            double fps) {
+  const size_t slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+  if (access(dir.c_str(), W_OK) != 0) return "cannot write into directory '" + dir + "'";
   std::string err = init_egl();
   if (!err.empty()) return err;
   mjv_defaultScene(&scn_);

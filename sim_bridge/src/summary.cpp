@@ -33,14 +33,16 @@ std::string write_summary_json(const std::string& path, const Summary& s) {
   const Counters& c = s.c;
   std::fprintf(f,
                "{\n  \"mode\": \"%s\",\n  \"result\": \"%s\",\n  \"sim_time\": %.6f,\n"
-               "  \"wall_s\": %.6f,\n  \"realtime_factor\": %.4f,\n  \"steps\": %lld,\n"
+               "  \"wall_s\": %.6f,\n  \"step_s\": %.6f,\n  \"publish_s\": %.6f,\n"
+               "  \"wait_s\": %.6f,\n  \"realtime_factor\": %.4f,\n  \"steps\": %lld,\n"
                "  \"cmds_ok\": %lld,\n  \"rejected_decode\": %lld,\n"
                "  \"rejected_nonfinite\": %lld,\n  \"rejected_stale\": %lld,\n"
                "  \"damping_fallbacks\": %lld,\n  \"cmd_timeouts\": %lld,\n"
                "  \"state_resends\": %lld,\n  \"vel_limit_clips\": %lld,\n"
                "  \"video_frames\": %lld,\n  \"torso_z0\": %.6f,\n  \"min_torso_z\": %.6f,\n"
                "  \"max_torso_z\": %.6f,\n  \"final_torso_z\": %.6f\n}\n",
-               s.mode.c_str(), json_escape(s.result).c_str(), s.sim_time, s.wall_s, s.rtf,
+               s.mode.c_str(), json_escape(s.result).c_str(), s.sim_time, s.wall_s, s.step_s,
+               s.publish_s, s.wait_s, s.rtf,
                c.steps, c.cmds_ok, c.rejected_decode, c.rejected_nonfinite, c.rejected_stale,
                c.damping_fallbacks, c.cmd_timeouts, c.state_resends, c.vel_limit_clips,
                c.video_frames, s.torso_z0, s.min_torso_z, s.max_torso_z, s.final_torso_z);

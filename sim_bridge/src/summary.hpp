@@ -20,6 +20,8 @@ struct Counters {
 struct Summary {
   Counters c;
   double sim_time = 0, wall_s = 0, rtf = 0;
+  // Where the wall time went (s): stepping the world, publishing, waiting for commands.
+  double step_s = 0, publish_s = 0, wait_s = 0;
   double torso_z0 = 0, min_torso_z = 0, max_torso_z = 0, final_torso_z = 0;  // m
   std::string mode, result = "ok";  // result: "ok" or the error
 };

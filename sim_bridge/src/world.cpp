@@ -140,16 +140,23 @@ void World::set_push() {
   }
 }
 
-// tau = tau_ff + kp (q_des - q) + kd (qd_des - qd), clamped to the actuator range. At the
-// Table I speed limit the motor cannot push the joint faster: torque that would accelerate
-// the joint further in its direction of motion is cut to zero (and counted).
+// tau = tau_ff + kp (q_des - q) + kd (qd_des - qd), clamped to the actuator range, then
+// to the Table I speed limit: the motor gives no torque that would carry the joint past
+// +-qvel_max within this step. The prediction uses the joint's own diagonal inertia and
+// bias force (mj_step1 has just computed qM and qfrc_bias) and ignores coupling; the
+// motor never has to brake, so gravity or a push may still take a joint past the limit.
 void World::set_ctrl(const cosmos_joint_cmd_t& c) {
+  const double dt = m_->opt.timestep;
   for (int j = 0; j < kNJ; ++j) {
-    const double q = d_->qpos[qadr_[j]], qd = d_->qvel[dadr_[j]];
+    const int dof = dadr_[j];
+    const double q = d_->qpos[qadr_[j]], qd = d_->qvel[dof];
     double tau = c.tau_ff[j] + c.kp[j] * (c.q_des[j] - q) + c.kd[j] * (c.qd_des[j] - qd);
     tau = std::min(std::max(tau, tau_lo_[j]), tau_hi_[j]);
-    if ((qd >= qvel_max_ && tau > 0) || (qd <= -qvel_max_ && tau < 0)) {
-      tau = 0;
+    const double mjj = d_->qM[m_->dof_Madr[dof]], bias = d_->qfrc_bias[dof];
+    const double hi = std::max(0.0, bias + mjj * (qvel_max_ - qd) / dt);
+    const double lo = std::min(0.0, bias - mjj * (qvel_max_ + qd) / dt);
+    if (tau > hi || tau < lo) {
+      tau = std::min(std::max(tau, lo), hi);
       ++vel_limit_clips_;
     }
     d_->ctrl[act_[j]] = tau;

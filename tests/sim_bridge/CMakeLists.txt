@@ -2,6 +2,9 @@
 # as separate processes over real LCM, each test on its own udpm port and channel prefix.
 add_executable(test_sim_cmd_check test_cmd_check.cpp)
 target_link_libraries(test_sim_cmd_check PRIVATE sim_bridge_core GTest::gtest_main)
+add_executable(test_sim_world test_world.cpp)
+target_compile_definitions(test_sim_world PRIVATE COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}")
+target_link_libraries(test_sim_world PRIVATE sim_bridge_core GTest::gtest_main)
 
 set(_exes
   SIM_BRIDGE_EXE="$<TARGET_FILE:sim_bridge>"
@@ -17,6 +20,7 @@ endforeach()
 
 include(GoogleTest)
 gtest_discover_tests(test_sim_cmd_check TEST_PREFIX "sim_bridge.")
+gtest_discover_tests(test_sim_world TEST_PREFIX "sim_bridge.")
 gtest_discover_tests(test_bridge_run TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 300)
 gtest_discover_tests(test_bridge_bad_input TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 120)
 gtest_discover_tests(test_bridge_video TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 300)
