@@ -7,6 +7,7 @@
 
 #include "cosmos_joint_cmd_t.h"
 #include "cosmos_robot_state_t.h"
+#include "cosmos_sim_status_t.h"
 #include "proc_helpers.hpp"
 
 using namespace simtest;
@@ -115,10 +116,25 @@ TEST(SimBridgeBadInput, RejectsEveryBadCommandCountsItAndRunsThatTickOnDamping) 
       default: return {};
     }
   });
+  Recorder status_rec(url, {pre + "SIM_STATUS"});
   Outcome o = run_sim({"--lcm-url", url, "--prefix", pre, "--duration", "1", "--summary",
                        sum, "--safe-kd", "2"});
   ASSERT_EQ(o.rc, 0) << o.err;
   const std::string js = slurp(sum);
+  // SIM_STATUS (10 Hz and at exit) reports the same counters as the summary.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  cosmos_sim_status_t last;
+  std::memset(&last, 0, sizeof last);
+  for (const auto& m : status_rec.messages(pre + "SIM_STATUS")) {
+    cosmos_sim_status_t st;
+    ASSERT_GT(cosmos_sim_status_t_decode(m.data(), 0, static_cast<int>(m.size()), &st), 0);
+    if (st.steps >= last.steps) last = st;
+  }
+  EXPECT_EQ(last.steps, 1000);
+  EXPECT_EQ(last.rejected_decode, 4);
+  EXPECT_EQ(last.rejected_nonfinite, 3);
+  EXPECT_EQ(last.damping_fallbacks, 7);
+  EXPECT_EQ(static_cast<double>(last.rejected_stale), json_number(js, "rejected_stale"));
   EXPECT_EQ(json_number(js, "steps"), 1000);
   EXPECT_EQ(json_number(js, "rejected_decode"), 4);
   EXPECT_EQ(json_number(js, "rejected_nonfinite"), 3);

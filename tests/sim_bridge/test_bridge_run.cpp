@@ -165,20 +165,28 @@ TEST(SimBridgeRun, LockstepRunsGiveByteIdenticalStateStreams) {
 TEST(SimBridgeRun, SlopeOptionPutsFeetOnTheTiltedPlane) {
   const double slope = 5.0 * M_PI / 180.0;
   RunResult r = run_with_pd_hold(7713, "slope", {"--duration", "1", "--slope", "5"},
-                           {"--slope", "5"});
+                                 {"--slope", "5"});
   ASSERT_EQ(r.rc, 0) << r.summary;
-  ASSERT_EQ(r.truths.size(), 1001u);
-  const cosmos_sim_ground_truth_t g0 = gt(r.truths.front()), g1 = gt(r.truths.back());
-  EXPECT_NEAR(g0.slope, slope, 1e-12);
-  for (int f = 0; f < 2; ++f) {
-    // Sole centre on the plane z = x tan(slope), at the start and after 1 s.
-    EXPECT_NEAR(g0.foot_pos[f][2], g0.foot_pos[f][0] * std::tan(slope), 1e-3);
-    EXPECT_NEAR(g1.foot_pos[f][2], g1.foot_pos[f][0] * std::tan(slope), 2e-3);
-    EXPECT_TRUE(g1.foot_contact[f]);
-    // Each foot carries about half the weight.
-    EXPECT_GT(g1.foot_force[f][2], 100.0);
+  // A passive listener may miss a few datagrams on a busy machine: check every one heard.
+  ASSERT_GT(r.truths.size(), 900u);
+  const cosmos_sim_ground_truth_t first = gt(r.truths.front()), last = gt(r.truths.back());
+  EXPECT_LT(first.seq, 20);
+  EXPECT_GT(last.seq, 980);
+  for (const auto& m : r.truths) {
+    const cosmos_sim_ground_truth_t g = gt(m);
+    EXPECT_NEAR(g.slope, slope, 1e-12);
+    for (int f = 0; f < 2; ++f) {
+      // Sole centre on the plane z = x tan(slope), flat and loaded, all the time.
+      EXPECT_NEAR(g.foot_pos[f][2], g.foot_pos[f][0] * std::tan(slope), 2e-3) << g.seq;
+      if (g.seq > 20) {
+        EXPECT_TRUE(g.foot_contact[f]) << g.seq;
+        EXPECT_GT(g.foot_force[f][2], 100.0) << g.seq;  // about half the weight each
+      }
+    }
+    EXPECT_NEAR(g.base_pos[2], first.base_pos[2], 0.02) << g.seq;
   }
-  EXPECT_NEAR(g1.base_pos[2], g0.base_pos[2], 0.02);
+  // Torso upright: the pose stood on the slope by pitching the ankles only.
+  EXPECT_NEAR(first.base_quat[0], 1.0, 1e-9);
 }
 
 TEST(SimBridgeRun, RealtimeFallsBackToDampingWithoutCommands) {

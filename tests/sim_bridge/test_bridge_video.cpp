@@ -27,8 +27,10 @@ struct VideoRun {
 VideoRun run(int port, const char* tag, const std::string& video) {
   const std::string url = url_for(port), pre = prefix_for(tag);
   const std::string err = tmp_path(std::string(tag) + ".err");
-  Recorder rec(url, {pre + "STATE"});
-  Proc hold({PD_HOLD_EXE, "--lcm-url", url, "--prefix", pre});
+  // The lockstep commander records: it hears every state (lost datagrams are resent).
+  Commander cmd(url, pre, [](long long, const std::vector<uint8_t>&) {
+    return std::vector<std::vector<uint8_t>>{};
+  });
   std::vector<std::string> a = {SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre,
                                 "--duration", "1", "--quiet"};
   if (!video.empty()) {
@@ -42,14 +44,7 @@ VideoRun run(int port, const char* tag, const std::string& video) {
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   r.err = slurp(err);
   std::remove(err.c_str());
-  // First copy of each seq (resends repeat identical bytes).
-  std::map<long long, std::vector<uint8_t>> by;
-  for (auto& m : rec.messages(pre + "STATE")) {
-    long long seq = 0;
-    for (int i = 0; i < 8; ++i) seq = (seq << 8) | m[16 + i];  // after hash and utime
-    by.emplace(seq, m);
-  }
-  for (auto& kv : by) r.states.push_back(kv.second);
+  r.states = cmd.raw_states();
   return r;
 }
 
