@@ -194,12 +194,13 @@ void Bridge::step_period(const cosmos_joint_cmd_t& chosen, bool chosen_safe) {
   maybe_render();
 }
 
-bool Bridge::wait_for_answer(long long seq) {
+Bridge::Wait Bridge::wait_for_answer() {
   const double deadline = mono_now() + 1e-3 * opt_.timeout_ms;
   double next_resend = mono_now() + kResendS;
-  while (!answered_ && !g_stop) {
+  while (!answered_) {
+    if (g_stop) return Wait::kStopped;
     const double now = mono_now();
-    if (now >= deadline) return false;
+    if (now >= deadline) return Wait::kTimeout;
     if (now >= next_resend) {  // the same bytes again: the stream stays deterministic
       lcm_publish(lcm_, ch_state_.c_str(), g_state_buf,
                   cosmos_robot_state_t_encoded_size(&g_state));
@@ -207,10 +208,10 @@ bool Bridge::wait_for_answer(long long seq) {
       next_resend = now + kResendS;
     }
     const double wait = std::min(deadline, next_resend) - now;
-    if (lcm_handle_timeout(lcm_, 1 + static_cast<int>(wait * 1e3)) < 0) return false;
+    if (lcm_handle_timeout(lcm_, 1 + static_cast<int>(wait * 1e3)) < 0)
+      return g_stop ? Wait::kStopped : Wait::kLcmError;
   }
-  (void)seq;
-  return true;
+  return Wait::kAnswered;
 }
 
 int Bridge::run_lockstep() {
@@ -220,10 +221,11 @@ int Bridge::run_lockstep() {
     answered_ = false;
     publish_state();
     const double t0 = mono_now();
-    const bool answered = wait_for_answer(seq_);
+    const Wait w = wait_for_answer();
     sum_.wait_s += mono_now() - t0;
-    if (!answered) {
-      if (g_stop) break;
+    if (w == Wait::kStopped) break;
+    if (w == Wait::kLcmError) return finish(kExitRuntime, "LCM receive failed");
+    if (w == Wait::kTimeout) {
       char b[256];
       std::snprintf(b, sizeof b,
                     "lockstep timeout: no command answering seq %lld on %s within %d ms",

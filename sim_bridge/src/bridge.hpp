@@ -28,7 +28,9 @@ class Bridge {
   std::string setup();
   int run_lockstep();
   int run_realtime();
-  bool wait_for_answer(long long seq);
+  enum class Wait { kAnswered, kTimeout, kStopped, kLcmError };
+  // Lockstep: handles LCM until the pending seq is settled, resending the state meanwhile.
+  Wait wait_for_answer();
   void step_period(const cosmos_joint_cmd_t& chosen, bool chosen_safe);
   void publish_state();
   void publish_status();
