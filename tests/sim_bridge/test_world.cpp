@@ -115,3 +115,49 @@ TEST(WorldTest, PushAppearsOnlyInsideItsWindow) {
   }
   EXPECT_EQ(inside, 5);
 }
+
+TEST(WorldTest, SensorPacketMatchesStandingStatics) {
+  auto w = make();
+  ASSERT_TRUE(w);
+  for (int k = 0; k < 3000; ++k) w->advance(hold(*w), 2);
+  cosmos_robot_state_t s;
+  w->read_state(3000, &s);
+  EXPECT_EQ(s.seq, 3000);
+  EXPECT_EQ(s.utime, 3000000);
+  // The accelerometer reads +g up; the gyro reads ~0; the torso is upright.
+  EXPECT_NEAR(s.imu_accel[2], 9.81, 0.1);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(s.imu_gyro[k], 0.0, 0.05);
+  EXPECT_NEAR(s.imu_quat[0], 1.0, 1e-3);
+  for (int f = 0; f < 2; ++f) {
+    // The shank pushes down on the foot with half the weight less the foot's own.
+    EXPECT_NEAR(s.ankle_force[f][2], -(27.9 / 2 - 0.4) * 9.81, 5.0) << f;
+    // The ankle's torque sensor about y equals the ankle motor's torque.
+    EXPECT_NEAR(s.ankle_torque[f][1], s.tau[simb::kAnkle[f]], 0.05) << f;
+  }
+  // The knees carry the most torque in a bent-knee stance.
+  EXPECT_GT(std::fabs(s.tau[3]), std::fabs(s.tau[2]));
+  for (int j = 0; j < simb::kNJ; ++j) EXPECT_NEAR(s.q[j], w->stand_q()[j], 0.03) << j;
+}
+
+TEST(WorldTest, SensorNoiseIsSeededAndLeavesThePhysicsAlone) {
+  simb::WorldConfig noisy;
+  noisy.gyro_noise = 0.1;
+  noisy.enc_noise = 0.01;
+  noisy.seed = 3;
+  auto a = make(noisy), b = make(noisy), clean = make();
+  ASSERT_TRUE(a && b && clean);
+  cosmos_robot_state_t sa, sb, sc;
+  double gyro_sq = 0;
+  for (int k = 0; k < 200; ++k) {
+    a->read_state(k, &sa);
+    b->read_state(k, &sb);
+    clean->read_state(k, &sc);
+    EXPECT_EQ(std::memcmp(&sa, &sb, sizeof sa), 0) << "same seed, other noise at " << k;
+    gyro_sq += (sa.imu_gyro[0] - sc.imu_gyro[0]) * (sa.imu_gyro[0] - sc.imu_gyro[0]);
+    a->advance(hold(*a), 2);
+    b->advance(hold(*b), 2);
+    clean->advance(hold(*clean), 2);
+  }
+  EXPECT_NEAR(std::sqrt(gyro_sq / 200), 0.1, 0.03);  // the requested std dev
+  EXPECT_EQ(a->data()->qpos[2], clean->data()->qpos[2]);  // noise never reaches the physics
+}
