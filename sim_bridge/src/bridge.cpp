@@ -144,11 +144,15 @@ void Bridge::publish_state() {
   world_->read_state(seq_, &g_state);
   int n = cosmos_robot_state_t_encode(g_state_buf, 0, sizeof g_state_buf, &g_state);
   if (n > 0) lcm_publish(lcm_, ch_state_.c_str(), g_state_buf, n);
-  if (opt_.gt_every > 0 && seq_ % opt_.gt_every == 0) {
-    world_->read_ground_truth(seq_, &g_gt);
-    n = cosmos_sim_ground_truth_t_encode(g_gt_buf, 0, sizeof g_gt_buf, &g_gt);
-    if (n > 0) lcm_publish(lcm_, ch_gt_.c_str(), g_gt_buf, n);
-  }
+  sum_.publish_s += mono_now() - t0;
+}
+
+void Bridge::publish_truth() {
+  if (opt_.gt_every <= 0 || seq_ % opt_.gt_every != 0) return;
+  const double t0 = mono_now();
+  world_->read_ground_truth(seq_, &g_gt);
+  const int n = cosmos_sim_ground_truth_t_encode(g_gt_buf, 0, sizeof g_gt_buf, &g_gt);
+  if (n > 0) lcm_publish(lcm_, ch_gt_.c_str(), g_gt_buf, n);
   sum_.publish_s += mono_now() - t0;
 }
 
@@ -220,6 +224,7 @@ int Bridge::run_lockstep() {
     if (opt_.duration > 0 && world_->time() >= opt_.duration - 1e-9) break;
     answered_ = false;
     publish_state();
+    publish_truth();  // before the wait: measured faster than after the answer
     const double t0 = mono_now();
     const Wait w = wait_for_answer();
     sum_.wait_s += mono_now() - t0;
@@ -236,6 +241,7 @@ int Bridge::run_lockstep() {
     step_period(answer_safe_ ? safe : answer_, answer_safe_);
   }
   publish_state();
+  publish_truth();
   return finish(kExitOk, "");
 }
 
@@ -250,6 +256,7 @@ int Bridge::run_realtime() {
     if (opt_.duration > 0 && world_->time() >= opt_.duration - 1e-9) break;
     rejected_this_period_ = false;
     publish_state();
+    publish_truth();
     t_next += period;
     sleep_until(t_next);
     while (lcm_handle_timeout(lcm_, 0) > 0) {
@@ -263,6 +270,7 @@ int Bridge::run_realtime() {
     if (mono_now() > t_next + 0.1) t_next = mono_now();  // far behind: do not burst
   }
   publish_state();
+  publish_truth();
   return finish(kExitOk, "");
 }
 

@@ -33,6 +33,7 @@ class Bridge {
   Wait wait_for_answer();
   void step_period(const cosmos_joint_cmd_t& chosen, bool chosen_safe);
   void publish_state();
+  void publish_truth();
   void publish_status();
   void maybe_render();
   int finish(int code, const std::string& error);
