@@ -16,6 +16,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -87,8 +88,12 @@ class Proc {
 // Records every message on the given channels (raw bytes) from its own thread.
 class Recorder {
  public:
+  // A large socket buffer (capped by net.core.rmem_max) lets a busy machine starve the
+  // recording thread for a while without dropping datagrams.
   Recorder(const std::string& url, const std::vector<std::string>& channels) {
-    lcm_ = lcm_create(url.c_str());
+    const std::string big = url + (url.find('?') == std::string::npos ? "?" : "&") +
+                            "recv_buf_size=4194304";
+    lcm_ = lcm_create(big.c_str());
     for (const std::string& ch : channels) {
       lcm_subscription_t* s = lcm_subscribe(lcm_, ch.c_str(), &Recorder::on_msg, this);
       lcm_subscription_set_queue_capacity(s, 100000);
@@ -175,7 +180,12 @@ class Commander {
     c->hold_.seq = s.seq;
     std::vector<uint8_t> good(cosmos_joint_cmd_t_encoded_size(&c->hold_));
     cosmos_joint_cmd_t_encode(good.data(), 0, static_cast<int>(good.size()), &c->hold_);
-    std::vector<std::vector<uint8_t>> out = c->tamper_(s.seq, good);
+    // A repeated seq is the bridge recovering a lost answer: answer it again, untampered
+    // (tampering twice would make the second copy settle the next tick too).
+    const bool repeat = c->answered_.count(s.seq) > 0;
+    c->answered_.insert(s.seq);
+    std::vector<std::vector<uint8_t>> out;
+    if (!repeat) out = c->tamper_(s.seq, good);
     if (out.empty()) out.push_back(good);
     for (const auto& m : out)
       lcm_publish(c->lcm_, c->ch_cmd_.c_str(), m.data(), static_cast<unsigned>(m.size()));
@@ -188,6 +198,7 @@ class Commander {
   std::mutex mu_;
   std::map<long long, cosmos_robot_state_t> states_;
   std::map<long long, std::vector<uint8_t>> raw_;
+  std::set<long long> answered_;
   std::thread thread_;
 };
 

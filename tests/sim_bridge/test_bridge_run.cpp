@@ -91,6 +91,7 @@ TEST(SimBridgeRun, StandsFiveSecondsUnderPdHoldWithinTwoCentimetres) {
   EXPECT_LT(json_number(r.summary, "max_torso_z") - z0, 0.02);
   // The same from the ground truth received over UDP (which may drop a few datagrams when
   // the machine is busy: a lockstep commander gets resends, a listener does not).
+  std::printf("[info] ground truth messages heard: %zu of 5001\n", r.truths.size());
   ASSERT_GT(r.truths.size(), 4500u) << "ground truth stream lost too many messages";
   double worst = 0;
   for (const auto& m : r.truths) worst = std::max(worst, std::fabs(gt(m).base_pos[2] - z0));
@@ -168,6 +169,7 @@ TEST(SimBridgeRun, SlopeOptionPutsFeetOnTheTiltedPlane) {
                                  {"--slope", "5"});
   ASSERT_EQ(r.rc, 0) << r.summary;
   // A passive listener may miss a few datagrams on a busy machine: check every one heard.
+  std::printf("[info] ground truth messages heard: %zu of 1001\n", r.truths.size());
   ASSERT_GT(r.truths.size(), 900u);
   const cosmos_sim_ground_truth_t first = gt(r.truths.front()), last = gt(r.truths.back());
   EXPECT_LT(first.seq, 20);
