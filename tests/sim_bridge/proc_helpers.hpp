@@ -4,7 +4,9 @@
 #include "cosmos_joint_cmd_t.h"
 #include "cosmos_robot_state_t.h"
 #include <lcm/lcm.h>
+#include <fcntl.h>
 #include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -37,16 +39,16 @@ class Proc {
  public:
   Proc(const std::vector<std::string>& argv, const std::string& out_path = "/dev/null",
        const std::string& err_path = "/dev/null") {
-    pid_ = fork();
-    if (pid_ == 0) {
-      freopen(out_path.c_str(), "w", stdout);
-      freopen(err_path.c_str(), "w", stderr);
-      std::vector<char*> a;
-      for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-      a.push_back(nullptr);
-      execv(a[0], a.data());
-      _exit(127);
-    }
+    // posix_spawn, not fork + freopen: the test may already run threads (recorders).
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<char*> a;
+    for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    if (posix_spawn(&pid_, a[0], &fa, nullptr, a.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&fa);
   }
   ~Proc() { stop(); }
   // Waits up to timeout_s; returns the exit code, or -1 on timeout (the child is killed).
