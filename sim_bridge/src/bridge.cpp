@@ -259,6 +259,7 @@ int Bridge::run_realtime() {
     publish_truth();
     t_next += period;
     sleep_until(t_next);
+    if (mono_now() > t_next + period) ++sum_.c.late_wakeups;
     while (lcm_handle_timeout(lcm_, 0) > 0) {
     }
     const bool fresh =

@@ -38,13 +38,14 @@ std::string write_summary_json(const std::string& path, const Summary& s) {
                "  \"cmds_ok\": %lld,\n  \"rejected_decode\": %lld,\n"
                "  \"rejected_nonfinite\": %lld,\n  \"rejected_stale\": %lld,\n"
                "  \"damping_fallbacks\": %lld,\n  \"cmd_timeouts\": %lld,\n"
-               "  \"state_resends\": %lld,\n  \"vel_limit_clips\": %lld,\n"
+               "  \"state_resends\": %lld,\n  \"late_wakeups\": %lld,\n"
+               "  \"vel_limit_clips\": %lld,\n"
                "  \"video_frames\": %lld,\n  \"torso_z0\": %.6f,\n  \"min_torso_z\": %.6f,\n"
                "  \"max_torso_z\": %.6f,\n  \"final_torso_z\": %.6f\n}\n",
                s.mode.c_str(), json_escape(s.result).c_str(), s.sim_time, s.wall_s, s.step_s,
                s.publish_s, s.wait_s, s.rtf,
                c.steps, c.cmds_ok, c.rejected_decode, c.rejected_nonfinite, c.rejected_stale,
-               c.damping_fallbacks, c.cmd_timeouts, c.state_resends, c.vel_limit_clips,
+               c.damping_fallbacks, c.cmd_timeouts, c.state_resends, c.late_wakeups, c.vel_limit_clips,
                c.video_frames, s.torso_z0, s.min_torso_z, s.max_torso_z, s.final_torso_z);
   const bool ok = std::fflush(f) == 0 && !std::ferror(f);
   if (std::fclose(f) != 0 || !ok) return "cannot write '" + tmp + "'";
