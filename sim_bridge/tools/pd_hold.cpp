@@ -35,7 +35,10 @@ void hold_cmd(const cosmos_robot_state_t&, cosmos_joint_cmd_t* c, void* user) {
 std::string load_stand(const std::string& path, double slope_rad, Hold* h) {
   char err[500] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
-  if (!m) return "cannot load model '" + path + "': " + err;
+  if (!m) {
+    for (char& c : err) c = c == '\n' ? ' ' : c;  // one line on stderr
+    return "cannot load model '" + path + "': " + err;
+  }
   int key = mj_name2id(m, mjOBJ_KEY, "stand");
   std::string e;
   for (int j = 0; j < simb::kNJ && key >= 0; ++j) {

@@ -153,3 +153,29 @@ TEST(SimBridgeBadInput, RejectsEveryBadCommandCountsItAndRunsThatTickOnDamping) 
   EXPECT_GT(json_number(js, "min_torso_z"), 0.5);
   std::remove(sum.c_str());
 }
+
+TEST(SimBridgeBadInput, PdHoldRejectsBadOptionsAndModelsWithOneLine) {
+  for (auto args : std::vector<std::vector<std::string>>{{"--kp", "x"},
+                                                         {"--kd", "-1"},
+                                                         {"--slope", "90"},
+                                                         {"--model", "/nonexistent.xml"},
+                                                         {"--bogus"}}) {
+    const std::string err = tmp_path("hold.err");
+    std::vector<std::string> a = {PD_HOLD_EXE};
+    a.insert(a.end(), args.begin(), args.end());
+    Proc p(a, "/dev/null", err);
+    EXPECT_EQ(p.wait(10), 1) << args[0];
+    const std::string e = slurp(err);
+    EXPECT_EQ(lines(e), 1) << e;
+    EXPECT_EQ(e.rfind("pd_hold: ", 0), 0u) << e;
+    std::remove(err.c_str());
+  }
+}
+
+TEST(SimBridgeBadInput, PdHoldExitsOnItsOwnAfterTheBridgeIsGone) {
+  const std::string url = url_for(7723), pre = prefix_for("idle");
+  Proc hold({PD_HOLD_EXE, "--lcm-url", url, "--prefix", pre, "--idle-exit-ms", "300"});
+  Outcome o = run_sim({"--lcm-url", url, "--prefix", pre, "--duration", "0.2"});
+  ASSERT_EQ(o.rc, 0) << o.err;
+  EXPECT_EQ(hold.wait(10), 0);  // idle for 300 ms after the last state, then a clean exit
+}
