@@ -13,6 +13,10 @@ find_program(FFPROBE_EXECUTABLE ffprobe)
 
 set(SIM_BRIDGE_DEFAULT_MODEL "${COSMOS_MODEL_DIR}/cosmos.xml")
 
+add_library(sim_lcm_quiet STATIC src/lcm_quiet.cpp)
+target_include_directories(sim_lcm_quiet PUBLIC src)
+target_link_libraries(sim_lcm_quiet PUBLIC cosmos_lcm)
+
 add_library(sim_bridge_core STATIC
   src/options.cpp src/cmd_check.cpp src/world.cpp src/summary.cpp src/renderer.cpp
   src/bridge.cpp)
@@ -20,7 +24,7 @@ target_include_directories(sim_bridge_core PUBLIC src)
 target_compile_definitions(sim_bridge_core PRIVATE
   COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}")
 target_compile_options(sim_bridge_core PRIVATE -Wall -Wextra)
-target_link_libraries(sim_bridge_core PUBLIC mujoco::mujoco cosmos_lcm_c cosmos_lcm
+target_link_libraries(sim_bridge_core PUBLIC mujoco::mujoco cosmos_lcm_c cosmos_lcm sim_lcm_quiet
   OpenGL::EGL OpenGL::OpenGL)
 
 add_executable(sim_bridge src/main.cpp)
@@ -29,7 +33,7 @@ target_link_libraries(sim_bridge PRIVATE sim_bridge_core)
 add_library(sim_commander STATIC tools/commander.cpp)
 target_include_directories(sim_commander PUBLIC tools src)
 target_compile_options(sim_commander PRIVATE -Wall -Wextra)
-target_link_libraries(sim_commander PUBLIC cosmos_lcm_c cosmos_lcm)
+target_link_libraries(sim_commander PUBLIC cosmos_lcm_c cosmos_lcm sim_lcm_quiet)
 
 add_executable(pd_hold tools/pd_hold.cpp)
 target_compile_definitions(pd_hold PRIVATE COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}")

@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "cosmos_sim_status_t.h"
+#include "lcm_quiet.hpp"
 
 #ifndef COSMOS_DEFAULT_MODEL
 #define COSMOS_DEFAULT_MODEL "models/cosmos.xml"
@@ -84,8 +85,9 @@ std::string Bridge::setup() {
   substeps_ = static_cast<int>(std::lround(period / world_->timestep()));
   if (substeps_ < 1 || std::fabs(substeps_ * world_->timestep() - period) > 1e-9)
     return "the control period must be a whole number of model timesteps";
-  lcm_ = lcm_create(opt_.lcm_url.c_str());
-  if (!lcm_) return "cannot open LCM at '" + opt_.lcm_url + "'";
+  std::string lcm_says;
+  lcm_ = create_lcm_quietly(opt_.lcm_url, &lcm_says);
+  if (!lcm_) return "cannot open LCM at '" + opt_.lcm_url + "': " + lcm_says;
   ch_state_ = opt_.prefix + "STATE";
   ch_cmd_ = opt_.prefix + "CMD";
   ch_gt_ = opt_.prefix + "GROUND_TRUTH";

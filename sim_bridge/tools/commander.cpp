@@ -1,4 +1,5 @@
 #include "commander.hpp"
+#include "lcm_quiet.hpp"
 
 #include <lcm/lcm.h>
 #include <signal.h>
@@ -67,9 +68,11 @@ std::string parse_commander_options(int argc, char** argv, CommanderOptions* o,
 
 int run_commander(const char* name, const CommanderOptions& o, CommandFn fn, void* user) {
   static Ctx ctx;  // holds the encode buffer: answering never allocates
-  ctx.lcm = lcm_create(o.lcm_url.c_str());
+  std::string said;
+  ctx.lcm = create_lcm_quietly(o.lcm_url, &said);
   if (!ctx.lcm) {
-    std::fprintf(stderr, "%s: cannot open LCM at '%s'\n", name, o.lcm_url.c_str());
+    std::fprintf(stderr, "%s: cannot open LCM at '%s': %s\n", name, o.lcm_url.c_str(),
+                 said.c_str());
     return 2;
   }
   ctx.ch_cmd = o.prefix + "CMD";

@@ -74,6 +74,19 @@ TEST(SimBridgeBadInput, ModelWithoutCosmosJointsIsRejected) {
   EXPECT_NE(o.err.find("l_hip_roll"), std::string::npos) << o.err;
 }
 
+TEST(SimBridgeBadInput, BadLcmUrlGivesOneLineFromBridgeAndCommander) {
+  Outcome o = run_sim({"--lcm-url", "bogus://nowhere"});
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("cannot open LCM"), std::string::npos) << o.err;
+  const std::string err = tmp_path("hold_url.err");
+  Proc hold({PD_HOLD_EXE, "--lcm-url", "udpm://999.1.1.1:7667"}, "/dev/null", err);
+  EXPECT_EQ(hold.wait(10), 2);
+  const std::string e = slurp(err);
+  EXPECT_EQ(lines(e), 1) << e;
+  std::remove(err.c_str());
+}
+
 TEST(SimBridgeBadInput, BadOptionValuesGiveOneLineAndUsageExit) {
   for (auto args : std::vector<std::vector<std::string>>{{"--rate", "abc"},
                                                          {"--push", "1,2,3"},
