@@ -60,10 +60,13 @@ RunResult run_with_pd_hold(int port, const char* tag, std::vector<std::string> s
   std::vector<std::string> s = {SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre,
                                 "--summary", sum, "--quiet"};
   s.insert(s.end(), sim_args.begin(), sim_args.end());
-  Proc sim(s, "/dev/null", tmp_path(std::string(tag) + ".err"));
+  const std::string err = tmp_path(std::string(tag) + ".err");
+  Proc sim(s, "/dev/null", err);
   r.rc = sim.wait(120);
+  if (r.rc != 0) r.summary = slurp(err);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // last datagrams
-  r.summary = slurp(sum);
+  r.summary += slurp(sum);
+  std::remove(err.c_str());
   r.states = unique_by_seq(rec.messages(pre + "STATE"), state_seq);
   r.truths = unique_by_seq(rec.messages(pre + "GROUND_TRUTH"), gt_seq);
   std::remove(sum.c_str());
