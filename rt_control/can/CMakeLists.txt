@@ -1,0 +1,6 @@
+# CAN layer: the MIT-mode codec (pure C11, portable) and the SocketCAN driver
+# (Linux). The codec has no OS dependency so the firmware build can use it.
+add_library(rtc_mitcan STATIC src/mitcan.c)
+target_include_directories(rtc_mitcan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(rtc_mitcan PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(rtc_mitcan PUBLIC m)
