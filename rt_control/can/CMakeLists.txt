@@ -4,3 +4,9 @@ add_library(rtc_mitcan STATIC src/mitcan.c)
 target_include_directories(rtc_mitcan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(rtc_mitcan PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(rtc_mitcan PUBLIC m)
+
+# SocketCAN driver (Linux only).
+add_library(rtc_can STATIC src/rtc_can.c src/rtc_can_socket.c)
+target_include_directories(rtc_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(rtc_can PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(rtc_can PUBLIC rtc_mitcan)
