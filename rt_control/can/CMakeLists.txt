@@ -10,3 +10,10 @@ add_library(rtc_can STATIC src/rtc_can.c src/rtc_can_socket.c)
 target_include_directories(rtc_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(rtc_can PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(rtc_can PUBLIC rtc_mitcan)
+
+# Virtual MIT motor boards on one CAN interface (for the VM test and benches).
+# Linked statically so that the VM's initramfs needs no shared libraries.
+add_executable(mit_motor_emu tools/mit_motor_emu.c)
+target_link_libraries(mit_motor_emu PRIVATE rtc_mitcan)
+target_link_options(mit_motor_emu PRIVATE -static)
+target_compile_options(mit_motor_emu PRIVATE -Wall -Wextra)

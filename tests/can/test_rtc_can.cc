@@ -205,6 +205,7 @@ TEST_F(RtcCanTest, MissingReplyLatchesFaultWithinThreeTicksAndZeroesAllTorques) 
   }
   EXPECT_EQ(faults, static_cast<uint32_t>(RTC_CAN_FAULT_NO_REPLY));
   EXPECT_LE(d.motor[4].st.fault_tick - first_unanswered, 3u);
+  EXPECT_EQ(d.motor[4].st.fault_unanswered_tick, first_unanswered);
   EXPECT_EQ(meas[4].faults, static_cast<uint32_t>(RTC_CAN_MFAULT_NO_REPLY));
   EXPECT_EQ(meas[3].faults, 0u);
   for (int i = 0; i < 10; ++i) EXPECT_TRUE(IsZeroTorque(LastTx(i), i)) << i;
@@ -222,6 +223,19 @@ TEST_F(RtcCanTest, ToleratesOneLateReplyBelowTheMissLimit) {
   EXPECT_EQ(Tick(), 0u);
   EXPECT_EQ(Tick(), 0u);
   EXPECT_EQ(d.motor[1].miss, 0u);
+}
+
+TEST_F(RtcCanTest, RepliesReadBetweenTicksCountForTheNextTick) {
+  Enable();
+  Tick();
+  EXPECT_EQ(rtc_can_receive(&d), 0);  // the fake answers at once
+  bus.silent.insert(3);
+  Tick();
+  EXPECT_EQ(rtc_can_receive(&d), 1);  // motor 3 still owes its reply
+  EXPECT_EQ(Tick(), 0u);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(meas[i].fresh, i != 2) << i;
+  EXPECT_EQ(rtc_can_fd(&d, 0), 0);
+  EXPECT_EQ(rtc_can_fd(&d, 4), -1);
 }
 
 TEST_F(RtcCanTest, BusOffErrorFramePutsDriverInSafeState) {

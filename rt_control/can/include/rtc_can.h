@@ -151,7 +151,10 @@ typedef struct {
   uint64_t rx_reply;   /* replies received */
   uint32_t faults;     /* RTC_CAN_MFAULT_* */
   uint64_t fault_tick; /* tick on which the first fault latched */
-  uint64_t last_reply_tick;
+  uint64_t fault_last_reply_tick; /* last_reply_tick when it latched */
+  uint64_t fault_unanswered_tick; /* when it latched: tick that sent the
+                                     oldest command still unanswered */
+  uint64_t last_reply_tick; /* tick whose receive stage read the last reply */
 } rtc_can_motor_stats;
 
 /* One motor's measurement after a tick, from its latest reply. */
@@ -183,6 +186,7 @@ typedef struct {
   const mitcan_range *range;
   uint8_t reply_len;
   uint32_t outstanding; /* frames sent minus replies matched */
+  uint64_t oldest_tick; /* tick that sent the oldest unanswered frame */
   uint32_t miss;        /* consecutive ticks with a reply due but none came */
   uint8_t got_reply;    /* reply matched during the current tick */
   mitcan_reply last;
@@ -234,6 +238,15 @@ rtc_can_err rtc_can_request_seq(rtc_can *d, rtc_can_request req);
 uint32_t rtc_can_tick(rtc_can *d, const double *tau, const double *q_des,
                       const double *qd_des, const double *kp, const double *kd,
                       rtc_can_meas *meas);
+
+/* Receive stage only: drains the sockets now and matches replies, without
+ * sending. For lockstep loops that wait for the replies before the next tick
+ * (poll() the fds of rtc_can_fd first). Replies read here count for the next
+ * tick's supervision. Returns how many motors still await a reply. */
+int rtc_can_receive(rtc_can *d);
+
+/* The socket of bus b (for poll()), or -1. */
+int rtc_can_fd(const rtc_can *d, int b);
 
 /* Clears latched faults, warnings and miss counters. */
 void rtc_can_reset_faults(rtc_can *d);

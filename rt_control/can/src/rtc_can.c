@@ -228,7 +228,11 @@ int rtc_can_decode_error(const struct can_frame *f, rtc_can_bus_error *o) {
 
 static void latch_motor(rtc_can *d, int i, uint32_t mfault, uint32_t fault) {
   rtc_can_motor *m = &d->motor[i];
-  if (!m->st.faults) m->st.fault_tick = d->tick;
+  if (!m->st.faults) {
+    m->st.fault_tick = d->tick;
+    m->st.fault_last_reply_tick = m->st.last_reply_tick;
+    m->st.fault_unanswered_tick = m->outstanding ? m->oldest_tick : d->tick;
+  }
   m->st.faults |= mfault;
   d->faults |= fault;
 }
@@ -264,8 +268,12 @@ static void on_reply(rtc_can *d, int b, const struct can_frame *f) {
   ++m->st.rx_reply;
   m->st.last_reply_tick = d->tick;
   m->got_reply = 1;
-  if (m->outstanding) --m->outstanding;
-  else ++st->rx_unsolicited;
+  if (m->outstanding) {
+    --m->outstanding;
+    ++m->oldest_tick; /* one frame per tick: the next one is now the oldest */
+  } else {
+    ++st->rx_unsolicited;
+  }
   if (m->last.has_temp && m->last.error != MITCAN_ERR_NONE) {
     latch_motor(d, i, RTC_CAN_MFAULT_MOTOR_ERROR, RTC_CAN_FAULT_MOTOR_ERROR);
   }
@@ -347,7 +355,7 @@ static void send_all(rtc_can *d, uint8_t data[][MITCAN_CMD_LEN]) {
     if (r == 0) {
       ++bus->st.tx;
       ++d->motor[i].st.tx_cmd;
-      ++d->motor[i].outstanding;
+      if (d->motor[i].outstanding++ == 0) d->motor[i].oldest_tick = d->tick;
       continue;
     }
     ++bus->st.tx_fail;
@@ -391,7 +399,6 @@ uint32_t rtc_can_tick(rtc_can *d, const double *tau, const double *q_des,
                       rtc_can_meas *meas) {
   uint8_t data[RTC_CAN_MAX_MOTORS][MITCAN_CMD_LEN];
   ++d->tick;
-  for (int i = 0; i < d->cfg.n_motors; ++i) d->motor[i].got_reply = 0;
   for (int b = 0; b < d->cfg.n_buses; ++b) receive_bus(d, b);
   supervise(d);
   if (d->pending != RTC_CAN_REQ_NONE) {
@@ -401,7 +408,19 @@ uint32_t rtc_can_tick(rtc_can *d, const double *tau, const double *q_des,
     send_all(d, data);
   }
   fill_meas(d, meas);
+  for (int i = 0; i < d->cfg.n_motors; ++i) d->motor[i].got_reply = 0;
   return d->faults;
+}
+
+int rtc_can_receive(rtc_can *d) {
+  for (int b = 0; b < d->cfg.n_buses; ++b) receive_bus(d, b);
+  int waiting = 0;
+  for (int i = 0; i < d->cfg.n_motors; ++i) waiting += d->motor[i].outstanding > 0;
+  return waiting;
+}
+
+int rtc_can_fd(const rtc_can *d, int b) {
+  return (b >= 0 && b < d->cfg.n_buses) ? d->bus[b].fd : -1;
 }
 
 void rtc_can_reset_faults(rtc_can *d) {
