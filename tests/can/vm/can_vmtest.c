@@ -1,0 +1,449 @@
+/* can_vmtest: the hardware-in-loop cases, run inside the VM on real vcan.
+ *
+ *   can_vmtest run CASE --bus vcan0:1,2,3 [--bus ...] [--seconds S]
+ *       [--rate HZ] [--miss-ticks N] [--lockstep-ms MS] [--silent-id ID]
+ *       [--inject-at SEC]
+ *       [--expect-badlen N] [--expect-unknown N] [--expect-malformed N]
+ *       [-- INJECT-COMMAND ARGS...]
+ *   can_vmtest check-dump CASE FILE --bus ... [--expect-safe]
+ *
+ * CASE is stream, silent, malformed or busoff. Motor i (in --bus order) gets a
+ * deterministic command pattern, so that check-dump can decode the frames
+ * candump captured and compare each with what the driver was asked to send.
+ * Prints "VMTEST PASS CASE ..." or "VMTEST FAIL CASE reason" and exits 0/1. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <linux/can/error.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "rtc_can.h"
+
+#define PI 3.14159265358979323846
+#define TYPE MITCAN_COSMOS
+
+typedef struct {
+  const char *mode, *name, *dump;
+  rtc_can_cfg cfg;
+  double seconds, inject_at;
+  double lockstep_ms; /* > 0: after each tick wait up to this long for replies */
+  int silent_id, expect_safe;
+  long expect_badlen, expect_unknown, expect_malformed;
+  char **inject_argv;
+} opts;
+
+/* The command pattern of motor i at command number n. */
+static void pattern(int i, long n, mitcan_cmd *c) {
+  c->p = 0.5 * sin(2.0 * PI * (double)n / 1000.0 + 0.3 * i);
+  c->v = 0.1 * cos(2.0 * PI * (double)n / 1000.0 + 0.3 * i);
+  c->kp = 30.0;
+  c->kd = 1.0;
+  c->t = 20.0 * sin(2.0 * PI * (double)n / 500.0 + 0.6 * i);
+}
+
+static int result(const char *name, int ok, const char *why) {
+  printf("VMTEST %s %s %s\n", ok ? "PASS" : "FAIL", name, why);
+  fflush(stdout);
+  return ok ? 0 : 1;
+}
+
+static int add_bus(rtc_can_cfg *c, const char *spec) {
+  const char *colon = strchr(spec, ':');
+  if (!colon || colon == spec || colon - spec >= RTC_CAN_IFNAMSIZ ||
+      c->n_buses >= RTC_CAN_MAX_BUSES) return -1;
+  int b = c->n_buses++;
+  memcpy(c->bus[b].ifname, spec, (size_t)(colon - spec));
+  c->bus[b].bitrate = 1000000;
+  char buf[128];
+  snprintf(buf, sizeof buf, "%s", colon + 1);
+  for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
+    if (c->n_motors >= RTC_CAN_MAX_MOTORS) return -1;
+    rtc_can_motor_cfg *m = &c->motor[c->n_motors++];
+    m->bus = (uint8_t)b;
+    m->id = (uint16_t)atoi(t);
+    m->type = TYPE;
+  }
+  return 0;
+}
+
+static int parse(opts *o, int argc, char **argv) {
+  if (argc < 3) return -1;
+  o->mode = argv[1];
+  o->name = argv[2];
+  int i = 3;
+  if (!strcmp(o->mode, "check-dump")) {
+    if (argc < 4) return -1;
+    o->dump = argv[i++];
+  }
+  for (; i < argc; ++i) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--")) { o->inject_argv = &argv[i + 1]; break; }
+    if (!strcmp(a, "--expect-safe")) { o->expect_safe = 1; continue; }
+    if (i + 1 >= argc) return -1;
+    const char *v = argv[++i];
+    if (!strcmp(a, "--bus")) { if (add_bus(&o->cfg, v)) return -1; }
+    else if (!strcmp(a, "--seconds")) o->seconds = atof(v);
+    else if (!strcmp(a, "--rate")) o->cfg.rate_hz = atof(v);
+    else if (!strcmp(a, "--miss-ticks")) o->cfg.miss_ticks = atoi(v);
+    else if (!strcmp(a, "--silent-id")) o->silent_id = atoi(v);
+    else if (!strcmp(a, "--inject-at")) o->inject_at = atof(v);
+    else if (!strcmp(a, "--lockstep-ms")) o->lockstep_ms = atof(v);
+    else if (!strcmp(a, "--expect-badlen")) o->expect_badlen = atol(v);
+    else if (!strcmp(a, "--expect-unknown")) o->expect_unknown = atol(v);
+    else if (!strcmp(a, "--expect-malformed")) o->expect_malformed = atol(v);
+    else return -1;
+  }
+  return o->cfg.n_motors > 0 ? 0 : -1;
+}
+
+static void ts_add(struct timespec *t, long ns) {
+  t->tv_nsec += ns;
+  while (t->tv_nsec >= 1000000000L) { t->tv_nsec -= 1000000000L; ++t->tv_sec; }
+}
+
+static double ts_diff(const struct timespec *a, const struct timespec *b) {
+  return (double)(a->tv_sec - b->tv_sec) + 1e-9 * (double)(a->tv_nsec - b->tv_nsec);
+}
+
+static pid_t spawn(char **argv) {
+  pid_t p = fork();
+  if (p == 0) {
+    execv(argv[0], argv);
+    _exit(127);
+  }
+  return p;
+}
+
+/* Motors without a latched fault whose latest frame is still unanswered. */
+static int awaited(rtc_can *d) {
+  rtc_can_receive(d);
+  int n = 0;
+  for (int i = 0; i < d->cfg.n_motors; ++i) {
+    n += d->motor[i].outstanding > 0 && !d->motor[i].st.faults;
+  }
+  return n;
+}
+
+/* Lockstep: poll the buses until every healthy motor has answered or max_ms
+ * passed. A silent motor thus costs max_ms per tick until its fault latches. */
+static void await_replies(rtc_can *d, double max_ms) {
+  struct pollfd p[RTC_CAN_MAX_BUSES];
+  struct timespec t0, now;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  for (int b = 0; b < d->cfg.n_buses; ++b) {
+    p[b].fd = rtc_can_fd(d, b);
+    p[b].events = POLLIN;
+  }
+  while (awaited(d) > 0) {
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    double left = max_ms - 1e3 * ts_diff(&now, &t0);
+    if (left <= 0) return;
+    poll(p, (nfds_t)d->cfg.n_buses, (int)ceil(left));
+  }
+}
+
+typedef struct {
+  double wall_s; /* duration of the command loop, s */
+  long ticks, overruns;
+  uint32_t max_miss;
+  uint64_t first_fault_tick;
+  uint32_t first_faults;
+  int inject_rc;
+} run_log;
+
+/* The fixed-rate loop: enable, n commands, disable, drain. */
+static void stream(rtc_can *d, const opts *o, run_log *lg) {
+  const int nm = o->cfg.n_motors;
+  const long period = (long)(1e9 / o->cfg.rate_hz), n_ticks = (long)(o->seconds * o->cfg.rate_hz);
+  double tau[RTC_CAN_MAX_MOTORS], q[RTC_CAN_MAX_MOTORS], qd[RTC_CAN_MAX_MOTORS],
+      kp[RTC_CAN_MAX_MOTORS], kd[RTC_CAN_MAX_MOTORS];
+  rtc_can_meas meas[RTC_CAN_MAX_MOTORS];
+  pid_t child = -1;
+  struct timespec t0, next, now;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  next = t0;
+  rtc_can_request_seq(d, RTC_CAN_REQ_ENABLE);
+  rtc_can_tick(d, NULL, NULL, NULL, NULL, NULL, meas);
+  for (long n = 0; n < n_ticks; ++n) {
+    ts_add(&next, period);
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL);
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    if (ts_diff(&now, &next) > 1e-9 * (double)period) { ++lg->overruns; next = now; }
+    for (int i = 0; i < nm; ++i) {
+      mitcan_cmd c;
+      pattern(i, n, &c);
+      q[i] = c.p; qd[i] = c.v; kp[i] = c.kp; kd[i] = c.kd; tau[i] = c.t;
+    }
+    uint32_t f = rtc_can_tick(d, tau, q, qd, kp, kd, meas);
+    if (f && !lg->first_faults) { lg->first_faults = f; lg->first_fault_tick = d->tick; }
+    for (int i = 0; i < nm; ++i) {
+      if (d->motor[i].miss > lg->max_miss) lg->max_miss = d->motor[i].miss;
+    }
+    if (o->inject_argv && child < 0 && ts_diff(&now, &t0) >= o->inject_at) {
+      child = spawn(o->inject_argv);
+    }
+    ++lg->ticks;
+    if (o->lockstep_ms > 0) await_replies(d, o->lockstep_ms);
+  }
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  lg->wall_s = ts_diff(&now, &t0);
+  rtc_can_request_seq(d, RTC_CAN_REQ_DISABLE);
+  rtc_can_tick(d, NULL, NULL, NULL, NULL, NULL, meas);
+  for (int k = 0; k < 50 && rtc_can_outstanding(d); ++k) {
+    usleep(2000);
+    rtc_can_tick(d, NULL, NULL, NULL, NULL, NULL, meas);
+  }
+  if (child > 0) {
+    int st = 0;
+    waitpid(child, &st, 0);
+    lg->inject_rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
+  }
+}
+
+static void totals(const rtc_can *d, rtc_can_bus_stats *t) {
+  memset(t, 0, sizeof *t);
+  for (int b = 0; b < d->cfg.n_buses; ++b) {
+    const rtc_can_bus_stats *s = &d->bus[b].st;
+    t->tx += s->tx; t->tx_fail += s->tx_fail; t->rx += s->rx;
+    t->rx_reply += s->rx_reply; t->rx_badlen += s->rx_badlen;
+    t->rx_unknown += s->rx_unknown; t->rx_malformed += s->rx_malformed;
+    t->err_frames += s->err_frames; t->kernel_drops += s->kernel_drops;
+    t->err_classes |= s->err_classes;
+  }
+}
+
+static void print_stats(const char *name, const rtc_can *d, const run_log *lg) {
+  rtc_can_bus_stats t;
+  totals(d, &t);
+  printf("VMTEST INFO %s rate %.0f Hz commanded, %ld ticks in %.2f s (%.0f Hz achieved), "
+         "%ld ticks late by more than a period\n", name, d->cfg.rate_hz, lg->ticks, lg->wall_s,
+         lg->ticks / lg->wall_s, lg->overruns);
+  printf("VMTEST INFO %s tx %llu tx_fail %llu rx %llu "
+         "replies %llu lost %llu badlen %llu unknown %llu malformed %llu "
+         "err_frames %llu kernel_drops %u max_miss %u faults 0x%x warns 0x%x\n",
+         name, (unsigned long long)t.tx,
+         (unsigned long long)t.tx_fail, (unsigned long long)t.rx,
+         (unsigned long long)t.rx_reply,
+         (unsigned long long)rtc_can_outstanding(d),
+         (unsigned long long)t.rx_badlen, (unsigned long long)t.rx_unknown,
+         (unsigned long long)t.rx_malformed, (unsigned long long)t.err_frames,
+         t.kernel_drops, lg->max_miss, d->faults, d->warns);
+  for (uint32_t bit = 1; bit; bit <<= 1) {
+    if (d->faults & bit) {
+      printf("VMTEST INFO %s fault reported: %s\n", name, rtc_can_fault_name(bit));
+    }
+  }
+  for (int i = 0; i < d->cfg.n_motors; ++i) {
+    const rtc_can_motor_stats *m = &d->motor[i].st;
+    if (m->faults) {
+      printf("VMTEST INFO %s motor %d (id %u) faults 0x%x latched at tick %llu, "
+             "oldest unanswered command sent at tick %llu, last reply read at tick %llu\n",
+             name, i, d->cfg.motor[i].id, m->faults, (unsigned long long)m->fault_tick,
+             (unsigned long long)m->fault_unanswered_tick,
+             (unsigned long long)m->fault_last_reply_tick);
+    }
+  }
+  fflush(stdout);
+}
+
+static int check_clean(const rtc_can *d, char *why, size_t n) {
+  rtc_can_bus_stats t;
+  totals(d, &t);
+  for (int i = 0; i < d->cfg.n_motors; ++i) {
+    const rtc_can_motor_stats *m = &d->motor[i].st;
+    if (m->rx_reply != m->tx_cmd) {
+      snprintf(why, n, "motor %d: %llu frames sent, %llu replies", i,
+               (unsigned long long)m->tx_cmd, (unsigned long long)m->rx_reply);
+      return 0;
+    }
+  }
+  if (d->faults || rtc_can_outstanding(d) || t.tx_fail) {
+    snprintf(why, n, "faults 0x%x, %llu replies lost, %llu failed writes", d->faults,
+             (unsigned long long)rtc_can_outstanding(d), (unsigned long long)t.tx_fail);
+    return 0;
+  }
+  return 1;
+}
+
+static int judge(const opts *o, const rtc_can *d, const run_log *lg) {
+  char why[256] = "";
+  rtc_can_bus_stats t;
+  totals(d, &t);
+  int ok = 1;
+  if (!strcmp(o->name, "stream")) {
+    ok = check_clean(d, why, sizeof why) &&
+         t.rx_badlen + t.rx_unknown + t.rx_malformed == 0;
+    if (ok) snprintf(why, sizeof why, "%ld ticks x %d motors, 0 lost replies", lg->ticks, d->cfg.n_motors);
+  } else if (!strcmp(o->name, "malformed")) {
+    ok = lg->inject_rc == 0 && check_clean(d, why, sizeof why) &&
+         (long)t.rx_badlen == o->expect_badlen && (long)t.rx_unknown == o->expect_unknown &&
+         (long)t.rx_malformed == o->expect_malformed;
+    if (ok || !why[0]) {
+      snprintf(why, sizeof why, "badlen %llu/%ld unknown %llu/%ld malformed %llu/%ld, injector rc %d, "
+               "control unaffected", (unsigned long long)t.rx_badlen, o->expect_badlen,
+               (unsigned long long)t.rx_unknown, o->expect_unknown,
+               (unsigned long long)t.rx_malformed, o->expect_malformed, lg->inject_rc);
+    }
+  } else if (!strcmp(o->name, "silent")) {
+    int s = -1;
+    for (int i = 0; i < d->cfg.n_motors; ++i) if (d->cfg.motor[i].id == o->silent_id) s = i;
+    const rtc_can_motor_stats *m = s >= 0 ? &d->motor[s].st : NULL;
+    uint64_t lag = m ? m->fault_tick - m->fault_unanswered_tick : 0;
+    ok = m && (m->faults & RTC_CAN_MFAULT_NO_REPLY) && lag <= 3 &&
+         lg->first_faults == RTC_CAN_FAULT_NO_REPLY && lg->first_fault_tick == m->fault_tick;
+    snprintf(why, sizeof why, "motor id %d: fault latched %llu ticks after its first unanswered "
+             "command (limit 3), first fault mask 0x%x", o->silent_id, (unsigned long long)lag,
+             lg->first_faults);
+  } else if (!strcmp(o->name, "busoff")) {
+    ok = lg->inject_rc == 0 && (lg->first_faults & RTC_CAN_FAULT_BUS_OFF) &&
+         (t.err_classes & CAN_ERR_BUSOFF) && t.err_frames >= 1;
+    snprintf(why, sizeof why, "first fault mask 0x%x at tick %llu, %llu error frames, injector rc %d",
+             lg->first_faults, (unsigned long long)lg->first_fault_tick,
+             (unsigned long long)t.err_frames, lg->inject_rc);
+  } else {
+    return result(o->name, 0, "unknown case");
+  }
+  return result(o->name, ok, why);
+}
+
+static int run(const opts *o) {
+  rtc_can d;
+  char msg[256];
+  if (rtc_can_init(&d, &o->cfg, &rtc_can_socketcan_ops, NULL, msg, sizeof msg) != RTC_CAN_OK) {
+    return result(o->name, 0, msg);
+  }
+  run_log lg = {0};
+  stream(&d, o, &lg);
+  print_stats(o->name, &d, &lg);
+  int rc = judge(o, &d, &lg);
+  rtc_can_close(&d);
+  return rc;
+}
+
+
+/* ---- check-dump: decode what candump -L captured ---- */
+
+typedef struct {
+  long frames, cmds, mismatches, zeros, nonzero_after_zero;
+  int first_enter, last_exit, last_special;
+} dump_motor;
+
+static int motor_of(const rtc_can_cfg *c, const char *ifname, unsigned id) {
+  for (int i = 0; i < c->n_motors; ++i) {
+    if (c->motor[i].id == id && !strcmp(c->bus[c->motor[i].bus].ifname, ifname)) return i;
+  }
+  return -1;
+}
+
+static int parse_dump_line(const char *line, char ifname[32], unsigned *id,
+                           uint8_t data[8], int *len) {
+  char frame[128];
+  if (sscanf(line, "(%*[^)]) %31s %127s", ifname, frame) != 2) return -1;
+  char *hash = strchr(frame, '#');
+  if (!hash || hash - frame != 3 || hash[1] == 'R') return -1; /* SFF data only */
+  *hash = '\0';
+  *id = (unsigned)strtoul(frame, NULL, 16);
+  const char *h = hash + 1;
+  *len = 0;
+  while (h[0] && h[1] && *len < 8) {
+    unsigned b;
+    if (sscanf(h, "%2x", &b) != 1) return -1;
+    data[(*len)++] = (uint8_t)b;
+    h += 2;
+  }
+  return 0;
+}
+
+static int is_zero_torque(const uint8_t *data) {
+  uint8_t z[8];
+  mitcan_pack_zero_torque(mitcan_range_get(TYPE), z);
+  return memcmp(z, data, 8) == 0;
+}
+
+static int matches_pattern(int i, long n, const uint8_t *data) {
+  const mitcan_range *r = mitcan_range_get(TYPE);
+  mitcan_cmd want, got;
+  pattern(i, n, &want);
+  mitcan_unpack_cmd(r, data, 8, &got);
+  const double h = 0.5 * 1.0001;
+  return fabs(got.p - want.p) <= h * (r->p_max - r->p_min) / 65535.0 &&
+         fabs(got.v - want.v) <= h * (r->v_max - r->v_min) / 4095.0 &&
+         fabs(got.kp - want.kp) <= h * (r->kp_max - r->kp_min) / 4095.0 &&
+         fabs(got.kd - want.kd) <= h * (r->kd_max - r->kd_min) / 4095.0 &&
+         fabs(got.t - want.t) <= h * (r->t_max - r->t_min) / 4095.0;
+}
+
+static void dump_frame(dump_motor *m, int i, const uint8_t *data, int len) {
+  mitcan_special s = mitcan_special_kind(data, (size_t)len);
+  if (m->frames++ == 0) m->first_enter = s == MITCAN_SPECIAL_ENTER;
+  m->last_special = s;
+  if (s != MITCAN_SPECIAL_NONE || len != 8) return;
+  if (is_zero_torque(data)) { ++m->zeros; return; }
+  if (m->zeros) ++m->nonzero_after_zero;
+  if (!matches_pattern(i, m->cmds++, data)) ++m->mismatches;
+}
+
+static int judge_dump(const opts *o, const dump_motor *dm) {
+  char why[256];
+  const char *name = "candump";
+  for (int i = 0; i < o->cfg.n_motors; ++i) {
+    const dump_motor *m = &dm[i];
+    int ok = m->first_enter && m->last_special == MITCAN_SPECIAL_EXIT &&
+             m->cmds > 0 && m->mismatches == 0 &&
+             (o->expect_safe ? (m->zeros > 0 && m->nonzero_after_zero == 0)
+                             : (m->zeros == 0 && m->cmds == dm[0].cmds));
+    if (!ok) {
+      snprintf(why, sizeof why, "%s: motor %d: %ld frames, enter %d, exit %d, %ld commands, "
+               "%ld mismatches, %ld zero-torque, %ld non-zero after zero", o->name, i,
+               m->frames, m->first_enter, m->last_special == MITCAN_SPECIAL_EXIT,
+               m->cmds, m->mismatches, m->zeros, m->nonzero_after_zero);
+      return result(name, 0, why);
+    }
+  }
+  snprintf(why, sizeof why, "%s: %d motors, FC first, FD last, %ld command frames each decode to "
+           "the commanded pattern within half an LSB%s", o->name, o->cfg.n_motors, dm[0].cmds,
+           o->expect_safe ? ", then only zero-torque frames" : "");
+  return result(name, 1, why);
+}
+
+static int check_dump(const opts *o) {
+  FILE *f = fopen(o->dump, "r");
+  if (!f) return result("candump", 0, "cannot open the candump log");
+  static dump_motor dm[RTC_CAN_MAX_MOTORS];
+  char line[256], ifname[32];
+  long lines = 0;
+  while (fgets(line, sizeof line, f)) {
+    unsigned id;
+    uint8_t data[8];
+    int len, i;
+    if (parse_dump_line(line, ifname, &id, data, &len) || (i = motor_of(&o->cfg, ifname, id)) < 0) continue;
+    ++lines;
+    dump_frame(&dm[i], i, data, len);
+  }
+  fclose(f);
+  printf("VMTEST INFO candump %s: %ld command frames read\n", o->name, lines);
+  return judge_dump(o, dm);
+}
+
+int main(int argc, char **argv) {
+  static opts o;
+  rtc_can_cfg_default(&o.cfg);
+  o.seconds = 1.0;
+  o.inject_at = 0.5;
+  o.silent_id = -1;
+  if (parse(&o, argc, argv)) {
+    fprintf(stderr, "usage: can_vmtest run|check-dump CASE [FILE] --bus IF:ID,ID ... (see source)\n");
+    return 2;
+  }
+  if (!strcmp(o.mode, "run")) return run(&o);
+  if (!strcmp(o.mode, "check-dump")) return check_dump(&o);
+  fprintf(stderr, "can_vmtest: unknown mode '%s'\n", o.mode);
+  return 2;
+}

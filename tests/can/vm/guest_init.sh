@@ -1,0 +1,52 @@
+#!/bin/sh
+# PID 1 of the test VM: load the CAN modules, make four vcan buses, run the
+# hardware-in-loop cases, print VMTEST lines on the serial console, power off.
+/bin/busybox --install -s /bin 2>/dev/null
+export PATH=/bin:/usr/bin
+mount -t proc proc /proc
+mount -t sysfs sysfs /sys
+mount -t devtmpfs devtmpfs /dev 2>/dev/null
+mkdir -p /tmp
+echo "VMTEST BOOTED kernel $(uname -r), $(grep -c ^processor /proc/cpuinfo) cpus"
+. /vmtest.conf
+for m in can can-raw can-dev vcan; do
+  insmod /lib/modules/$m.ko || echo "VMTEST FAIL setup insmod $m.ko"
+done
+for i in 0 1 2 3; do
+  ip link add dev vcan$i type vcan && ip link set up vcan$i || echo "VMTEST FAIL setup vcan$i"
+done
+
+# 1 kHz pacing, the driver's default 3-tick miss limit, and lockstep: after
+# each tick wait (up to LOCKSTEP_MS) for the replies, because TCG cannot carry
+# 20k frames/s in real time (see the achieved rate in the INFO lines).
+PACE="--rate 1000 --miss-ticks 3 --lockstep-ms $LOCKSTEP_MS"
+BUSES="--bus vcan0:1,2,3 --bus vcan1:4,5,6 --bus vcan2:7,8 --bus vcan3:9,10"
+DUMP="vcan0,001:7FF,002:7FF,003:7FF vcan1,004:7FF,005:7FF,006:7FF vcan2,007:7FF,008:7FF vcan3,009:7FF,00A:7FF"
+
+# run_case NAME EMU1_EXTRA CHECK_EXTRA -- can_vmtest run args...
+run_case() {
+  name=$1; emu1=$2; check=$3; shift 4
+  mit_motor_emu --if vcan0 --ids 1,2,3 > /tmp/emu0.log & e0=$!
+  mit_motor_emu --if vcan1 --ids 4,5,6 $emu1 > /tmp/emu1.log & e1=$!
+  mit_motor_emu --if vcan2 --ids 7,8 > /tmp/emu2.log & e2=$!
+  mit_motor_emu --if vcan3 --ids 9,10 > /tmp/emu3.log & e3=$!
+  candump -L $DUMP > /tmp/dump_$name.log & d=$!
+  sleep 1
+  can_vmtest run $name $BUSES "$@"
+  sleep 1
+  kill $e0 $e1 $e2 $e3 $d
+  wait $e0 $e1 $e2 $e3 $d
+  cat /tmp/emu0.log /tmp/emu1.log /tmp/emu2.log /tmp/emu3.log | sed 's/^/VMTEST INFO /'
+  can_vmtest check-dump $name /tmp/dump_$name.log $BUSES $check
+}
+
+run_case stream "" "" -- --seconds $STREAM_SECONDS $PACE
+run_case silent "--silent-id 5 --silent-after 500" "--expect-safe" -- \
+  --seconds 2 $PACE --silent-id 5
+run_case malformed "" "" -- --seconds 2 $PACE \
+  --inject-at 0.5 --expect-badlen 3 --expect-unknown 3 --expect-malformed 1 \
+  -- /bin/sh /inject_malformed.sh
+run_case busoff "" "--expect-safe" -- --seconds 2 $PACE \
+  --inject-at 0.5 -- /usr/bin/cansend vcan1 20000040#0000000000000000
+echo "VMTEST DONE"
+poweroff -f
