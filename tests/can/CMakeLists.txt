@@ -19,3 +19,29 @@ add_test(NAME can_vm
 # RUN_SERIAL: TCG is CPU-bound and the 1 kHz cases need the two cores.
 set_tests_properties(can_vm PROPERTIES LABELS "vm;can" SKIP_RETURN_CODE 77
                      TIMEOUT 900 RUN_SERIAL TRUE)
+
+# libFuzzer target for the reply parser, error-frame decoder and receive path,
+# built with clang-14 (the project compiler is gcc) and run for a bounded time.
+find_program(CLANG14 clang-14)
+set(_fuzz_src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_can_parser.c
+    ${COSMOS_SOURCE_DIR}/rt_control/can/src/mitcan.c
+    ${COSMOS_SOURCE_DIR}/rt_control/can/src/rtc_can.c)
+if(CLANG14)
+  set(_fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_can_parser)
+  add_custom_command(OUTPUT ${_fuzz_bin}
+    COMMAND ${CLANG14} -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined
+            -fno-sanitize-recover=all
+            -I${COSMOS_SOURCE_DIR}/rt_control/can/include ${_fuzz_src} -lm -o ${_fuzz_bin}
+    DEPENDS ${_fuzz_src} ${COSMOS_SOURCE_DIR}/rt_control/can/include/mitcan.h
+            ${COSMOS_SOURCE_DIR}/rt_control/can/include/rtc_can.h
+    COMMENT "Building the CAN parser fuzzer with clang-14")
+  add_custom_target(fuzz_can_parser_bin ALL DEPENDS ${_fuzz_bin})
+  add_test(NAME can_fuzz
+    COMMAND ${_fuzz_bin} -max_total_time=20 -rss_limit_mb=1024 -print_final_stats=1
+            ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+  set_tests_properties(can_fuzz PROPERTIES LABELS "can;fuzz" TIMEOUT 120)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+else()
+  add_test(NAME can_fuzz COMMAND sh -c "echo 'can_fuzz: clang-14 not found: install clang-14 libfuzzer-14-dev libclang-rt-14-dev (scripts/setup.sh)'; exit 1")
+  set_tests_properties(can_fuzz PROPERTIES LABELS "can;fuzz")
+endif()
