@@ -17,3 +17,8 @@ add_executable(mit_motor_emu tools/mit_motor_emu.c)
 target_link_libraries(mit_motor_emu PRIVATE rtc_mitcan)
 target_link_options(mit_motor_emu PRIVATE -static)
 target_compile_options(mit_motor_emu PRIVATE -Wall -Wextra)
+
+# Per-tick cost of the codec and of the driver state machine (docs/benchmarks.md).
+add_executable(bench_can tools/bench_can.c)
+target_link_libraries(bench_can PRIVATE rtc_can)
+target_compile_options(bench_can PRIVATE -Wall -Wextra)
