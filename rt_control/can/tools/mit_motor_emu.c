@@ -11,6 +11,7 @@
  *
  * usage: mit_motor_emu --if IFACE --ids 1,2,3 [--type cosmos] [--reply-len 6]
  *        [--master-id 0] [--silent-id ID --silent-after N] [--seconds S]
+ *        [--ready-file PATH]   (created once the socket is bound)
  * Exits 0 on SIGTERM/SIGINT or after S seconds, printing one summary line. */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -42,6 +43,7 @@ typedef struct {
 
 typedef struct {
   const char *ifname;
+  const char *ready_file; /* created once the socket is bound */
   emu_motor m[EMU_MAX];
   int n;
   const mitcan_range *r;
@@ -93,6 +95,7 @@ static int parse_args(emu *e, int argc, char **argv) {
     else if (!strcmp(a, "--silent-id")) e->silent_id = atoi(v);
     else if (!strcmp(a, "--silent-after")) e->silent_after = atol(v);
     else if (!strcmp(a, "--seconds")) e->seconds = atof(v);
+    else if (!strcmp(a, "--ready-file")) e->ready_file = v;
     else return -1;
   }
   e->r = mitcan_range_get(type);
@@ -194,10 +197,16 @@ int main(int argc, char **argv) {
   static emu e = {.silent_id = -1, .inertia = 0.05, .damping = 0.5};
   if (parse_args(&e, argc, argv)) {
     return die("usage: --if IFACE --ids 1,2,3 [--type NAME] [--reply-len 6|7|8] "
-               "[--master-id ID] [--silent-id ID --silent-after N] [--seconds S]");
+               "[--master-id ID] [--silent-id ID --silent-after N] [--seconds S] "
+               "[--ready-file PATH]");
   }
   int fd = open_bus(&e);
   if (fd < 0) return 1;
+  if (e.ready_file) {
+    FILE *rf = fopen(e.ready_file, "w");
+    if (!rf) { perror("mit_motor_emu: --ready-file"); return 1; }
+    fclose(rf);
+  }
   struct sigaction sa = {0};
   sa.sa_handler = on_signal;
   sigaction(SIGTERM, &sa, NULL);

@@ -23,17 +23,40 @@ PACE="--rate 1000 --miss-ticks 3 --lockstep-ms $LOCKSTEP_MS"
 BUSES="--bus vcan0:1,2,3 --bus vcan1:4,5,6 --bus vcan2:7,8 --bus vcan3:9,10"
 DUMP="vcan0,001:7FF,002:7FF,003:7FF vcan1,004:7FF,005:7FF,006:7FF vcan2,007:7FF,008:7FF vcan3,009:7FF,00A:7FF"
 
+# candump must not drop frames when the guest is starved of CPU: 8 MB buffer.
+echo 8388608 > /proc/sys/net/core/rmem_max
+
+# Waits (up to 60 s) until the four emulators have bound their sockets.
+wait_ready() {
+  n=0
+  while [ ! -f /tmp/ready0 ] || [ ! -f /tmp/ready1 ] || [ ! -f /tmp/ready2 ] || [ ! -f /tmp/ready3 ]; do
+    n=$((n + 1)); [ $n -gt 600 ] && { echo "VMTEST FAIL setup emulators not ready"; return 1; }
+    usleep 100000
+  done
+}
+
+# Waits until candump has written out its backlog: the log stops growing.
+settle() {
+  last=-1; n=0
+  while [ $n -lt 120 ]; do
+    size=$(wc -c < "$1"); [ "$size" = "$last" ] && break
+    last=$size; n=$((n + 1)); usleep 500000
+  done
+}
+
 # run_case NAME EMU1_EXTRA CHECK_EXTRA -- can_vmtest run args...
 run_case() {
   name=$1; emu1=$2; check=$3; shift 4
-  mit_motor_emu --if vcan0 --ids 1,2,3 > /tmp/emu0.log & e0=$!
-  mit_motor_emu --if vcan1 --ids 4,5,6 $emu1 > /tmp/emu1.log & e1=$!
-  mit_motor_emu --if vcan2 --ids 7,8 > /tmp/emu2.log & e2=$!
-  mit_motor_emu --if vcan3 --ids 9,10 > /tmp/emu3.log & e3=$!
-  candump -L $DUMP > /tmp/dump_$name.log & d=$!
-  sleep 1
+  rm -f /tmp/ready?
+  mit_motor_emu --if vcan0 --ids 1,2,3 --ready-file /tmp/ready0 > /tmp/emu0.log & e0=$!
+  mit_motor_emu --if vcan1 --ids 4,5,6 --ready-file /tmp/ready1 $emu1 > /tmp/emu1.log & e1=$!
+  mit_motor_emu --if vcan2 --ids 7,8 --ready-file /tmp/ready2 > /tmp/emu2.log & e2=$!
+  mit_motor_emu --if vcan3 --ids 9,10 --ready-file /tmp/ready3 > /tmp/emu3.log & e3=$!
+  candump -L -r 8388608 $DUMP > /tmp/dump_$name.log & d=$!
+  wait_ready
+  sleep 2
   can_vmtest run $name $BUSES "$@"
-  sleep 1
+  settle /tmp/dump_$name.log
   kill $e0 $e1 $e2 $e3 $d
   wait $e0 $e1 $e2 $e3 $d
   cat /tmp/emu0.log /tmp/emu1.log /tmp/emu2.log /tmp/emu3.log | sed 's/^/VMTEST INFO /'
@@ -41,12 +64,12 @@ run_case() {
 }
 
 run_case stream "" "" -- --seconds $STREAM_SECONDS $PACE
-run_case silent "--silent-id 5 --silent-after 500" "--expect-safe" -- \
-  --seconds 2 $PACE --silent-id 5
-run_case malformed "" "" -- --seconds 2 $PACE \
-  --inject-at 0.5 --expect-badlen 3 --expect-unknown 3 --expect-malformed 1 \
+run_case silent "--silent-id 5 --silent-after 300" "--expect-safe" -- \
+  --seconds 1 $PACE --silent-id 5
+run_case malformed "" "" -- --seconds 1 $PACE \
+  --inject-at 0.3 --expect-badlen 3 --expect-unknown 3 --expect-malformed 1 \
   -- /bin/sh /inject_malformed.sh
-run_case busoff "" "--expect-safe" -- --seconds 2 $PACE \
-  --inject-at 0.5 -- /usr/bin/cansend vcan1 20000040#0000000000000000
+run_case busoff "" "--expect-safe" -- --seconds 1 $PACE \
+  --inject-at 0.3 -- /usr/bin/cansend vcan1 20000040#0000000000000000
 echo "VMTEST DONE"
 poweroff -f

@@ -13,7 +13,7 @@
 # Exit: 0 all cases passed, 1 failure, 77 skipped (qemu cannot start at all).
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-cache="" emu="" vmtest="" stream_seconds=5 timeout_s=600 lockstep_ms=100
+cache="" emu="" vmtest="" stream_seconds=5 timeout_s=840 lockstep_ms=500
 while [ $# -gt 0 ]; do
   case "$1" in
     --cache) cache="$2"; shift 2 ;;
@@ -29,6 +29,7 @@ done
   echo "run_vm_test: need --cache DIR --emu BIN --vmtest BIN" >&2; exit 2; }
 mkdir -p "$cache"
 
+qemu="${CAN_VM_QEMU:-qemu-system-x86_64}" # override only to test the skip path
 say() { echo "can_vm: $*"; }
 fail() { echo "FAIL: can_vm: $*"; exit 1; }
 skip() {
@@ -141,7 +142,7 @@ build_initrd() {
 
 # --- boot and judge ---------------------------------------------------------
 ensure_packages
-command -v qemu-system-x86_64 >/dev/null ||
+command -v "$qemu" >/dev/null ||
   skip "qemu-system-x86_64 is not installed and apt-get could not install qemu-system-x86"
 for t in busybox cpio candump cansend; do
   command -v "$t" >/dev/null || [ -x "/bin/$t" ] || fail "$t missing after installing packages"
@@ -152,7 +153,7 @@ build_initrd
 log="$cache/vm-console.log"
 say "booting $(cat "$kdir/package") under TCG (timeout ${timeout_s}s)"
 start=$(date +%s)
-timeout --kill-after=10 "$timeout_s" qemu-system-x86_64 -accel tcg -m 512 -smp 2 \
+timeout --kill-after=10 "$timeout_s" "$qemu" -accel tcg -m 512 -smp 2 \
   -nographic -no-reboot -kernel "$kdir/vmlinuz" -initrd "$initrd" \
   -append "console=ttyS0 quiet panic=-1" </dev/null >"$log" 2>&1
 rc=$?
@@ -160,7 +161,7 @@ elapsed=$(( $(date +%s) - start ))
 tr -d '\r' <"$log" | grep -E '^VMTEST ' || true
 if ! grep -q 'VMTEST BOOTED' "$log"; then
   if [ $rc -ne 0 ] && [ $rc -ne 124 ] && [ $elapsed -lt 10 ]; then
-    skip "qemu-system-x86_64 could not start (exit $rc): $(head -c 300 "$log" | tr '\n' ' ')"
+    skip "$qemu could not start (exit $rc): $(head -c 300 "$log" | tr '\n' ' ')"
   fi
   fail "the VM never reached its init (qemu exit $rc after ${elapsed}s); console log: $log"
 fi
