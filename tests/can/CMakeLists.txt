@@ -45,3 +45,15 @@ else()
   add_test(NAME can_fuzz COMMAND sh -c "echo 'can_fuzz: clang-14 not found: install clang-14 libfuzzer-14-dev libclang-rt-14-dev (scripts/setup.sh)'; exit 1")
   set_tests_properties(can_fuzz PROPERTIES LABELS "can;fuzz")
 endif()
+
+# The codec must also build for the Cortex-M7 firmware (docs/CONVENTIONS.md).
+find_program(ARM_GCC arm-none-eabi-gcc)
+if(ARM_GCC)
+  add_test(NAME can_codec_cortex_m7
+    COMMAND ${ARM_GCC} -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -std=c11
+            -Wall -Wextra -Wpedantic -Werror -O2
+            -I${COSMOS_SOURCE_DIR}/rt_control/can/include
+            -c ${COSMOS_SOURCE_DIR}/rt_control/can/src/mitcan.c
+            -o ${CMAKE_CURRENT_BINARY_DIR}/mitcan_cortex_m7.o)
+  set_tests_properties(can_codec_cortex_m7 PROPERTIES LABELS "can")
+endif()

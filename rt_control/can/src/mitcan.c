@@ -28,7 +28,7 @@ static const mitcan_range k_ranges[MITCAN_NUM_ACTUATORS] = {
 };
 
 const mitcan_range *mitcan_range_get(mitcan_actuator a) {
-  if ((int)a < 0 || a >= MITCAN_NUM_ACTUATORS) return NULL;
+  if ((unsigned)a >= (unsigned)MITCAN_NUM_ACTUATORS) return NULL; /* also < 0 */
   return &k_ranges[a];
 }
 

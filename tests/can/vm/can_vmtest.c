@@ -169,8 +169,12 @@ static void stream(rtc_can *d, const opts *o, run_log *lg) {
   struct timespec t0, next, now;
   clock_gettime(CLOCK_MONOTONIC, &t0);
   next = t0;
+  rtc_can_request_seq(d, RTC_CAN_REQ_ZERO); /* FE while disabled, then FC */
+  rtc_can_tick(d, NULL, NULL, NULL, NULL, NULL, meas);
+  if (o->lockstep_ms > 0) await_replies(d, o->lockstep_ms);
   rtc_can_request_seq(d, RTC_CAN_REQ_ENABLE);
   rtc_can_tick(d, NULL, NULL, NULL, NULL, NULL, meas);
+  if (o->lockstep_ms > 0) await_replies(d, o->lockstep_ms);
   for (long n = 0; n < n_ticks; ++n) {
     ts_add(&next, period);
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL);
@@ -332,7 +336,7 @@ static int run(const opts *o) {
 
 typedef struct {
   long frames, cmds, mismatches, zeros, nonzero_after_zero;
-  int first_enter, last_exit, last_special;
+  int first_zero, second_enter, last_special;
 } dump_motor;
 
 static int motor_of(const rtc_can_cfg *c, const char *ifname, unsigned id) {
@@ -382,7 +386,9 @@ static int matches_pattern(int i, long n, const uint8_t *data) {
 
 static void dump_frame(dump_motor *m, int i, const uint8_t *data, int len) {
   mitcan_special s = mitcan_special_kind(data, (size_t)len);
-  if (m->frames++ == 0) m->first_enter = s == MITCAN_SPECIAL_ENTER;
+  if (m->frames == 0) m->first_zero = s == MITCAN_SPECIAL_ZERO;
+  if (m->frames == 1) m->second_enter = s == MITCAN_SPECIAL_ENTER;
+  ++m->frames;
   m->last_special = s;
   if (s != MITCAN_SPECIAL_NONE || len != 8) return;
   if (is_zero_torque(data)) { ++m->zeros; return; }
@@ -395,19 +401,19 @@ static int judge_dump(const opts *o, const dump_motor *dm) {
   const char *name = "candump";
   for (int i = 0; i < o->cfg.n_motors; ++i) {
     const dump_motor *m = &dm[i];
-    int ok = m->first_enter && m->last_special == MITCAN_SPECIAL_EXIT &&
+    int ok = m->first_zero && m->second_enter && m->last_special == MITCAN_SPECIAL_EXIT &&
              m->cmds > 0 && m->mismatches == 0 &&
              (o->expect_safe ? (m->zeros > 0 && m->nonzero_after_zero == 0)
                              : (m->zeros == 0 && m->cmds == dm[0].cmds));
     if (!ok) {
-      snprintf(why, sizeof why, "%s: motor %d: %ld frames, enter %d, exit %d, %ld commands, "
-               "%ld mismatches, %ld zero-torque, %ld non-zero after zero", o->name, i,
-               m->frames, m->first_enter, m->last_special == MITCAN_SPECIAL_EXIT,
+      snprintf(why, sizeof why, "%s: motor %d: %ld frames, FE first %d, FC second %d, FD last %d, "
+               "%ld commands, %ld mismatches, %ld zero-torque, %ld non-zero after zero", o->name, i,
+               m->frames, m->first_zero, m->second_enter, m->last_special == MITCAN_SPECIAL_EXIT,
                m->cmds, m->mismatches, m->zeros, m->nonzero_after_zero);
       return result(name, 0, why);
     }
   }
-  snprintf(why, sizeof why, "%s: %d motors, FC first, FD last, %ld command frames each decode to "
+  snprintf(why, sizeof why, "%s: %d motors, FE (zero) then FC (enable) first, FD last, %ld command frames each decode to "
            "the commanded pattern within half an LSB%s", o->name, o->cfg.n_motors, dm[0].cmds,
            o->expect_safe ? ", then only zero-torque frames" : "");
   return result(name, 1, why);
