@@ -10,6 +10,10 @@ if(NOT TARGET Eigen3::Eigen)
   cosmos_missing("Eigen3" "libeigen3-dev")
 endif()
 
+# MuJoCo's exported target lists /usr/include/libqhull_r as an include directory.
+if(NOT EXISTS /usr/include/libqhull_r)
+  cosmos_missing("qhull headers (needed by MuJoCo's CMake target)" "libqhull-dev")
+endif()
 find_package(mujoco QUIET)
 if(NOT TARGET mujoco::mujoco)
   cosmos_missing("MuJoCo 2.2" "libmujoco-dev")

@@ -6,7 +6,9 @@
     <default class="cosmos">
       <!-- armature: rotor inertia reflected through the gear (docs/robot.md) -->
       <joint type="hinge" armature="0.02" damping="0" limited="true"/>
-      <geom contype="0" conaffinity="0" group="1" rgba="0.55 0.58 0.62 1" density="0"/>
+      <!-- Body geoms collide with the floor and the soles (a fallen robot lies on the
+           ground) but not with each other (conaffinity 0). -->
+      <geom contype="1" conaffinity="0" group="1" rgba="0.55 0.58 0.62 1" density="0"/>
       <default class="sole">
         <geom type="box" contype="1" conaffinity="1" group="0" friction="0.7 0.005 0.0001"
               condim="3" rgba="0.15 0.15 0.15 1"/>

@@ -26,7 +26,7 @@
 namespace {
 
 struct Args {
-  std::string url = "udpm://239.255.76.67:7790?ttl=0";
+  std::string url = "udpm://239.255.76.67:7990?ttl=0";
   std::string model = COSMOS_DEFAULT_MODEL;
   int steps = 20000;      // bare mj_step count
   int pings = 5000;       // ping-pong round trips
