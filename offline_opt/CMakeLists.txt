@@ -1,1 +1,5 @@
-# offline_opt: see docs/CONVENTIONS.md
+# offline_opt: rigid-body dynamics library (dynamics/) and the gait NLP (nlp/).
+add_subdirectory(dynamics)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/nlp/CMakeLists.txt)
+  add_subdirectory(nlp)
+endif()

@@ -1,0 +1,434 @@
+// Implementation of rbd.hpp (included at its end; do not include directly).
+// All recursions run in world coordinates at each link's origin (joint anchor):
+// link i's angular velocity w_i and its origin's linear velocity v_i. Links are ordered
+// parent < child, so one forward loop and one backward loop suffice.
+#pragma once
+
+namespace cosmos {
+namespace dyn {
+namespace detail {
+
+/// Rodrigues: rotation by angle (given as c = cos, s = sin) about the unit axis a.
+template <class S>
+inline Mat3<S> axis_rotation(const Eigen::Vector3d& a, const S& c, const S& s) {
+  const S t = S(1.0) - c;
+  Mat3<S> R;
+  R(0, 0) = c + t * (a.x() * a.x());
+  R(1, 1) = c + t * (a.y() * a.y());
+  R(2, 2) = c + t * (a.z() * a.z());
+  R(0, 1) = t * (a.x() * a.y()) - s * a.z();
+  R(1, 0) = t * (a.x() * a.y()) + s * a.z();
+  R(0, 2) = t * (a.x() * a.z()) + s * a.y();
+  R(2, 0) = t * (a.x() * a.z()) - s * a.y();
+  R(1, 2) = t * (a.y() * a.z()) - s * a.x();
+  R(2, 1) = t * (a.y() * a.z()) + s * a.x();
+  return R;
+}
+
+/// Inverse of a 3x3 matrix by its adjugate (no pivoting branches, so it differentiates).
+template <class S>
+inline Mat3<S> inverse3(const Mat3<S>& A) {
+  Mat3<S> C;
+  C(0, 0) = A(1, 1) * A(2, 2) - A(1, 2) * A(2, 1);
+  C(0, 1) = A(0, 2) * A(2, 1) - A(0, 1) * A(2, 2);
+  C(0, 2) = A(0, 1) * A(1, 2) - A(0, 2) * A(1, 1);
+  C(1, 0) = A(1, 2) * A(2, 0) - A(1, 0) * A(2, 2);
+  C(1, 1) = A(0, 0) * A(2, 2) - A(0, 2) * A(2, 0);
+  C(1, 2) = A(0, 2) * A(1, 0) - A(0, 0) * A(1, 2);
+  C(2, 0) = A(1, 0) * A(2, 1) - A(1, 1) * A(2, 0);
+  C(2, 1) = A(0, 1) * A(2, 0) - A(0, 0) * A(2, 1);
+  C(2, 2) = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0);
+  const S det = A(0, 0) * C(0, 0) + A(0, 1) * C(1, 0) + A(0, 2) * C(2, 0);
+  const S inv = S(1.0) / det;
+  return C * inv;
+}
+
+/// World inertia about the CoM of link i: R Ic R^T.
+template <class S>
+inline Mat3<S> world_inertia(const Link& L, const Mat3<S>& R) {
+  const Mat3<S> RI = R * L.inertia_com;
+  return RI * R.transpose();
+}
+
+/// Classical accelerations of every link: angular alpha, origin linear acc. qdd may be
+/// null (= 0). a_root is the acceleration of the world (-gravity to include gravity).
+template <class S>
+void acceleration_pass(const RobotModel& m, const Kinematics<S>& k, const VecN<S>& qd,
+                       const VecN<S>* qdd, const Vec3<S>& a_root,
+                       std::array<Vec3<S>, kNv>& alpha, std::array<Vec3<S>, kNv>& acc) {
+  const Vec3<S> zero = Vec3<S>::Zero();
+  for (int i = 0; i < kNv; ++i) {
+    const Link& L = m.links[i];
+    const int P = L.parent;
+    const Vec3<S>& wP = P < 0 ? zero : k.w[P];
+    const Vec3<S>& vP = P < 0 ? zero : k.v[P];
+    const Vec3<S>& alP = P < 0 ? zero : alpha[P];
+    const Vec3<S>& aP = P < 0 ? a_root : acc[P];
+    const Vec3<S> r = P < 0 ? Vec3<S>(k.p[i]) : Vec3<S>(k.p[i] - k.p[P]);
+    acc[i] = aP + alP.cross(r) + wP.cross(k.v[i] - vP);
+    const Vec3<S> wxs = wP.cross(k.axis[i]) * qd[i];
+    if (L.type == JointType::kHinge) {
+      alpha[i] = alP + wxs;
+      if (qdd) alpha[i] += k.axis[i] * (*qdd)[i];
+    } else {
+      alpha[i] = alP;
+      acc[i] += wxs;
+      if (qdd) acc[i] += k.axis[i] * (*qdd)[i];
+    }
+  }
+}
+
+template <class S>
+inline Vec3<S> link_com_world(const RobotModel& m, const Kinematics<S>& k, int i) {
+  return k.R[i] * m.links[i].com;
+}
+
+}  // namespace detail
+
+// --- kinematics -------------------------------------------------------------------------
+template <class S>
+void forward_kinematics(const RobotModel& m, const VecN<S>& q, Kinematics<S>& k) {
+  using std::cos;
+  using std::sin;
+  for (int i = 0; i < kNv; ++i) {
+    const Link& L = m.links[i];
+    Mat3<S> Rf;
+    Vec3<S> pf;
+    if (L.parent < 0) {
+      Rf = L.rot_in_parent.template cast<S>();
+      pf = L.pos_in_parent.template cast<S>();
+    } else {
+      const Mat3<S>& RP = k.R[L.parent];
+      Rf = RP * L.rot_in_parent;
+      pf = k.p[L.parent] + RP * L.pos_in_parent;
+    }
+    k.axis[i] = Rf * L.axis;
+    const S qi = q[i] - L.q0;
+    if (L.type == JointType::kHinge) {
+      const S c = cos(qi), s = sin(qi);
+      k.R[i] = Rf * detail::axis_rotation<S>(L.axis, c, s);
+      k.p[i] = pf;
+    } else {
+      k.R[i] = Rf;
+      k.p[i] = pf + k.axis[i] * qi;
+    }
+  }
+  k.has_velocity = false;
+}
+
+template <class S>
+void forward_velocity(const RobotModel& m, const VecN<S>& qd, Kinematics<S>& k) {
+  for (int i = 0; i < kNv; ++i) {
+    const Link& L = m.links[i];
+    const int P = L.parent;
+    if (P < 0) {
+      k.w[i].setZero();
+      k.v[i].setZero();
+    } else {
+      k.w[i] = k.w[P];
+      k.v[i] = k.v[P] + k.w[P].cross(k.p[i] - k.p[P]);
+    }
+    if (L.type == JointType::kHinge)
+      k.w[i] += k.axis[i] * qd[i];
+    else
+      k.v[i] += k.axis[i] * qd[i];
+  }
+  k.has_velocity = true;
+}
+
+template <class S>
+Vec3<S> site_position_k(const RobotModel& m, const Kinematics<S>& k, SiteId s) {
+  const Site& st = m.sites[s];
+  return k.p[st.link] + k.R[st.link] * st.pos;
+}
+template <class S>
+Vec3<S> site_position(const RobotModel& m, const VecN<S>& q, SiteId s) {
+  Kinematics<S> k;
+  forward_kinematics(m, q, k);
+  return site_position_k(m, k, s);
+}
+
+template <class S>
+Mat3<S> site_rotation_k(const RobotModel& m, const Kinematics<S>& k, SiteId s) {
+  const Site& st = m.sites[s];
+  return k.R[st.link] * st.rot;
+}
+template <class S>
+Mat3<S> site_rotation(const RobotModel& m, const VecN<S>& q, SiteId s) {
+  Kinematics<S> k;
+  forward_kinematics(m, q, k);
+  return site_rotation_k(m, k, s);
+}
+
+template <class S>
+void site_jacobian_k(const RobotModel& m, const Kinematics<S>& k, SiteId s, Mat3N<S>& Jp,
+                     Mat3N<S>& Jr) {
+  Jp.setZero();
+  Jr.setZero();
+  const Vec3<S> ps = site_position_k(m, k, s);
+  for (int j = m.sites[s].link; j >= 0; j = m.links[j].parent) {
+    if (m.links[j].type == JointType::kHinge) {
+      Jr.col(j) = k.axis[j];
+      Jp.col(j) = k.axis[j].cross(ps - k.p[j]);
+    } else {
+      Jp.col(j) = k.axis[j];
+    }
+  }
+}
+template <class S>
+void site_jacobian(const RobotModel& m, const VecN<S>& q, SiteId s, Mat3N<S>& Jp, Mat3N<S>& Jr) {
+  Kinematics<S> k;
+  forward_kinematics(m, q, k);
+  site_jacobian_k(m, k, s, Jp, Jr);
+}
+template <class S>
+void site_jacobian6(const RobotModel& m, const VecN<S>& q, SiteId s, Mat6N<S>& J) {
+  Mat3N<S> Jp, Jr;
+  site_jacobian(m, q, s, Jp, Jr);
+  J.template topRows<3>() = Jp;
+  J.template bottomRows<3>() = Jr;
+}
+
+template <class S>
+void site_velocity_k(const RobotModel& m, const Kinematics<S>& k, SiteId s, Vec3<S>& lin,
+                     Vec3<S>& ang) {
+  const Site& st = m.sites[s];
+  const Vec3<S> r = k.R[st.link] * st.pos;
+  ang = k.w[st.link];
+  lin = k.v[st.link] + ang.cross(r);
+}
+template <class S>
+void site_velocity(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd, SiteId s,
+                   Vec3<S>& lin, Vec3<S>& ang) {
+  Kinematics<S> k;
+  forward_kinematics(m, q, k);
+  forward_velocity(m, qd, k);
+  site_velocity_k(m, k, s, lin, ang);
+}
+
+template <class S>
+void site_jdot_qdot(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd, SiteId s,
+                    Vec3<S>& lin, Vec3<S>& ang) {
+  Kinematics<S> k;
+  forward_kinematics(m, q, k);
+  forward_velocity(m, qd, k);
+  site_jdot_qdot_k(m, k, qd, s, lin, ang);
+}
+template <class S>
+void site_jdot_qdot_k(const RobotModel& m, const Kinematics<S>& k, const VecN<S>& qd, SiteId s,
+                      Vec3<S>& lin, Vec3<S>& ang) {
+  std::array<Vec3<S>, kNv> alpha, acc;
+  detail::acceleration_pass(m, k, qd, static_cast<const VecN<S>*>(nullptr), Vec3<S>(Vec3<S>::Zero()),
+                            alpha, acc);
+  const Site& st = m.sites[s];
+  const Vec3<S> r = k.R[st.link] * st.pos;
+  const Vec3<S>& w = k.w[st.link];
+  ang = alpha[st.link];
+  lin = acc[st.link] + ang.cross(r) + w.cross(w.cross(r));
+}
+
+// --- dynamics ---------------------------------------------------------------------------
+template <class S>
+void mass_matrix_k(const RobotModel& m, const Kinematics<S>& k, MatN<S>& M) {
+  // Composite rigid bodies about o = link 0's origin (keeps the numbers small):
+  // subtree mass mc, first moment hc = Σ m c, rotational inertia Ic about o.
+  const Vec3<S> o = k.p[0];
+  std::array<double, kNv> mc;
+  std::array<Vec3<S>, kNv> hc;
+  std::array<Mat3<S>, kNv> Ic;
+  for (int i = 0; i < kNv; ++i) {
+    const Link& L = m.links[i];
+    mc[i] = L.mass;
+    if (L.mass > 0) {
+      const Vec3<S> c = k.p[i] - o + detail::link_com_world(m, k, i);
+      hc[i] = c * L.mass;
+      Ic[i] = detail::world_inertia(L, k.R[i]);
+      const S cc = c.squaredNorm();
+      Ic[i] -= (c * c.transpose()) * L.mass;
+      for (int d = 0; d < 3; ++d) Ic[i](d, d) += cc * L.mass;
+    } else {
+      hc[i].setZero();
+      Ic[i].setZero();
+    }
+  }
+  for (int i = kNv - 1; i >= 0; --i) {
+    const int P = m.links[i].parent;
+    if (P >= 0) {
+      mc[P] += mc[i];
+      hc[P] += hc[i];
+      Ic[P] += Ic[i];
+    }
+  }
+  M.setZero();
+  for (int i = 0; i < kNv; ++i) {
+    // Momentum of subtree i under a unit velocity of coordinate i: linear Lm, angular Ho
+    // about o.
+    const Vec3<S>& s = k.axis[i];
+    Vec3<S> Lm, Ho;
+    if (m.links[i].type == JointType::kHinge) {
+      const Vec3<S> pi = k.p[i] - o;
+      Lm = s.cross(hc[i] - pi * mc[i]);
+      Ho = Ic[i] * s - hc[i].cross(s.cross(pi));
+    } else {
+      Lm = s * mc[i];
+      Ho = hc[i].cross(s);
+    }
+    for (int j = i; j >= 0; j = m.links[j].parent) {
+      S Mij;
+      if (m.links[j].type == JointType::kHinge)
+        Mij = k.axis[j].dot(Ho - (k.p[j] - o).cross(Lm));
+      else
+        Mij = k.axis[j].dot(Lm);
+      M(i, j) = Mij;
+      M(j, i) = Mij;
+    }
+    M(i, i) += m.links[i].armature;
+  }
+}
+template <class S>
+void mass_matrix(const RobotModel& m, const VecN<S>& q, MatN<S>& M) {
+  Kinematics<S> k;
+  forward_kinematics(m, q, k);
+  mass_matrix_k(m, k, M);
+}
+
+template <class S>
+void inverse_dynamics_k(const RobotModel& m, const Kinematics<S>& k, const VecN<S>& qd,
+                        const VecN<S>& qdd, VecN<S>& tau) {
+  std::array<Vec3<S>, kNv> alpha, acc, F, N;
+  const Vec3<S> a_root = (-m.gravity).template cast<S>();
+  detail::acceleration_pass(m, k, qd, &qdd, a_root, alpha, acc);
+  for (int i = 0; i < kNv; ++i) {
+    const Link& L = m.links[i];
+    if (L.mass > 0) {
+      // Newton-Euler in the link frame for the inertia, world for the rest.
+      const Mat3<S>& R = k.R[i];
+      const Vec3<S> c = R * L.com;
+      const Vec3<S>& w = k.w[i];
+      const Vec3<S> ac = acc[i] + alpha[i].cross(c) + w.cross(w.cross(c));
+      const Vec3<S> wl = R.transpose() * w;
+      const Vec3<S> al = R.transpose() * alpha[i];
+      const Vec3<S> Iw = L.inertia_com * wl;
+      const Vec3<S> nl = L.inertia_com * al + wl.cross(Iw);
+      F[i] = ac * L.mass;
+      N[i] = R * nl + c.cross(F[i]);
+    } else {
+      F[i].setZero();
+      N[i].setZero();
+    }
+  }
+  for (int i = kNv - 1; i >= 0; --i) {
+    const Link& L = m.links[i];
+    tau[i] = (L.type == JointType::kHinge ? k.axis[i].dot(N[i]) : k.axis[i].dot(F[i])) +
+             qdd[i] * L.armature;
+    const int P = L.parent;
+    if (P >= 0) {
+      F[P] += F[i];
+      N[P] += N[i] + (k.p[i] - k.p[P]).cross(F[i]);
+    }
+  }
+}
+template <class S>
+void inverse_dynamics(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd,
+                      const VecN<S>& qdd, VecN<S>& tau) {
+  Kinematics<S> k;
+  forward_kinematics(m, q, k);
+  forward_velocity(m, qd, k);
+  inverse_dynamics_k(m, k, qd, qdd, tau);
+}
+template <class S>
+void bias_forces(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd, VecN<S>& h) {
+  const VecN<S> zero = VecN<S>::Zero();
+  inverse_dynamics(m, q, qd, zero, h);
+}
+
+// --- centre of gravity, energy -----------------------------------------------------------
+template <class S>
+Vec3<S> com_position(const RobotModel& m, const VecN<S>& q) {
+  Kinematics<S> k;
+  forward_kinematics(m, q, k);
+  Vec3<S> h = Vec3<S>::Zero();
+  for (int i = 0; i < kNv; ++i)
+    if (m.links[i].mass > 0) h += (k.p[i] + detail::link_com_world(m, k, i)) * m.links[i].mass;
+  return h / m.total_mass;
+}
+
+template <class S>
+void centroidal_k(const RobotModel& m, const Kinematics<S>& k, Centroidal<S>& c) {
+  std::array<Vec3<S>, kNv> pc, vc;
+  c.mass = m.total_mass;
+  c.com.setZero();
+  c.vcom.setZero();
+  for (int i = 0; i < kNv; ++i) {
+    const Link& L = m.links[i];
+    if (L.mass <= 0) continue;
+    const Vec3<S> r = detail::link_com_world(m, k, i);
+    pc[i] = k.p[i] + r;
+    vc[i] = k.v[i] + k.w[i].cross(r);
+    c.com += pc[i] * L.mass;
+    c.vcom += vc[i] * L.mass;
+  }
+  c.com /= m.total_mass;
+  c.vcom /= m.total_mass;
+  c.L.setZero();
+  c.I.setZero();
+  for (int i = 0; i < kNv; ++i) {
+    const Link& L = m.links[i];
+    if (L.mass <= 0) continue;
+    const Mat3<S> Iw = detail::world_inertia(L, k.R[i]);
+    const Vec3<S> r = pc[i] - c.com;
+    c.L += Iw * k.w[i] + r.cross(vc[i] - c.vcom) * L.mass;
+    c.I += Iw - (r * r.transpose()) * L.mass;
+    const S rr = r.squaredNorm() * L.mass;
+    for (int d = 0; d < 3; ++d) c.I(d, d) += rr;
+  }
+  c.omega = detail::inverse3(c.I) * c.L;
+}
+template <class S>
+void centroidal(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd, Centroidal<S>& c) {
+  Kinematics<S> k;
+  forward_kinematics(m, q, k);
+  forward_velocity(m, qd, k);
+  centroidal_k(m, k, c);
+}
+template <class S>
+Vec3<S> com_velocity(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd) {
+  Centroidal<S> c;
+  centroidal(m, q, qd, c);
+  return c.vcom;
+}
+template <class S>
+S centroidal_kinetic_energy(const Centroidal<S>& c) {
+  return 0.5 * c.mass * c.vcom.squaredNorm() + 0.5 * c.omega.dot(c.I * c.omega);
+}
+
+template <class S>
+S kinetic_energy_k(const RobotModel& m, const Kinematics<S>& k, const VecN<S>& qd) {
+  S T = S(0.0);
+  for (int i = 0; i < kNv; ++i) {
+    const Link& L = m.links[i];
+    T += 0.5 * L.armature * qd[i] * qd[i];
+    if (L.mass <= 0) continue;
+    const Vec3<S> r = detail::link_com_world(m, k, i);
+    const Vec3<S> vc = k.v[i] + k.w[i].cross(r);
+    const Vec3<S> wl = k.R[i].transpose() * k.w[i];
+    const Vec3<S> Iw = L.inertia_com * wl;
+    T += 0.5 * L.mass * vc.squaredNorm() + 0.5 * wl.dot(Iw);
+  }
+  return T;
+}
+template <class S>
+S kinetic_energy(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd) {
+  Kinematics<S> k;
+  forward_kinematics(m, q, k);
+  forward_velocity(m, qd, k);
+  return kinetic_energy_k(m, k, qd);
+}
+template <class S>
+S potential_energy(const RobotModel& m, const VecN<S>& q) {
+  const Vec3<S> c = com_position(m, q);
+  return -m.total_mass * m.gravity.template cast<S>().dot(c);
+}
+
+}  // namespace dyn
+}  // namespace cosmos

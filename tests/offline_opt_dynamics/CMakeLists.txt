@@ -1,0 +1,4 @@
+add_executable(offline_opt_dynamics_tests test_placeholder.cpp)
+target_link_libraries(offline_opt_dynamics_tests PRIVATE cosmos_dyn mujoco::mujoco GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(offline_opt_dynamics_tests)
