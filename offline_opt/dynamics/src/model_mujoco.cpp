@@ -149,8 +149,19 @@ bool RobotModel::from_mujoco(const mjModel* m, RobotModel* out, std::string* err
     r.tau_lower[i] = g >= 0 ? g * lo : g * hi;
     r.tau_upper[i] = g >= 0 ? g * hi : g * lo;
   }
+  r.finalize();
   *out = r;
   return true;
+}
+
+void RobotModel::finalize() {
+  for (Link& L : links) {
+    L.rot_identity = L.rot_in_parent == Eigen::Matrix3d::Identity();
+    L.pos_zero = L.pos_in_parent.isZero(0.0);
+    L.axis_index = -1;
+    for (int a = 0; a < 3; ++a)
+      if (L.axis == Eigen::Vector3d::Unit(a)) L.axis_index = a;
+  }
 }
 
 RobotModel RobotModel::from_mujoco(const mjModel* m) {

@@ -14,10 +14,12 @@ namespace dyn {
 template <int N>
 struct Dual {
   static_assert(N >= 1, "Dual needs at least one direction");
-  double v;      // value
-  double d[N];   // directional derivatives
+  alignas(16) double d[N];  // directional derivatives (aligned for SSE2 loads)
+  double v;                 // value
 
+  struct NoInit {};
   Dual() : v(0) { zero_d(); }
+  explicit Dual(NoInit) {}  // uninitialised: for results that are filled right away
   Dual(double x) : v(x) { zero_d(); }  // NOLINT: implicit, so constants mix freely
   /// A variable: value x, derivative 1 in direction k (0 <= k < N).
   static Dual variable(double x, int k) { Dual r(x); r.d[k] = 1.0; return r; }
@@ -46,25 +48,30 @@ struct Dual {
 // --- arithmetic ---------------------------------------------------------------------
 template <int N> inline Dual<N> operator+(const Dual<N>& a) { return a; }
 template <int N> inline Dual<N> operator-(const Dual<N>& a) {
-  Dual<N> r; r.v = -a.v; for (int k = 0; k < N; ++k) r.d[k] = -a.d[k]; return r;
+  Dual<N> r{typename Dual<N>::NoInit()}; r.v = -a.v; for (int k = 0; k < N; ++k) r.d[k] = -a.d[k]; return r;
 }
-template <int N> inline Dual<N> operator+(Dual<N> a, const Dual<N>& b) { return a += b; }
-template <int N> inline Dual<N> operator-(Dual<N> a, const Dual<N>& b) { return a -= b; }
-template <int N> inline Dual<N> operator*(const Dual<N>& a, const Dual<N>& b) {
-  Dual<N> r; r.v = a.v * b.v;
-  for (int k = 0; k < N; ++k) r.d[k] = a.d[k] * b.v + a.v * b.d[k];
-  return r;
-}
+// Binary operations write their result in one pass (no copy-then-update).
+#define COSMOS_DUAL_BINARY(op, value_expr, deriv_expr, A, B)                \
+  template <int N> inline Dual<N> operator op(A a, B b) {                  \
+    Dual<N> r{typename Dual<N>::NoInit()};                                  \
+    for (int k = 0; k < N; ++k) r.d[k] = deriv_expr;                        \
+    r.v = value_expr;                                                       \
+    return r;                                                               \
+  }
+COSMOS_DUAL_BINARY(+, a.v + b.v, a.d[k] + b.d[k], const Dual<N>&, const Dual<N>&)
+COSMOS_DUAL_BINARY(-, a.v - b.v, a.d[k] - b.d[k], const Dual<N>&, const Dual<N>&)
+COSMOS_DUAL_BINARY(*, a.v * b.v, a.d[k] * b.v + a.v * b.d[k], const Dual<N>&, const Dual<N>&)
+COSMOS_DUAL_BINARY(+, a.v + b, a.d[k], const Dual<N>&, double)
+COSMOS_DUAL_BINARY(+, a + b.v, b.d[k], double, const Dual<N>&)
+COSMOS_DUAL_BINARY(-, a.v - b, a.d[k], const Dual<N>&, double)
+COSMOS_DUAL_BINARY(-, a - b.v, -b.d[k], double, const Dual<N>&)
+COSMOS_DUAL_BINARY(*, a.v * b, a.d[k] * b, const Dual<N>&, double)
+COSMOS_DUAL_BINARY(*, a * b.v, a * b.d[k], double, const Dual<N>&)
+#undef COSMOS_DUAL_BINARY
 template <int N> inline Dual<N> operator/(Dual<N> a, const Dual<N>& b) { return a /= b; }
-template <int N> inline Dual<N> operator+(Dual<N> a, double b) { return a += b; }
-template <int N> inline Dual<N> operator+(double a, Dual<N> b) { return b += a; }
-template <int N> inline Dual<N> operator-(Dual<N> a, double b) { return a -= b; }
-template <int N> inline Dual<N> operator-(double a, const Dual<N>& b) { Dual<N> r = -b; r.v += a; return r; }
-template <int N> inline Dual<N> operator*(Dual<N> a, double b) { return a *= b; }
-template <int N> inline Dual<N> operator*(double a, Dual<N> b) { return b *= a; }
-template <int N> inline Dual<N> operator/(Dual<N> a, double b) { return a /= b; }
+template <int N> inline Dual<N> operator/(const Dual<N>& a, double b) { return a * (1.0 / b); }
 template <int N> inline Dual<N> operator/(double a, const Dual<N>& b) {
-  Dual<N> r; r.v = a / b.v;
+  Dual<N> r{typename Dual<N>::NoInit()}; r.v = a / b.v;
   const double s = -r.v / b.v;
   for (int k = 0; k < N; ++k) r.d[k] = s * b.d[k];
   return r;
@@ -86,7 +93,7 @@ COSMOS_DUAL_CMP(!=)
 // --- elementary functions (chain rule: f(v) + f'(v) d) ----------------------------------
 namespace detail {
 template <int N> inline Dual<N> chain(const Dual<N>& a, double f, double df) {
-  Dual<N> r; r.v = f; for (int k = 0; k < N; ++k) r.d[k] = df * a.d[k]; return r;
+  Dual<N> r{typename Dual<N>::NoInit()}; r.v = f; for (int k = 0; k < N; ++k) r.d[k] = df * a.d[k]; return r;
 }
 }  // namespace detail
 template <int N> inline Dual<N> sin(const Dual<N>& a) { return detail::chain(a, std::sin(a.v), std::cos(a.v)); }
@@ -106,7 +113,7 @@ template <int N> inline Dual<N> pow(const Dual<N>& a, double p) {
   const double f = std::pow(a.v, p); return detail::chain(a, f, p * std::pow(a.v, p - 1.0));
 }
 template <int N> inline Dual<N> atan2(const Dual<N>& y, const Dual<N>& x) {
-  Dual<N> r; r.v = std::atan2(y.v, x.v);
+  Dual<N> r{typename Dual<N>::NoInit()}; r.v = std::atan2(y.v, x.v);
   const double den = 1.0 / (x.v * x.v + y.v * y.v);
   for (int k = 0; k < N; ++k) r.d[k] = (x.v * y.d[k] - y.v * x.d[k]) * den;
   return r;

@@ -61,6 +61,10 @@ struct Link {
   double mass = 0;         // kg of the rigid body welded to this link (0 if none)
   Eigen::Vector3d com = Eigen::Vector3d::Zero();           // m, this link's frame
   Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();   // kg m^2 about com, this link's frame
+  // Derived by RobotModel::finalize() (from_mujoco calls it): shortcuts for speed.
+  bool rot_identity = true;   // rot_in_parent == I exactly
+  bool pos_zero = true;       // pos_in_parent == 0 exactly
+  int axis_index = 2;         // 0/1/2 if axis is exactly +x/+y/+z, else -1
 };
 
 /// A site: a frame welded to a link.
@@ -90,6 +94,8 @@ struct RobotModel {
   static bool from_mujoco(const mjModel* m, RobotModel* out, std::string* err);
   /// Same; throws std::invalid_argument with that line on failure.
   static RobotModel from_mujoco(const mjModel* m);
+  /// Recomputes the derived Link fields; call it after editing a model by hand.
+  void finalize();
   /// Loads an MJCF file with mj_loadXML and calls from_mujoco. false + *err on failure.
   static bool load(const std::string& mjcf_path, RobotModel* out, std::string* err);
 };

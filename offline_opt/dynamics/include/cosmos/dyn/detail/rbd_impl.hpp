@@ -4,6 +4,8 @@
 // parent < child, so one forward loop and one backward loop suffice.
 #pragma once
 
+#include "cosmos/dyn/detail/small_ops.hpp"
+
 namespace cosmos {
 namespace dyn {
 namespace detail {
@@ -46,8 +48,7 @@ inline Mat3<S> inverse3(const Mat3<S>& A) {
 /// World inertia about the CoM of link i: R Ic R^T.
 template <class S>
 inline Mat3<S> world_inertia(const Link& L, const Mat3<S>& R) {
-  const Mat3<S> RI = R * L.inertia_com;
-  return RI * R.transpose();
+  return mulBT(mulc(R, L.inertia_com), R);
 }
 
 /// Classical accelerations of every link: angular alpha, origin linear acc. qdd may be
@@ -65,8 +66,8 @@ void acceleration_pass(const RobotModel& m, const Kinematics<S>& k, const VecN<S
     const Vec3<S>& alP = P < 0 ? zero : alpha[P];
     const Vec3<S>& aP = P < 0 ? a_root : acc[P];
     const Vec3<S> r = P < 0 ? Vec3<S>(k.p[i]) : Vec3<S>(k.p[i] - k.p[P]);
-    acc[i] = aP + alP.cross(r) + wP.cross(k.v[i] - vP);
-    const Vec3<S> wxs = wP.cross(k.axis[i]) * qd[i];
+    acc[i] = aP + cross(alP, r) + cross(wP, Vec3<S>(k.v[i] - vP));
+    const Vec3<S> wxs = cross(wP, k.axis[i]) * qd[i];
     if (L.type == JointType::kHinge) {
       alpha[i] = alP + wxs;
       if (qdd) alpha[i] += k.axis[i] * (*qdd)[i];
@@ -80,7 +81,17 @@ void acceleration_pass(const RobotModel& m, const Kinematics<S>& k, const VecN<S
 
 template <class S>
 inline Vec3<S> link_com_world(const RobotModel& m, const Kinematics<S>& k, int i) {
-  return k.R[i] * m.links[i].com;
+  return mulc(k.R[i], m.links[i].com);
+}
+
+/// R = Rf * Rot(e_a, angle) for a coordinate axis a, using only the two columns it mixes.
+template <class S>
+inline void rotate_about_coordinate_axis(const Mat3<S>& Rf, int a, const S& c, const S& s,
+                                         Mat3<S>& R) {
+  const int b = (a + 1) % 3, d = (a + 2) % 3;
+  R.col(a) = Rf.col(a);
+  R.col(b) = Rf.col(b) * c + Rf.col(d) * s;
+  R.col(d) = Rf.col(d) * c - Rf.col(b) * s;
 }
 
 }  // namespace detail
@@ -92,6 +103,7 @@ void forward_kinematics(const RobotModel& m, const VecN<S>& q, Kinematics<S>& k)
   using std::sin;
   for (int i = 0; i < kNv; ++i) {
     const Link& L = m.links[i];
+    // Fixed part: parent frame composed with (rot_in_parent, pos_in_parent).
     Mat3<S> Rf;
     Vec3<S> pf;
     if (L.parent < 0) {
@@ -99,14 +111,17 @@ void forward_kinematics(const RobotModel& m, const VecN<S>& q, Kinematics<S>& k)
       pf = L.pos_in_parent.template cast<S>();
     } else {
       const Mat3<S>& RP = k.R[L.parent];
-      Rf = RP * L.rot_in_parent;
-      pf = k.p[L.parent] + RP * L.pos_in_parent;
+      if (L.rot_identity) Rf = RP; else Rf = detail::mulc(RP, L.rot_in_parent);
+      if (L.pos_zero) pf = k.p[L.parent]; else pf = k.p[L.parent] + detail::mulc(RP, L.pos_in_parent);
     }
-    k.axis[i] = Rf * L.axis;
+    if (L.axis_index >= 0) k.axis[i] = Rf.col(L.axis_index); else k.axis[i] = detail::mulc(Rf, L.axis);
     const S qi = q[i] - L.q0;
     if (L.type == JointType::kHinge) {
       const S c = cos(qi), s = sin(qi);
-      k.R[i] = Rf * detail::axis_rotation<S>(L.axis, c, s);
+      if (L.axis_index >= 0)
+        detail::rotate_about_coordinate_axis(Rf, L.axis_index, c, s, k.R[i]);
+      else
+        k.R[i] = detail::mul(Rf, detail::axis_rotation<S>(L.axis, c, s));
       k.p[i] = pf;
     } else {
       k.R[i] = Rf;
@@ -126,7 +141,7 @@ void forward_velocity(const RobotModel& m, const VecN<S>& qd, Kinematics<S>& k) 
       k.v[i].setZero();
     } else {
       k.w[i] = k.w[P];
-      k.v[i] = k.v[P] + k.w[P].cross(k.p[i] - k.p[P]);
+      k.v[i] = k.v[P] + detail::cross(k.w[P], Vec3<S>(k.p[i] - k.p[P]));
     }
     if (L.type == JointType::kHinge)
       k.w[i] += k.axis[i] * qd[i];
@@ -139,7 +154,7 @@ void forward_velocity(const RobotModel& m, const VecN<S>& qd, Kinematics<S>& k) 
 template <class S>
 Vec3<S> site_position_k(const RobotModel& m, const Kinematics<S>& k, SiteId s) {
   const Site& st = m.sites[s];
-  return k.p[st.link] + k.R[st.link] * st.pos;
+  return k.p[st.link] + detail::mulc(k.R[st.link], st.pos);
 }
 template <class S>
 Vec3<S> site_position(const RobotModel& m, const VecN<S>& q, SiteId s) {
@@ -151,7 +166,7 @@ Vec3<S> site_position(const RobotModel& m, const VecN<S>& q, SiteId s) {
 template <class S>
 Mat3<S> site_rotation_k(const RobotModel& m, const Kinematics<S>& k, SiteId s) {
   const Site& st = m.sites[s];
-  return k.R[st.link] * st.rot;
+  return detail::mulc(k.R[st.link], st.rot);
 }
 template <class S>
 Mat3<S> site_rotation(const RobotModel& m, const VecN<S>& q, SiteId s) {
@@ -169,7 +184,7 @@ void site_jacobian_k(const RobotModel& m, const Kinematics<S>& k, SiteId s, Mat3
   for (int j = m.sites[s].link; j >= 0; j = m.links[j].parent) {
     if (m.links[j].type == JointType::kHinge) {
       Jr.col(j) = k.axis[j];
-      Jp.col(j) = k.axis[j].cross(ps - k.p[j]);
+      Jp.col(j) = detail::cross(k.axis[j], Vec3<S>(ps - k.p[j]));
     } else {
       Jp.col(j) = k.axis[j];
     }
@@ -193,9 +208,9 @@ template <class S>
 void site_velocity_k(const RobotModel& m, const Kinematics<S>& k, SiteId s, Vec3<S>& lin,
                      Vec3<S>& ang) {
   const Site& st = m.sites[s];
-  const Vec3<S> r = k.R[st.link] * st.pos;
+  const Vec3<S> r = detail::mulc(k.R[st.link], st.pos);
   ang = k.w[st.link];
-  lin = k.v[st.link] + ang.cross(r);
+  lin = k.v[st.link] + detail::cross(ang, r);
 }
 template <class S>
 void site_velocity(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd, SiteId s,
@@ -221,10 +236,10 @@ void site_jdot_qdot_k(const RobotModel& m, const Kinematics<S>& k, const VecN<S>
   detail::acceleration_pass(m, k, qd, static_cast<const VecN<S>*>(nullptr), Vec3<S>(Vec3<S>::Zero()),
                             alpha, acc);
   const Site& st = m.sites[s];
-  const Vec3<S> r = k.R[st.link] * st.pos;
+  const Vec3<S> r = detail::mulc(k.R[st.link], st.pos);
   const Vec3<S>& w = k.w[st.link];
   ang = alpha[st.link];
-  lin = acc[st.link] + ang.cross(r) + w.cross(w.cross(r));
+  lin = acc[st.link] + detail::cross(ang, r) + detail::cross(w, detail::cross(w, r));
 }
 
 // --- dynamics ---------------------------------------------------------------------------
@@ -267,18 +282,18 @@ void mass_matrix_k(const RobotModel& m, const Kinematics<S>& k, MatN<S>& M) {
     Vec3<S> Lm, Ho;
     if (m.links[i].type == JointType::kHinge) {
       const Vec3<S> pi = k.p[i] - o;
-      Lm = s.cross(hc[i] - pi * mc[i]);
-      Ho = Ic[i] * s - hc[i].cross(s.cross(pi));
+      Lm = detail::cross(s, Vec3<S>(hc[i] - pi * mc[i]));
+      Ho = detail::mul(Ic[i], s) - detail::cross(hc[i], detail::cross(s, pi));
     } else {
       Lm = s * mc[i];
-      Ho = hc[i].cross(s);
+      Ho = detail::cross(hc[i], s);
     }
     for (int j = i; j >= 0; j = m.links[j].parent) {
       S Mij;
       if (m.links[j].type == JointType::kHinge)
-        Mij = k.axis[j].dot(Ho - (k.p[j] - o).cross(Lm));
+        Mij = detail::dot(k.axis[j], Vec3<S>(Ho - detail::cross(Vec3<S>(k.p[j] - o), Lm)));
       else
-        Mij = k.axis[j].dot(Lm);
+        Mij = detail::dot(k.axis[j], Lm);
       M(i, j) = Mij;
       M(j, i) = Mij;
     }
@@ -303,15 +318,19 @@ void inverse_dynamics_k(const RobotModel& m, const Kinematics<S>& k, const VecN<
     if (L.mass > 0) {
       // Newton-Euler in the link frame for the inertia, world for the rest.
       const Mat3<S>& R = k.R[i];
-      const Vec3<S> c = R * L.com;
+      using detail::cross;
+      using detail::cmul;
+      using detail::mul;
+      using detail::mulc;
+      const Vec3<S> c = mulc(R, L.com);
       const Vec3<S>& w = k.w[i];
-      const Vec3<S> ac = acc[i] + alpha[i].cross(c) + w.cross(w.cross(c));
-      const Vec3<S> wl = R.transpose() * w;
-      const Vec3<S> al = R.transpose() * alpha[i];
-      const Vec3<S> Iw = L.inertia_com * wl;
-      const Vec3<S> nl = L.inertia_com * al + wl.cross(Iw);
+      const Vec3<S> ac = acc[i] + cross(alpha[i], c) + cross(w, cross(w, c));
+      const Vec3<S> wl = detail::mulT(R, w);
+      const Vec3<S> al = detail::mulT(R, alpha[i]);
+      const Vec3<S> Iw = cmul(L.inertia_com, wl);
+      const Vec3<S> nl = cmul(L.inertia_com, al) + cross(wl, Iw);
       F[i] = ac * L.mass;
-      N[i] = R * nl + c.cross(F[i]);
+      N[i] = mul(R, nl) + cross(c, F[i]);
     } else {
       F[i].setZero();
       N[i].setZero();
@@ -319,12 +338,12 @@ void inverse_dynamics_k(const RobotModel& m, const Kinematics<S>& k, const VecN<
   }
   for (int i = kNv - 1; i >= 0; --i) {
     const Link& L = m.links[i];
-    tau[i] = (L.type == JointType::kHinge ? k.axis[i].dot(N[i]) : k.axis[i].dot(F[i])) +
+    tau[i] = (L.type == JointType::kHinge ? detail::dot(k.axis[i], N[i]) : detail::dot(k.axis[i], F[i])) +
              qdd[i] * L.armature;
     const int P = L.parent;
     if (P >= 0) {
       F[P] += F[i];
-      N[P] += N[i] + (k.p[i] - k.p[P]).cross(F[i]);
+      N[P] += N[i] + detail::cross(Vec3<S>(k.p[i] - k.p[P]), F[i]);
     }
   }
 }
@@ -364,7 +383,7 @@ void centroidal_k(const RobotModel& m, const Kinematics<S>& k, Centroidal<S>& c)
     if (L.mass <= 0) continue;
     const Vec3<S> r = detail::link_com_world(m, k, i);
     pc[i] = k.p[i] + r;
-    vc[i] = k.v[i] + k.w[i].cross(r);
+    vc[i] = k.v[i] + detail::cross(k.w[i], r);
     c.com += pc[i] * L.mass;
     c.vcom += vc[i] * L.mass;
   }
@@ -377,12 +396,12 @@ void centroidal_k(const RobotModel& m, const Kinematics<S>& k, Centroidal<S>& c)
     if (L.mass <= 0) continue;
     const Mat3<S> Iw = detail::world_inertia(L, k.R[i]);
     const Vec3<S> r = pc[i] - c.com;
-    c.L += Iw * k.w[i] + r.cross(vc[i] - c.vcom) * L.mass;
+    c.L += detail::mul(Iw, k.w[i]) + detail::cross(r, Vec3<S>(vc[i] - c.vcom)) * L.mass;
     c.I += Iw - (r * r.transpose()) * L.mass;
     const S rr = r.squaredNorm() * L.mass;
     for (int d = 0; d < 3; ++d) c.I(d, d) += rr;
   }
-  c.omega = detail::inverse3(c.I) * c.L;
+  c.omega = detail::mul(detail::inverse3(c.I), c.L);
 }
 template <class S>
 void centroidal(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd, Centroidal<S>& c) {
@@ -410,10 +429,10 @@ S kinetic_energy_k(const RobotModel& m, const Kinematics<S>& k, const VecN<S>& q
     T += 0.5 * L.armature * qd[i] * qd[i];
     if (L.mass <= 0) continue;
     const Vec3<S> r = detail::link_com_world(m, k, i);
-    const Vec3<S> vc = k.v[i] + k.w[i].cross(r);
-    const Vec3<S> wl = k.R[i].transpose() * k.w[i];
-    const Vec3<S> Iw = L.inertia_com * wl;
-    T += 0.5 * L.mass * vc.squaredNorm() + 0.5 * wl.dot(Iw);
+    const Vec3<S> vc = k.v[i] + detail::cross(k.w[i], r);
+    const Vec3<S> wl = detail::mulT(k.R[i], k.w[i]);
+    const Vec3<S> Iw = detail::cmul(L.inertia_com, wl);
+    T += 0.5 * L.mass * detail::dot(vc, vc) + 0.5 * detail::dot(wl, Iw);
   }
   return T;
 }
