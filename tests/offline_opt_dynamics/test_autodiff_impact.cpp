@@ -2,6 +2,8 @@
 // impact map (A1)-(A3), pinned-foot forward dynamics, the Euler convention against the
 // free-joint simulator model, and bad input to from_mujoco.
 #include "cosmos/dyn/autodiff.hpp"
+#include "cosmos/dyn/autodiff_eigen.hpp"
+#include "cosmos/dyn/defect.hpp"
 #include "cosmos/dyn/impact.hpp"
 #include "mujoco_fixture.hpp"
 
@@ -101,6 +103,51 @@ TEST_F(Autodiff, ChunkedJacobianEqualsSinglePass) {
   value_and_jacobian<kNx, kNy, 20>(fn, x, y2, j2);  // 20 + 20 + 8 columns
   for (int i = 0; i < kNy; ++i) EXPECT_DOUBLE_EQ(y1[i], y2[i]);
   for (int i = 0; i < kNy * kNx; ++i) EXPECT_NEAR(j1[i], j2[i], 1e-12 * (1 + std::abs(j1[i])));
+}
+
+TEST_F(Autodiff, EigenAutoDiffJacobianEqualsDualJacobian) {
+  NodeFunction fn{&model_};
+  for (int s = 0; s < 5; ++s) {
+    VecN<double> q, qd;
+    random_state(s, q, qd);
+    double x[kNx], y1[kNy], y2[kNy], j1[kNy * kNx], j2[kNy * kNx];
+    for (int i = 0; i < kNv; ++i) {
+      x[i] = q[i];
+      x[kNv + i] = qd[i];
+      x[2 * kNv + i] = -0.2 * i;
+    }
+    value_and_jacobian<kNx, kNy>(fn, x, y1, j1);
+    value_and_jacobian_eigen<kNx, kNy>(fn, x, y2, j2);
+    for (int i = 0; i < kNy; ++i) EXPECT_NEAR(y1[i], y2[i], 1e-12 * (1 + std::abs(y1[i])));
+    for (int i = 0; i < kNy * kNx; ++i) EXPECT_NEAR(j1[i], j2[i], 1e-11 * (1 + std::abs(j1[i])));
+  }
+}
+
+// The residual of eqs. (2) + (4) is zero at the pinned forward-dynamics solution, and not
+// elsewhere.
+TEST_F(Autodiff, PinnedResidualVanishesAtForwardDynamicsSolution) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-30.0, 30.0);
+  for (int s = 0; s < kStates; ++s) {
+    VecN<double> q, qd, tau, qdd;
+    random_state(s, q, qd);
+    double motor[kNj];
+    tau.setZero();
+    for (int j = 0; j < kNj; ++j) {
+      motor[j] = u(rng);
+      tau[kLegOffset + j] = model_.gear[kLegOffset + j] * motor[j];
+    }
+    Eigen::Matrix<double, 6, 1> lambda;
+    ASSERT_TRUE(forward_dynamics_pinned(model_, q, qd, tau, kRSole, qdd, lambda));
+    double r[kPinnedResidualRows];
+    pinned_dynamics_residual(model_, q.data(), qd.data(), qdd.data(), motor, lambda.data(), kRSole, r);
+    double worst = 0;
+    for (double v : r) worst = std::max(worst, std::abs(v));
+    EXPECT_LT(worst, 1e-8 * (1 + tau.cwiseAbs().maxCoeff() + qdd.cwiseAbs().maxCoeff())) << "state " << s;
+    motor[2] += 1.0;  // one more N m at the left hip pitch: eq. (2) row of that joint moves by -gear
+    pinned_dynamics_residual(model_, q.data(), qd.data(), qdd.data(), motor, lambda.data(), kRSole, r);
+    EXPECT_NEAR(r[kLHipPitch], -model_.gear[kLHipPitch], 1e-8);
+  }
 }
 
 TEST(DualTest, ElementaryFunctionsHaveExactDerivatives) {

@@ -3,9 +3,9 @@
 // AutoDiffScalar<Matrix<double, 64, 1>>. Prints p50/p90 ns per evaluation.
 // Usage: cosmos_dyn_bench [MODEL.xml [SAMPLES]]   (default: models/cosmos_opt.xml, 200)
 #include "cosmos/dyn/autodiff.hpp"
+#include "cosmos/dyn/autodiff_eigen.hpp"
+#include "cosmos/dyn/defect.hpp"
 #include "cosmos/dyn/rbd.hpp"
-
-#include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
 #include <chrono>
@@ -22,53 +22,15 @@ namespace {
 // Per-node defect of the stance phase with the left foot pinned:
 //   x = [q (16), q̇ (16), q̈ (16), u (10), λ (6)] -> y = [D q̈ + h - B u - J^T λ (16); J q̈ + J̇ q̇ (6)]
 constexpr int kNx = 3 * kNv + kNj + 6;
-constexpr int kNy = kNv + 6;
+constexpr int kNy = kPinnedResidualRows;
 
 struct Defect {
   const RobotModel* m;
   template <class S>
   void operator()(const S* x, S* y) const {
-    VecN<S> q, qd, qdd, tau;
-    for (int i = 0; i < kNv; ++i) {
-      q[i] = x[i];
-      qd[i] = x[kNv + i];
-      qdd[i] = x[2 * kNv + i];
-    }
-    Kinematics<S> k;
-    forward_kinematics(*m, q, k);
-    forward_velocity(*m, qd, k);
-    inverse_dynamics_k(*m, k, qd, qdd, tau);
-    Mat3N<S> Jp, Jr;
-    site_jacobian_k(*m, k, kLSole, Jp, Jr);
-    Vec3<S> f, n, al, aa;
-    for (int i = 0; i < 3; ++i) {
-      f[i] = x[3 * kNv + kNj + i];
-      n[i] = x[3 * kNv + kNj + 3 + i];
-    }
-    const VecN<S> Jtl = Jp.transpose() * f + Jr.transpose() * n;
-    for (int i = 0; i < kNv; ++i) y[i] = tau[i] - Jtl[i];
-    for (int j = 0; j < kNj; ++j) y[kLegOffset + j] -= m->gear[kLegOffset + j] * x[3 * kNv + j];
-    site_jdot_qdot_k(*m, k, qd, kLSole, al, aa);
-    const Vec3<S> ap = Jp * qdd + al, ar = Jr * qdd + aa;
-    for (int i = 0; i < 3; ++i) {
-      y[kNv + i] = ap[i];
-      y[kNv + 3 + i] = ar[i];
-    }
+    pinned_dynamics_residual(*m, x, x + kNv, x + 2 * kNv, x + 3 * kNv, x + 3 * kNv + kNj, kLSole, y);
   }
 };
-
-// The same Jacobian through Eigen's AutoDiffScalar (fixed 64-vector derivatives).
-template <class F>
-void jacobian_eigen_ad(const F& f, const double* x, double* y, double* jac) {
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNx, 1>>;
-  AD xa[kNx], ya[kNy];
-  for (int i = 0; i < kNx; ++i) xa[i] = AD(x[i], kNx, i);
-  f(static_cast<const AD*>(xa), static_cast<AD*>(ya));
-  for (int r = 0; r < kNy; ++r) {
-    y[r] = ya[r].value();
-    for (int c = 0; c < kNx; ++c) jac[r * kNx + c] = ya[r].derivatives()[c];
-  }
-}
 
 volatile double g_sink;
 
@@ -135,6 +97,6 @@ int main(int argc, char** argv) {
   report("defect 22x64 Jacobian, 2 x Dual<32>", time_ns([&](int r) {
     value_and_jacobian<kNx, kNy, 32>(d, xs[r % kPool].data(), y, jac); g_sink = jac[77]; }, 20, ns));
   report("defect 22x64 Jacobian, Eigen AutoDiffScalar<64>", time_ns([&](int r) {
-    jacobian_eigen_ad(d, xs[r % kPool].data(), y, jac); g_sink = jac[77]; }, 20, ns));
+    value_and_jacobian_eigen<kNx, kNy>(d, xs[r % kPool].data(), y, jac); g_sink = jac[77]; }, 20, ns));
   return 0;
 }
