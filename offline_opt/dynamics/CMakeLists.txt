@@ -1,6 +1,6 @@
 # cosmos_dyn: templated rigid-body dynamics of the 16-coordinate Cosmos (header-mostly).
 # Only src/model_mujoco.cpp sees MuJoCo; the templates need Eigen alone.
-add_library(cosmos_dyn STATIC src/model_mujoco.cpp src/impact.cpp)
+add_library(cosmos_dyn STATIC src/model_mujoco.cpp src/impact.cpp src/defect.cpp)
 target_include_directories(cosmos_dyn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cosmos_dyn PUBLIC Eigen3::Eigen PRIVATE mujoco::mujoco)
 target_compile_options(cosmos_dyn PRIVATE -Wall -Wextra)

@@ -150,6 +150,30 @@ TEST_F(Autodiff, PinnedResidualVanishesAtForwardDynamicsSolution) {
   }
 }
 
+TEST_F(Autodiff, StructuredResidualJacobianEqualsFullDualJacobian) {
+  constexpr int R = kPinnedResidualRows, C = kPinnedResidualCols;
+  auto full = [&](const auto* x, auto* y) {
+    pinned_dynamics_residual(model_, x, x + kNv, x + 2 * kNv, x + 3 * kNv, x + 3 * kNv + kNj, kLSole, y);
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  for (int s = 0; s < kStates; ++s) {
+    VecN<double> q, qd;
+    random_state(s, q, qd);
+    double x[C], y1[R], y2[R], j1[R * C], j2[R * C];
+    for (int i = 0; i < C; ++i) x[i] = u(rng);
+    std::copy(q.data(), q.data() + kNv, x);
+    std::copy(qd.data(), qd.data() + kNv, x + kNv);
+    value_and_jacobian<C, R>(full, x, y1, j1);
+    pinned_dynamics_residual_jacobian(model_, x, x + kNv, x + 2 * kNv, x + 3 * kNv,
+                                      x + 3 * kNv + kNj, kLSole, y2, j2);
+    for (int i = 0; i < R; ++i) EXPECT_NEAR(y1[i], y2[i], 1e-12 * (1 + std::abs(y1[i])));
+    double worst = 0;
+    for (int i = 0; i < R * C; ++i) worst = std::max(worst, std::abs(j1[i] - j2[i]) / (1 + std::abs(j1[i])));
+    EXPECT_LT(worst, 1e-11) << "state " << s;
+  }
+}
+
 TEST(DualTest, ElementaryFunctionsHaveExactDerivatives) {
   using D = Dual<2>;
   const D x = D::variable(0.7, 0), y = D::variable(-1.3, 1);

@@ -96,6 +96,11 @@ int main(int argc, char** argv) {
     value_and_jacobian<kNx, kNy>(d, xs[r % kPool].data(), y, jac); g_sink = jac[77]; }, 20, ns));
   report("defect 22x64 Jacobian, 2 x Dual<32>", time_ns([&](int r) {
     value_and_jacobian<kNx, kNy, 32>(d, xs[r % kPool].data(), y, jac); g_sink = jac[77]; }, 20, ns));
+  report("defect 22x64 Jac., pinned_..._jacobian (AD<32>)", time_ns([&](int r) {
+    const double* x = xs[r % kPool].data();
+    pinned_dynamics_residual_jacobian(m, x, x + kNv, x + 2 * kNv, x + 3 * kNv, x + 3 * kNv + kNj,
+                                      kLSole, y, jac);
+    g_sink = jac[77]; }, 20, ns));
   report("defect 22x64 Jacobian, Eigen AutoDiffScalar<64>", time_ns([&](int r) {
     value_and_jacobian_eigen<kNx, kNy>(d, xs[r % kPool].data(), y, jac); g_sink = jac[77]; }, 20, ns));
   return 0;

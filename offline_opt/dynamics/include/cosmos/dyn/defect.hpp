@@ -47,5 +47,17 @@ void pinned_dynamics_residual(const RobotModel& m, const S* q, const S* qd, cons
   }
 }
 
+/// Columns of the residual's Jacobian: x = [q (16), q̇ (16), q̈ (16), u (10), λ (6)].
+constexpr int kPinnedResidualCols = 3 * kNv + kNj + 6;
+
+/// r = pinned_dynamics_residual(...) and its exact Jacobian w.r.t. x (row-major,
+/// kPinnedResidualRows x kPinnedResidualCols: jac[row * 64 + col]). Only the (q, q̇) columns
+/// are differentiated (Dual<32>); the rest are the linear blocks ∂r/∂q̈ = [D; J],
+/// ∂r/∂u = [-B; 0], ∂r/∂λ = [-J^T; 0]. About twice as fast as Dual<64> on the whole x.
+void pinned_dynamics_residual_jacobian(const RobotModel& m, const double* q, const double* qd,
+                                       const double* qdd, const double* u,
+                                       const double* lambda, SiteId stance, double* r,
+                                       double* jac);
+
 }  // namespace dyn
 }  // namespace cosmos

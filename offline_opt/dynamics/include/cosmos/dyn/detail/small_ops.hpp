@@ -116,6 +116,17 @@ inline Eigen::Matrix<S, 3, 3> mulBT(const Eigen::Matrix<S, 3, 3>& A, const Eigen
   return r;
 }
 
+// double: Eigen's own (vectorised) products. Non-templates win overload resolution.
+inline Eigen::Vector3d cross(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.cross(b); }
+inline double dot(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.dot(b); }
+inline Eigen::Vector3d mul(const Eigen::Matrix3d& A, const Eigen::Vector3d& v) { return A * v; }
+inline Eigen::Vector3d mulT(const Eigen::Matrix3d& A, const Eigen::Vector3d& v) { return A.transpose() * v; }
+inline Eigen::Vector3d mulc(const Eigen::Matrix3d& A, const Eigen::Vector3d& c) { return A * c; }
+inline Eigen::Vector3d cmul(const Eigen::Matrix3d& C, const Eigen::Vector3d& v) { return C * v; }
+inline Eigen::Matrix3d mulc(const Eigen::Matrix3d& A, const Eigen::Matrix3d& C) { return A * C; }
+inline Eigen::Matrix3d mul(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) { return A * B; }
+inline Eigen::Matrix3d mulBT(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) { return A * B.transpose(); }
+
 }  // namespace detail
 }  // namespace dyn
 }  // namespace cosmos
