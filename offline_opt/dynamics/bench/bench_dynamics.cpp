@@ -7,6 +7,8 @@
 #include "cosmos/dyn/defect.hpp"
 #include "cosmos/dyn/rbd.hpp"
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -103,5 +105,28 @@ int main(int argc, char** argv) {
     g_sink = jac[77]; }, 20, ns));
   report("defect 22x64 Jacobian, Eigen AutoDiffScalar<64>", time_ns([&](int r) {
     value_and_jacobian_eigen<kNx, kNy>(d, xs[r % kPool].data(), y, jac); g_sink = jac[77]; }, 20, ns));
+  // For scale: MuJoCo's own M (kinematics + CRB + dense copy) and bias (+ RNE) in double.
+  char buf[1000] = "";
+  mjModel* mm = mj_loadXML(path.c_str(), nullptr, buf, sizeof buf);
+  if (!mm) {
+    std::fprintf(stderr, "cosmos_dyn_bench: %s\n", buf);
+    return 1;
+  }
+  mjData* md = mj_makeData(mm);
+  double Mfull[kNv * kNv];
+  auto set_state = [&](int r) {
+    for (int i = 0; i < kNv; ++i) {
+      md->qpos[i] = xs[r % kPool][i];
+      md->qvel[i] = xs[r % kPool][kNv + i];
+    }
+  };
+  report("MuJoCo: kinematics+comPos+crb+fullM", time_ns([&](int r) {
+    set_state(r); mj_kinematics(mm, md); mj_comPos(mm, md); mj_crb(mm, md);
+    mj_fullM(mm, Mfull, md->qM); g_sink = Mfull[51]; }, 1000, ns));
+  report("MuJoCo: kinematics+comPos+comVel+rne", time_ns([&](int r) {
+    set_state(r); mj_kinematics(mm, md); mj_comPos(mm, md); mj_comVel(mm, md);
+    mj_rne(mm, md, 0, md->qfrc_bias); g_sink = md->qfrc_bias[5]; }, 1000, ns));
+  mj_deleteData(md);
+  mj_deleteModel(mm);
   return 0;
 }
