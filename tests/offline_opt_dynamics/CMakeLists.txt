@@ -3,3 +3,8 @@ add_executable(offline_opt_dynamics_tests test_rbd_vs_mujoco.cpp test_autodiff_i
 target_link_libraries(offline_opt_dynamics_tests PRIVATE cosmos_dyn mujoco::mujoco GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(offline_opt_dynamics_tests)
+
+# Own binary: it instruments operator new and Eigen's malloc check (see the file).
+add_executable(offline_opt_dynamics_noalloc_tests test_no_alloc.cpp)
+target_link_libraries(offline_opt_dynamics_noalloc_tests PRIVATE cosmos_dyn GTest::gtest_main)
+gtest_discover_tests(offline_opt_dynamics_noalloc_tests)

@@ -10,6 +10,8 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include <limits>
+
 namespace cosmos {
 namespace dyn {
 namespace test {
@@ -231,6 +233,28 @@ TEST_F(Autodiff, ImpactMapRejectsRankDeficientContactJacobian) {
   qdp.setConstant(42.0);
   EXPECT_FALSE(impact_map<3>(model_, q, qd, J, qdp, dF));
   EXPECT_EQ(qdp[0], 42.0);  // outputs untouched
+}
+
+TEST_F(Autodiff, NonFiniteStateIsRejectedWithOutputsUntouched) {
+  VecN<double> q, qd, qdp, qdd, tau = VecN<double>::Zero();
+  random_state(4, q, qd);
+  Mat6N<double> J;
+  site_jacobian6(model_, q, kRSole, J);
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    VecN<double> qb = q;
+    qb[kLKnee] = bad;
+    Eigen::Matrix<double, 6, 1> dF, lambda;
+    qdp.setConstant(7.0);
+    qdd.setConstant(7.0);
+    EXPECT_FALSE(impact_map<6>(model_, qb, qd, J, qdp, dF));
+    EXPECT_FALSE(forward_dynamics_pinned(model_, qb, qd, tau, kLSole, qdd, lambda));
+    EXPECT_EQ(qdp[0], 7.0);
+    EXPECT_EQ(qdd[0], 7.0);
+    // The templated functions do not crash; non-finite input shows in the output.
+    VecN<double> h;
+    bias_forces(model_, qb, qd, h);
+    EXPECT_FALSE(h.allFinite());
+  }
 }
 
 TEST_F(Autodiff, PinnedForwardDynamicsKeepsFootStillAndSatisfiesEquationTwo) {

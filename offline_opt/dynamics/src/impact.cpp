@@ -40,8 +40,11 @@ bool forward_dynamics_pinned(const RobotModel& m, const VecN<double>& q,
   const Eigen::Matrix<double, 6, 6> A = J * DiJt;
   const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(A);
   if (!lu.isInvertible()) return false;
-  lambda = lu.solve(-jdqd - J * qdd_free);
-  qdd = qdd_free + DiJt * lambda;
+  const Eigen::Matrix<double, 6, 1> lam = lu.solve(-jdqd - J * qdd_free);
+  const VecN<double> acc = qdd_free + DiJt * lam;
+  if (!lam.allFinite() || !acc.allFinite()) return false;  // NaN/inf in the inputs
+  lambda = lam;
+  qdd = acc;
   return true;
 }
 

@@ -13,7 +13,8 @@ namespace dyn {
 /// with D = D(q) (position is continuous through impact) and J the K x 16 contact
 /// Jacobian of the landing foot (K = 6: flat foot pinned in position and orientation,
 /// K = 3: point contact). δF: impulse, N s (rows 0-2) and N m s (rows 3-5), world frame.
-/// Returns false (outputs untouched) if the KKT matrix is singular (J rank-deficient).
+/// Returns false (outputs untouched) if the KKT matrix is singular (J rank-deficient) or
+/// the result is not finite (NaN/inf in the inputs).
 template <int K>
 bool impact_map(const RobotModel& m, const VecN<double>& q, const VecN<double>& qd_minus,
                 const Eigen::Matrix<double, K, kNv>& J, VecN<double>& qd_plus,
@@ -23,12 +24,13 @@ bool impact_map(const RobotModel& m, const VecN<double>& q, const VecN<double>& 
 ///   D q̈ + h = tau + J^T λ,  J q̈ + J̇ q̇ = 0
 /// for q̈ (16) and the contact wrench λ (6: force N, torque N m, world, at the site),
 /// J = site_jacobian6(site). tau: 16 generalised forces (0 on the base coordinates for
-/// the robot: B u). Returns false if the KKT system is singular.
+/// the robot: B u). Returns false (outputs untouched) if the KKT system is singular or the
+/// result is not finite.
 bool forward_dynamics_pinned(const RobotModel& m, const VecN<double>& q,
                              const VecN<double>& qd, const VecN<double>& tau, SiteId site,
                              VecN<double>& qdd, Eigen::Matrix<double, 6, 1>& lambda);
 
-/// Unconstrained forward dynamics (flight): D q̈ + h = tau.
+/// Unconstrained forward dynamics (flight): D q̈ + h = tau. NaN in, NaN out.
 void forward_dynamics(const RobotModel& m, const VecN<double>& q, const VecN<double>& qd,
                       const VecN<double>& tau, VecN<double>& qdd);
 

@@ -21,8 +21,11 @@ bool impact_map(const RobotModel& m, const VecN<double>& q, const VecN<double>& 
   const Eigen::Matrix<double, K, K> A = J * DiJt;
   const Eigen::FullPivLU<Eigen::Matrix<double, K, K>> lu(A);
   if (!lu.isInvertible()) return false;
-  impulse = -lu.solve(J * qd_minus);
-  qd_plus = qd_minus + DiJt * impulse;
+  const Eigen::Matrix<double, K, 1> dF = -lu.solve(J * qd_minus);
+  const VecN<double> qdp = qd_minus + DiJt * dF;
+  if (!dF.allFinite() || !qdp.allFinite()) return false;  // NaN/inf in q, q̇- or J
+  impulse = dF;
+  qd_plus = qdp;
   return true;
 }
 
