@@ -49,6 +49,25 @@ TEST_F(RbdVsMujoco, GravityAloneEqualsQfrcBiasAtRest) {
   EXPECT_NEAR(h[kBaseZ], -model_.total_mass * model_.gravity.z(), 1e-9);
 }
 
+// Slope walking tilts gravity (a 5 degree slope about y): setting model.gravity is enough.
+TEST_F(RbdVsMujoco, BiasForcesFollowTiltedGravity) {
+  const double a = 5.0 * M_PI / 180.0, g = model_.gravity.norm();
+  model_.gravity = Eigen::Vector3d(-g * std::sin(a), 0, -g * std::cos(a));
+  for (int d = 0; d < 3; ++d) mm_->opt.gravity[d] = model_.gravity[d];
+  for (int s = 0; s < kStates; ++s) {
+    VecN<double> q, qd, h;
+    random_state(s, q, qd);
+    mj_set(q, qd);
+    bias_forces(model_, q, qd, h);
+    EXPECT_TRUE(near_rel(h, Eigen::Map<const VecN<double>>(md_->qfrc_bias))) << "state " << s;
+  }
+  VecN<double> q, qd, h;
+  random_state(0, q, qd);
+  qd.setZero();
+  bias_forces(model_, q, qd, h);
+  EXPECT_NEAR(h[kBaseX], model_.total_mass * g * std::sin(a), 1e-9);  // pulled down the slope
+}
+
 TEST_F(RbdVsMujoco, InverseDynamicsEqualsMjInverse) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-10.0, 10.0);
