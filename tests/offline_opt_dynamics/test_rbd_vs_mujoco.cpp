@@ -11,7 +11,18 @@ namespace {
 
 using RowMat3N = Eigen::Matrix<double, 3, kNv, Eigen::RowMajor>;
 using RowMatN = Eigen::Matrix<double, kNv, kNv, Eigen::RowMajor>;
-using RbdVsMujoco = MujocoFixture;
+class RbdVsMujoco : public MujocoFixture {
+ protected:
+  void expect_bias_forces_match_mujoco() {
+    for (int s = 0; s < kStates; ++s) {
+      VecN<double> q, qd, h;
+      random_state(s, q, qd);
+      mj_set(q, qd);
+      bias_forces(model_, q, qd, h);
+      EXPECT_TRUE(near_rel(h, Eigen::Map<const VecN<double>>(md_->qfrc_bias))) << "state " << s;
+    }
+  }
+};
 
 TEST_F(RbdVsMujoco, MassMatrixEqualsMjFullMIncludingArmature) {
   for (int s = 0; s < kStates; ++s) {
@@ -29,13 +40,7 @@ TEST_F(RbdVsMujoco, MassMatrixEqualsMjFullMIncludingArmature) {
 }
 
 TEST_F(RbdVsMujoco, BiasForcesEqualQfrcBias) {
-  for (int s = 0; s < kStates; ++s) {
-    VecN<double> q, qd, h;
-    random_state(s, q, qd);
-    mj_set(q, qd);
-    bias_forces(model_, q, qd, h);
-    EXPECT_TRUE(near_rel(h, Eigen::Map<const VecN<double>>(md_->qfrc_bias))) << "state " << s;
-  }
+  expect_bias_forces_match_mujoco();
 }
 
 TEST_F(RbdVsMujoco, GravityAloneEqualsQfrcBiasAtRest) {
@@ -54,13 +59,7 @@ TEST_F(RbdVsMujoco, BiasForcesFollowTiltedGravity) {
   const double a = 5.0 * M_PI / 180.0, g = model_.gravity.norm();
   model_.gravity = Eigen::Vector3d(-g * std::sin(a), 0, -g * std::cos(a));
   for (int d = 0; d < 3; ++d) mm_->opt.gravity[d] = model_.gravity[d];
-  for (int s = 0; s < kStates; ++s) {
-    VecN<double> q, qd, h;
-    random_state(s, q, qd);
-    mj_set(q, qd);
-    bias_forces(model_, q, qd, h);
-    EXPECT_TRUE(near_rel(h, Eigen::Map<const VecN<double>>(md_->qfrc_bias))) << "state " << s;
-  }
+  expect_bias_forces_match_mujoco();
   VecN<double> q, qd, h;
   random_state(0, q, qd);
   qd.setZero();
