@@ -1,0 +1,33 @@
+// Implementation of impact.hpp's templates (included at its end).
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+namespace cosmos {
+namespace dyn {
+
+template <int K>
+bool impact_map(const RobotModel& m, const VecN<double>& q, const VecN<double>& qd_minus,
+                const Eigen::Matrix<double, K, kNv>& J, VecN<double>& qd_plus,
+                Eigen::Matrix<double, K, 1>& impulse) {
+  // Schur complement of the KKT system (A3): D is SPD, so
+  //   δF = -(J D^-1 J^T)^-1 J q̇-,  q̇+ = q̇- + D^-1 J^T δF.
+  MatN<double> D;
+  mass_matrix(m, q, D);
+  const Eigen::LLT<MatN<double>> llt(D);
+  if (llt.info() != Eigen::Success) return false;
+  const Eigen::Matrix<double, kNv, K> DiJt = llt.solve(J.transpose());
+  const Eigen::Matrix<double, K, K> A = J * DiJt;
+  const Eigen::FullPivLU<Eigen::Matrix<double, K, K>> lu(A);
+  if (!lu.isInvertible()) return false;
+  const Eigen::Matrix<double, K, 1> dF = -lu.solve(J * qd_minus);
+  const VecN<double> qdp = qd_minus + DiJt * dF;
+  if (!dF.allFinite() || !qdp.allFinite()) return false;  // NaN/inf in q, q̇- or J
+  impulse = dF;
+  qd_plus = qdp;
+  return true;
+}
+
+}  // namespace dyn
+}  // namespace cosmos
