@@ -1,0 +1,18 @@
+# rtc_estimator: contact-aided invariant EKF, contact detector and kinematic
+# velocity baseline. Pure C11, no allocation; also builds for Cortex-M7
+# (tests/estimator checks that with arm-none-eabi-gcc).
+set(RTC_ESTIMATOR_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/rtc_inekf.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/rtc_inekf_math.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/rtc_inekf_contact.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/rtc_inekf_kinvel.c
+  CACHE INTERNAL "rtc_estimator C sources (also cross-compiled by a test)")
+
+add_library(rtc_estimator STATIC ${RTC_ESTIMATOR_SOURCES})
+target_include_directories(rtc_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(rtc_estimator PRIVATE -Wall -Wextra -Wshadow -Wdouble-promotion -Werror)
+target_link_libraries(rtc_estimator PUBLIC m)
+
+add_executable(rtc_inekf_bench bench/inekf_bench.c)
+target_link_libraries(rtc_inekf_bench PRIVATE rtc_estimator)
+target_compile_options(rtc_inekf_bench PRIVATE -Wall -Wextra)
