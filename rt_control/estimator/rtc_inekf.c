@@ -35,7 +35,7 @@ void rtc_inekf_params_default(rtc_inekf_params *p) {
   p->dt_max = 0.02;
   p->gyro_max = 34.9;
   p->accel_max = 156.9;
-  p->saturation_noise_gain = 10.0;
+  p->saturation_std = 1.0;
   p->estimate_bias = 1;
 }
 
@@ -43,7 +43,7 @@ static int params_valid(const rtc_inekf_params *p) {
   const double pos[] = {p->gyro_noise,      p->accel_noise,     p->contact_noise,
                         p->prior_rot,       p->prior_vel,       p->prior_pos,
                         p->prior_gyro_bias, p->prior_accel_bias, p->dt_min,
-                        p->gyro_max,        p->accel_max,       p->saturation_noise_gain};
+                        p->gyro_max,        p->accel_max,       p->saturation_std};
   for (unsigned i = 0; i < sizeof(pos) / sizeof(pos[0]); ++i)
     if (!(pos[i] > 0.0) || !isfinite(pos[i])) return 0;
   const double nonneg[] = {p->gyro_bias_noise, p->accel_bias_noise, p->fk_cov_floor};
@@ -336,9 +336,11 @@ uint32_t rtc_inekf_propagate(rtc_inekf *f, const rtc_inekf_imu *imu, double dt) 
   const int sg = clamp3(imu->gyro, pr->gyro_max, w);
   const int sa = clamp3(imu->accel, pr->accel_max, a);
   double sg2 = pr->gyro_noise * pr->gyro_noise, sa2 = pr->accel_noise * pr->accel_noise;
-  const double k2 = pr->saturation_noise_gain * pr->saturation_noise_gain;
-  if (sg) sg2 *= k2;
-  if (sa) sa2 *= k2;
+  /* A clamped sample is off by an unknown amount of the order of the range:
+   * give that one sample a std of saturation_std * range (density^2 = std^2 dt). */
+  const double ks = pr->saturation_std * pr->saturation_std * dt;
+  if (sg) sg2 = fmax(sg2, ks * pr->gyro_max * pr->gyro_max);
+  if (sa) sa2 = fmax(sa2, ks * pr->accel_max * pr->accel_max);
   if (sg || sa) {
     f->counts.saturated++;
     fl |= RTC_INEKF_FAULT_IMU_SATURATED;

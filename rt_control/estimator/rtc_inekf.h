@@ -70,7 +70,7 @@ typedef struct {
   double dt_min, dt_max;   /* s, dt is clamped to this range, default 1e-5, 0.02 */
   double gyro_max;         /* rad/s per axis (sensor range), default 34.9 (2000 deg/s) */
   double accel_max;        /* m/s^2 per axis (sensor range), default 156.9 (16 g) */
-  double saturation_noise_gain; /* noise std multiplier on a clamped tick, default 10 */
+  double saturation_std;   /* a clamped sample's std, as a fraction of the range, default 1 */
   int estimate_bias;       /* 1: estimate gyro/accel biases (21 states), 0: fixed at 0 */
 } rtc_inekf_params;
 

@@ -5,6 +5,10 @@ if(NOT TARGET rtc_estimator)
 endif()
 
 add_executable(test_estimator
+  test_inekf.cpp
+  test_inekf_robustness.cpp
+  test_inekf_math.cpp
+  test_contact_kinvel.cpp
   test_inekf_trajectory.cpp)
 target_link_libraries(test_estimator PRIVATE rtc_estimator Eigen3::Eigen GTest::gtest_main)
 add_test(NAME estimator.unit COMMAND test_estimator)

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "rtc_inekf.h"
+#include "rtc_inekf_math.h"
 
 namespace synth {
 
@@ -177,6 +178,44 @@ inline bool active_cov_spd(const rtc_inekf &f) {
   if (!P.allFinite() || (P - P.transpose()).cwiseAbs().maxCoeff() != 0.0) return false;
   Eigen::LLT<Eigen::MatrixXd> llt(P);
   return llt.info() == Eigen::Success;
+}
+
+// Right-invariant error xi = Log(X_true X_est^-1) (group blocks) and
+// b_true - b_est (bias blocks), in the covariance's 21-entry block order; the
+// true state is given as the nominal fields of another rtc_inekf.
+inline Eigen::Matrix<double, RTC_INEKF_NMAX, 1> error_between(const rtc_inekf &truth,
+                                                             const rtc_inekf &est) {
+  const Matrix3d dR = R_of(truth) * R_of(est).transpose();
+  const Eigen::AngleAxisd aa(dR);
+  const Vector3d phi = aa.angle() * aa.axis();
+  double ph[3] = {phi[0], phi[1], phi[2]}, J[3][3];
+  rtc_inekf_so3_gammas(ph, nullptr, J, nullptr);
+  Matrix3d Jl;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) Jl(i, j) = J[i][j];
+  const Matrix3d Jinv = Jl.inverse();
+  auto vec = [](const double *x) { return Vector3d(x[0], x[1], x[2]); };
+  Eigen::Matrix<double, RTC_INEKF_NMAX, 1> e = Eigen::Matrix<double, RTC_INEKF_NMAX, 1>::Zero();
+  e.segment<3>(0) = phi;
+  e.segment<3>(3 * RTC_INEKF_BLK_V) = Jinv * (vec(truth.v) - dR * vec(est.v));
+  e.segment<3>(3 * RTC_INEKF_BLK_P) = Jinv * (vec(truth.p) - dR * vec(est.p));
+  for (int i = 0; i < RTC_INEKF_MAX_FEET; ++i)
+    if (est.foot_active[i])
+      e.segment<3>(3 * (RTC_INEKF_BLK_D0 + i)) = Jinv * (vec(truth.d[i]) - dR * vec(est.d[i]));
+  e.segment<3>(3 * RTC_INEKF_BLK_BG) = vec(truth.bg) - vec(est.bg);
+  e.segment<3>(3 * RTC_INEKF_BLK_BA) = vec(truth.ba) - vec(est.ba);
+  return e;
+}
+
+// The truth of a synthetic pose as filter fields (feet and biases given).
+inline void pose_to_state(const Pose &s, const Vector3d &bg, const Vector3d &ba, rtc_inekf *t) {
+  for (int i = 0; i < 3; ++i) {
+    t->v[i] = s.v[i];
+    t->p[i] = s.p[i];
+    t->bg[i] = bg[i];
+    t->ba[i] = ba[i];
+    for (int j = 0; j < 3; ++j) t->R[i][j] = s.R(i, j);
+  }
 }
 
 // Start the filter near the truth: exact yaw (unobservable), zero tilt, v = 0.

@@ -99,33 +99,12 @@ TEST(InekfTrajectoryTest, TracksTrueVelocityWithNoiseAndBiases) {
 
 namespace {
 
-// Right-invariant error xi = Log(X_true X_est^-1) restricted to R, v, p, plus
-// bias errors b_true - b_est: 15 numbers in the covariance's block order.
-Eigen::Matrix<double, 15, 1> error_vector(const rtc_inekf &f, const Pose &s, const Noise &n) {
-  const Matrix3d dR = s.R * R_of(f).transpose();
-  const Eigen::AngleAxisd aa(dR);
-  const Vector3d phi = aa.angle() * aa.axis();
-  double ph[3] = {phi[0], phi[1], phi[2]}, J[3][3];
-  rtc_inekf_so3_gammas(ph, nullptr, J, nullptr);
-  Matrix3d Jl;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) Jl(i, j) = J[i][j];
-  const Matrix3d Jinv = Jl.inverse();
-  Eigen::Matrix<double, 15, 1> e;
-  e.segment<3>(0) = phi;
-  e.segment<3>(3) = Jinv * (s.v - dR * v_of(f));
-  e.segment<3>(6) = Jinv * (s.p - dR * Vector3d(f.p[0], f.p[1], f.p[2]));
-  e.segment<3>(9) = n.bg - Vector3d(f.bg[0], f.bg[1], f.bg[2]);
-  e.segment<3>(12) = n.ba - Vector3d(f.ba[0], f.ba[1], f.ba[2]);
-  return e;
-}
-
-double nees(const rtc_inekf &f, const Eigen::Matrix<double, 15, 1> &e, const int *blocks, int nb) {
+double nees(const rtc_inekf &f, const Eigen::Matrix<double, RTC_INEKF_NMAX, 1> &e,
+            const int *blocks, int nb) {
   Eigen::VectorXd x(3 * nb);
   Eigen::MatrixXd P(3 * nb, 3 * nb);
   for (int a = 0; a < nb; ++a) {
-    const int ea = blocks[a] < 3 ? 3 * blocks[a] : 3 * (blocks[a] - RTC_INEKF_BLK_BG) + 9;
-    x.segment<3>(3 * a) = e.segment<3>(ea);
+    x.segment<3>(3 * a) = e.segment<3>(3 * blocks[a]);
     for (int b = 0; b < nb; ++b)
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) P(3 * a + i, 3 * b + j) = f.P[3 * blocks[a] + i][3 * blocks[b] + j];
@@ -150,7 +129,7 @@ TEST(InekfTrajectoryTest, NormalisedEstimationErrorMatchesDimensionWhenNoiseMatc
   long cnt = 0;
   std::mt19937 rng(42);
   std::normal_distribution<double> N(0.0, 1.0);
-  static rtc_inekf f;
+  static rtc_inekf f, truth;
   for (int r = 0; r < runs; ++r) {
     Noise n;
     n.gyro = prm.gyro_noise;
@@ -168,7 +147,9 @@ TEST(InekfTrajectoryTest, NormalisedEstimationErrorMatchesDimensionWhenNoiseMatc
       const Tick tk = w.next();
       rtc_inekf_step(&f, &tk.imu, tk.contact, tk.fk, tk.fk_cov, kDt);
       if (k < skip || k % 10) continue;
-      const auto e = error_vector(f, tk.truth, n);
+      truth = f;  // copies the feet: their error is not part of these figures
+      pose_to_state(tk.truth, n.bg, n.ba, &truth);
+      const auto e = error_between(truth, f);
       sum_v += nees(f, e, vel, 1);
       sum_rv += nees(f, e, rot_vel, 2);
       sum_all += nees(f, e, all, 5);
