@@ -12,3 +12,24 @@ add_executable(test_estimator
   test_inekf_trajectory.cpp)
 target_link_libraries(test_estimator PRIVATE rtc_estimator Eigen3::Eigen GTest::gtest_main)
 add_test(NAME estimator.unit COMMAND test_estimator)
+
+# Allocation counter: heap calls from the static library are redirected to
+# counting wrappers in test_alloc.cpp.
+add_executable(test_estimator_alloc test_alloc.cpp)
+target_link_libraries(test_estimator_alloc PRIVATE rtc_estimator Eigen3::Eigen GTest::gtest_main)
+target_link_options(test_estimator_alloc PRIVATE
+  -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free)
+add_test(NAME estimator.no_allocation COMMAND test_estimator_alloc)
+
+# Cortex-M7 build of the library with no heap/stdio symbols (Debian's
+# gcc-arm-none-eabi + libnewlib-arm-none-eabi).
+find_program(ARM_GCC arm-none-eabi-gcc)
+find_program(ARM_NM arm-none-eabi-nm)
+# A missing toolchain makes this test fail loudly (arm_check.cmake says which
+# package), never skip silently.
+add_test(NAME estimator.cortex_m7_build
+  COMMAND ${CMAKE_COMMAND} -DCC=${ARM_GCC} -DNM=${ARM_NM}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/arm_objs
+          -DINC=${COSMOS_SOURCE_DIR}/rt_control/estimator
+          "-DSOURCES=${RTC_ESTIMATOR_SOURCES}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/arm_check.cmake)
