@@ -11,6 +11,12 @@ set(RTC_ESTIMATOR_SOURCES
 add_library(rtc_estimator STATIC ${RTC_ESTIMATOR_SOURCES})
 target_include_directories(rtc_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(rtc_estimator PRIVATE -Wall -Wextra -Wshadow -Wdouble-promotion -Werror)
+# The per-tick loops run over all 21 covariance columns; GCC 12 vectorises
+# them at -O3 but not with -O2's "very cheap" cost model (about 1/3 fewer
+# instructions per tick, see docs/benchmarks.md). Not for Debug builds.
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang" AND NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  target_compile_options(rtc_estimator PRIVATE -O3)
+endif()
 target_link_libraries(rtc_estimator PUBLIC m)
 
 add_executable(rtc_inekf_bench bench/inekf_bench.c)

@@ -147,37 +147,24 @@ void rtc_inekf_clear_faults(rtc_inekf *f) { f->faults = 0; }
 
 /* ---------------------------------------------------------------- propagation */
 
-/* A non-identity block of Phi - I: rows of block r, columns of block c. */
+/* A 3x3 block of the bias coupling F = Phi[group rows, bias columns]. */
 typedef struct {
-  int r, c;
+  int r, c; /* block row (group), block column (RTC_INEKF_BLK_BG or _BA) */
   double B[3][3];
 } phi_blk;
 
-/* Phi - I, from the pre-propagation state; returns the number of blocks. */
-static int build_phi(const rtc_inekf *f, double dt, phi_blk e[]) {
-  const double *g = f->prm.gravity;
-  double gx[3][3];
-  int n = 0;
-  rtc_inekf_skew(g, gx);
-  e[n].r = RTC_INEKF_BLK_V; e[n].c = RTC_INEKF_BLK_R;
-  for (int i = 0; i < 9; ++i) (&e[n].B[0][0])[i] = (&gx[0][0])[i] * dt;
-  n++;
-  e[n].r = RTC_INEKF_BLK_P; e[n].c = RTC_INEKF_BLK_R;
-  for (int i = 0; i < 9; ++i) (&e[n].B[0][0])[i] = (&gx[0][0])[i] * 0.5 * dt * dt;
-  n++;
-  e[n].r = RTC_INEKF_BLK_P; e[n].c = RTC_INEKF_BLK_V;
-  memset(e[n].B, 0, sizeof(e[n].B));
-  for (int i = 0; i < 3; ++i) e[n].B[i][i] = dt;
-  n++;
-  if (!f->prm.estimate_bias) return n;
-  /* Bias columns: (I dt + A_g dt^2/2 + A_g^2 dt^3/6) B. */
-  double vx[3][3], px[3][3], gR[3][3], vR[3][3], pR[3][3];
+/* F = (I dt + A_g dt^2/2 + A_g^2 dt^3/6) B from the pre-propagation state,
+ * where B holds the bias columns of A. Returns the number of blocks. */
+static int build_bias_coupling(const rtc_inekf *f, double dt, phi_blk e[]) {
+  double gx[3][3], vx[3][3], px[3][3], gR[3][3], vR[3][3], pR[3][3];
+  rtc_inekf_skew(f->prm.gravity, gx);
   rtc_inekf_skew(f->v, vx);
   rtc_inekf_skew(f->p, px);
   rtc_inekf_mat3_mul(gx, f->R, gR);
   rtc_inekf_mat3_mul(vx, f->R, vR);
   rtc_inekf_mat3_mul(px, f->R, pR);
   const double h2 = 0.5 * dt * dt, h3 = dt * dt * dt / 6.0;
+  int n = 0;
   phi_blk *rg = &e[n++], *vg = &e[n++], *va = &e[n++], *pg = &e[n++], *pa = &e[n++];
   rg->r = RTC_INEKF_BLK_R; rg->c = RTC_INEKF_BLK_BG;
   vg->r = RTC_INEKF_BLK_V; vg->c = RTC_INEKF_BLK_BG;
@@ -256,36 +243,67 @@ static void add_process_noise(rtc_inekf *f, const int blk[], int nb, double sg2,
   }
 }
 
-/* P <- (I + N) P (I + N)^T over the active blocks; N given as blocks e[]. */
-static void apply_phi(rtc_inekf *f, const int blk[], int nb, const phi_blk e[], int ne) {
-  memcpy(f->T, f->P, sizeof(f->T));
-  for (int q = 0; q < ne; ++q) /* T = P + N P */
-    for (int y = 0; y < nb; ++y) {
-      const int r = 3 * e[q].r, c = 3 * e[q].c, j = 3 * blk[y];
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b)
-          f->T[r + a][j + b] += e[q].B[a][0] * f->P[c][j + b] +
-                                e[q].B[a][1] * f->P[c + 1][j + b] +
-                                e[q].B[a][2] * f->P[c + 2][j + b];
-    }
-  for (int x = 0; x < nb; ++x) /* P = T + T N^T, upper block triangle */
-    for (int y = x; y < nb; ++y)
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) f->P[3 * blk[x] + a][3 * blk[y] + b] = f->T[3 * blk[x] + a][3 * blk[y] + b];
-  for (int q = 0; q < ne; ++q)
-    for (int x = 0; x < nb && blk[x] <= e[q].r; ++x) {
-      const int i = 3 * blk[x], r = 3 * e[q].r, c = 3 * e[q].c;
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b)
-          f->P[i + a][r + b] += f->T[i + a][c] * e[q].B[b][0] +
-                                f->T[i + a][c + 1] * e[q].B[b][1] +
-                                f->T[i + a][c + 2] * e[q].B[b][2];
-    }
-  for (int x = 0; x < nb; ++x) /* mirror: exact symmetry */
-    for (int y = x; y < nb; ++y)
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b)
-          f->P[3 * blk[y] + b][3 * blk[x] + a] = f->P[3 * blk[x] + a][3 * blk[y] + b];
+/* Rows of block dst += M * rows of block src (all columns; inactive blocks
+ * hold zeros, so running over all of them keeps them zero). dst != src. */
+static void rows_add(double P[NM][NM], int dst, int src, const double M[3][3]) {
+  const double *restrict s0 = P[3 * src], *restrict s1 = P[3 * src + 1],
+                         *restrict s2 = P[3 * src + 2];
+  for (int a = 0; a < 3; ++a) {
+    double *restrict d = P[3 * dst + a];
+    const double m0 = M[a][0], m1 = M[a][1], m2 = M[a][2];
+    for (int j = 0; j < NM; ++j) d[j] += m0 * s0[j] + m1 * s1[j] + m2 * s2[j];
+  }
+}
+
+/* Columns of block dst += (columns of block src) * M^T, rows [0, nr). */
+static void cols_add(double P[NM][NM], int dst, int src, const double M[3][3], int nr) {
+  const int d = 3 * dst, s = 3 * src;
+  for (int i = 0; i < nr; ++i) {
+    double *row = P[i];
+    const double x0 = row[s], x1 = row[s + 1], x2 = row[s + 2];
+    for (int a = 0; a < 3; ++a) row[d + a] += M[a][0] * x0 + M[a][1] * x1 + M[a][2] * x2;
+  }
+}
+
+/* Copy the upper triangle of rows [lo, hi) to the lower: the covariance
+ * stays exactly symmetric whatever the rounding. */
+static void mirror(double P[NM][NM], int lo, int hi) {
+  for (int i = lo; i < hi; ++i)
+    for (int j = i + 1; j < NM; ++j) P[j][i] = P[i][j];
+}
+
+/* Copy rows [lo, hi) into the matching columns (rows win). */
+static void mirror_rows(double P[NM][NM], int lo, int hi) {
+  for (int i = lo; i < hi; ++i)
+    for (int j = 0; j < NM; ++j) P[j][i] = P[i][j];
+}
+
+/* P <- Phi P Phi^T with Phi = [I F; 0 I] [Phi_g 0; 0 I]. Phi_g (group part)
+ * is I plus dt[g]x (v<-R), dt^2/2 [g]x (p<-R) and dt I (p<-v). */
+static void apply_phi(rtc_inekf *f, double dt, const phi_blk e[], int ne) {
+  double (*P)[NM] = f->P;
+  double Gv[3][3], Gp[3][3], I3[3][3] = {{dt, 0, 0}, {0, dt, 0}, {0, 0, dt}};
+  rtc_inekf_skew(f->prm.gravity, Gv);
+  for (int i = 0; i < 9; ++i) {
+    (&Gp[0][0])[i] = (&Gv[0][0])[i] * 0.5 * dt * dt;
+    (&Gv[0][0])[i] *= dt;
+  }
+  /* p before v: both read the old v rows/columns. */
+  rows_add(P, RTC_INEKF_BLK_P, RTC_INEKF_BLK_R, Gp);
+  rows_add(P, RTC_INEKF_BLK_P, RTC_INEKF_BLK_V, I3);
+  rows_add(P, RTC_INEKF_BLK_V, RTC_INEKF_BLK_R, Gv);
+  cols_add(P, RTC_INEKF_BLK_P, RTC_INEKF_BLK_R, Gp, NM);
+  cols_add(P, RTC_INEKF_BLK_P, RTC_INEKF_BLK_V, I3, NM);
+  cols_add(P, RTC_INEKF_BLK_V, RTC_INEKF_BLK_R, Gv, NM);
+  mirror_rows(P, 3 * RTC_INEKF_BLK_V, 3 * RTC_INEKF_BLK_D0); /* only v, p changed */
+  if (ne == 0) return;
+  /* Bias coupling. The row pass makes the group rows [P_gg + F P_bg, Y] with
+   * Y = P_gb + F P_bb (bias rows are read, never written); the column pass
+   * adds Y F^T to P_gg; the mirror copies Y^T into the bias rows. */
+  const int g = 3 * RTC_INEKF_BLK_BG;
+  for (int q = 0; q < ne; ++q) rows_add(P, e[q].r, e[q].c, e[q].B);
+  for (int q = 0; q < ne; ++q) cols_add(P, e[q].r, e[q].c, e[q].B, g);
+  mirror(P, 0, g);
 }
 
 /* Exact integration for body rate w and specific force a held over dt. */
@@ -350,11 +368,11 @@ uint32_t rtc_inekf_propagate(rtc_inekf *f, const rtc_inekf_imu *imu, double dt) 
     a[i] -= f->ba[i];
   }
   int blk[RTC_INEKF_NBLK];
-  phi_blk e[8 + RTC_INEKF_MAX_FEET]; /* 3 group + 5 bias + 1 per foot */
+  phi_blk e[5 + RTC_INEKF_MAX_FEET];
   const int nb = active_blocks(f, blk);
-  const int ne = build_phi(f, dt, e);
+  const int ne = f->prm.estimate_bias ? build_bias_coupling(f, dt, e) : 0;
   add_process_noise(f, blk, nb, sg2, sa2, dt);
-  apply_phi(f, blk, nb, e, ne);
+  apply_phi(f, dt, e, ne);
   propagate_mean(f, w, a, dt);
   f->counts.ticks++;
   f->faults |= fl;
@@ -426,45 +444,52 @@ static void add_foot(rtc_inekf *f, int k, const double fk[3], const double Nw[3]
 }
 
 /* Kalman update with feet ft[0..m-1]: z_q = R fk_q - (d_q - p), H = [-I at p,
- * I at d_q]. P <- P - V V^T with V = P H^T L^{-T}, S = L L^T. */
+ * I at d_q]. With S = L L^T and W = L^{-1} H P (rows = measurement
+ * components, columns = all NM states; inactive columns are zero):
+ * delta = W^T L^{-1} z and P <- P - W^T W, exactly symmetric by mirroring. */
 static uint32_t correct(rtc_inekf *f, const int ft[], int m, const double fk[][3],
                         const double Nw[][3][3]) {
-  int idx[NM];
-  const int n = active_indices(f, idx), nz = 3 * m, p = 3 * RTC_INEKF_BLK_P;
-  double S[6][6], z[6], delta[NM] = {0};
-  for (int x = 0; x < n; ++x) /* U = P H^T */
-    for (int q = 0; q < m; ++q)
-      for (int a = 0; a < 3; ++a)
-        f->U[idx[x]][3 * q + a] = f->P[idx[x]][3 * (RTC_INEKF_BLK_D0 + ft[q]) + a] - f->P[idx[x]][p + a];
+  double (*P)[NM] = f->P, (*W)[NM] = f->U;
+  const int nz = 3 * m, p = 3 * RTC_INEKF_BLK_P;
+  double S[6][6], z[6], delta[NM];
   for (int q = 0; q < m; ++q) {
     const int o = 3 * (RTC_INEKF_BLK_D0 + ft[q]);
     double t[3];
     rtc_inekf_mat3_vec(f->R, fk[q], t);
     for (int a = 0; a < 3; ++a) {
       z[3 * q + a] = t[a] - (f->d[ft[q]][a] - f->p[a]);
-      for (int c = 0; c < nz; ++c) S[3 * q + a][c] = f->U[o + a][c] - f->U[p + a][c];
-      for (int b = 0; b < 3; ++b) S[3 * q + a][3 * q + b] += Nw[q][a][b];
+      for (int j = 0; j < NM; ++j) W[3 * q + a][j] = P[o + a][j] - P[p + a][j]; /* H P */
     }
+  }
+  for (int q = 0; q < m; ++q) { /* S = H P H^T + N */
+    const int o = 3 * (RTC_INEKF_BLK_D0 + ft[q]);
+    for (int a = 0; a < 3; ++a)
+      for (int c = 0; c < nz; ++c)
+        S[3 * q + a][c] = W[c][o + a] - W[c][p + a] + (c / 3 == q ? Nw[q][a][c % 3] : 0.0);
   }
   if (rtc_inekf_chol(&S[0][0], nz, 6) != 0) return RTC_INEKF_FAULT_UPDATE_REJECTED;
-  for (int x = 0; x < n; ++x) rtc_inekf_chol_fwd(&S[0][0], nz, 6, f->U[idx[x]]);
+  for (int i = 0; i < nz; ++i) { /* W <- L^{-1} W, row by row */
+    for (int k = 0; k < i; ++k)
+      for (int j = 0; j < NM; ++j) W[i][j] -= S[i][k] * W[k][j];
+    const double inv = 1.0 / S[i][i];
+    for (int j = 0; j < NM; ++j) W[i][j] *= inv;
+  }
   rtc_inekf_chol_fwd(&S[0][0], nz, 6, z);
-  for (int x = 0; x < n; ++x) { /* the new diagonal must stay positive */
+  for (int j = 0; j < NM; ++j) { /* the new diagonal must stay positive */
     double dsq = 0.0;
-    for (int c = 0; c < nz; ++c) dsq += f->U[idx[x]][c] * f->U[idx[x]][c];
-    if (!(f->P[idx[x]][idx[x]] - dsq > 0.0)) return RTC_INEKF_FAULT_UPDATE_REJECTED;
+    for (int c = 0; c < nz; ++c) dsq += W[c][j] * W[c][j];
+    if (P[j][j] > 0.0 && !(P[j][j] - dsq > 0.0)) return RTC_INEKF_FAULT_UPDATE_REJECTED;
   }
-  for (int x = 0; x < n; ++x) {
-    const double *Vi = f->U[idx[x]];
-    for (int c = 0; c < nz; ++c) delta[idx[x]] += Vi[c] * z[c];
-    for (int y = x; y < n; ++y) {
-      const double *Vj = f->U[idx[y]];
-      double s = 0.0;
-      for (int c = 0; c < nz; ++c) s += Vi[c] * Vj[c];
-      f->P[idx[x]][idx[y]] -= s;
-      f->P[idx[y]][idx[x]] = f->P[idx[x]][idx[y]];
+  for (int j = 0; j < NM; ++j) delta[j] = 0.0;
+  for (int c = 0; c < nz; ++c)
+    for (int j = 0; j < NM; ++j) delta[j] += W[c][j] * z[c];
+  /* Both triangles: (i,j) and (j,i) see the same products in the same
+   * order, so P stays exactly symmetric without a mirror pass. */
+  for (int c = 0; c < nz; ++c)
+    for (int i = 0; i < NM; ++i) {
+      const double wi = W[c][i];
+      for (int j = 0; j < NM; ++j) P[i][j] -= wi * W[c][j];
     }
-  }
   if (!rtc_inekf_all_finite(delta, NM)) return RTC_INEKF_FAULT_UPDATE_REJECTED;
   retract(f, delta);
   return 0;

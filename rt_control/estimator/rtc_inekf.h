@@ -97,9 +97,8 @@ typedef struct {
   int foot_active[RTC_INEKF_MAX_FEET]; /* 1: foot i is part of the state */
   uint32_t faults;                   /* latched RTC_INEKF_FAULT_* bits */
   rtc_inekf_counts counts;
-  /* Scratch (kept here so the step needs no stack arrays of this size). */
-  double T[RTC_INEKF_NMAX][RTC_INEKF_NMAX];
-  double U[RTC_INEKF_NMAX][3 * RTC_INEKF_MAX_FEET];
+  /* Scratch (kept here so the step needs no large stack arrays). */
+  double U[3 * RTC_INEKF_MAX_FEET][RTC_INEKF_NMAX];
 } rtc_inekf;
 
 /* Fill p with the documented defaults. */
