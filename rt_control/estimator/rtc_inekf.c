@@ -145,6 +145,20 @@ void rtc_inekf_body_velocity(const rtc_inekf *f, double vb[3]) {
 
 void rtc_inekf_clear_faults(rtc_inekf *f) { f->faults = 0; }
 
+int rtc_inekf_fk_cov(const double *J, int n, const double *enc_var, double floor_var,
+                     double cov[3][3]) {
+  if (n < 1 || n > 8 || !rtc_inekf_all_finite(J, 3 * n) || !rtc_inekf_all_finite(enc_var, n) ||
+      !isfinite(floor_var))
+    return -1;
+  for (int a = 0; a < 3; ++a)
+    for (int b = a; b < 3; ++b) {
+      double s = a == b ? floor_var : 0.0;
+      for (int k = 0; k < n; ++k) s += J[a * n + k] * enc_var[k] * J[b * n + k];
+      cov[a][b] = cov[b][a] = s;
+    }
+  return 0;
+}
+
 /* ---------------------------------------------------------------- propagation */
 
 /* A 3x3 block of the bias coupling F = Phi[group rows, bias columns]. */

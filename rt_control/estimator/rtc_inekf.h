@@ -139,6 +139,14 @@ uint32_t rtc_inekf_contacts(rtc_inekf *f, const int contact[RTC_INEKF_MAX_FEET],
                             const double fk_pos[RTC_INEKF_MAX_FEET][3],
                             const double fk_cov[RTC_INEKF_MAX_FEET][3][3]);
 
+/* Foot position covariance from joint encoder noise through the leg
+ * Jacobian: cov = J diag(enc_var) J^T + floor I. J: 3 x n row-major (m/rad,
+ * body frame, the leg's n joints), enc_var[n]: encoder variances (rad^2),
+ * floor: m^2 (e.g. for link-length error). n <= 8; returns 0, or -1 (cov
+ * untouched) if n is out of range or an input is non-finite. */
+int rtc_inekf_fk_cov(const double *J, int n, const double *enc_var, double floor_var,
+                     double cov[3][3]);
+
 /* Number of active error-state dimensions: 9 + 3*(feet in state) (+6 biases). */
 int rtc_inekf_dim(const rtc_inekf *f);
 /* 1 if block b (RTC_INEKF_BLK_*) is part of the state. */

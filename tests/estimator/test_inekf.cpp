@@ -263,4 +263,21 @@ TEST_F(InekfTest, CovariancePropagationMatchesNonlinearErrorPropagation) {
   EXPECT_LT(worst, 1e-3 * xi1.squaredNorm());
 }
 
+TEST_F(InekfTest, FkCovarianceIsJacobianTimesEncoderVarianceTimesJacobianTransposed) {
+  const double J[3][5] = {{0.1, 0.0, 0.4, 0.2, 0.05}, {0.0, 0.3, 0.0, 0.0, 0.0}, {0.2, 0.1, -0.1, 0.3, 0.0}};
+  const double var[5] = {1e-6, 2e-6, 3e-6, 4e-6, 5e-6};
+  double cov[3][3];
+  ASSERT_EQ(rtc_inekf_fk_cov(&J[0][0], 5, var, 1e-8, cov), 0);
+  Eigen::Matrix<double, 3, 5> Je;
+  for (int a = 0; a < 3; ++a)
+    for (int k = 0; k < 5; ++k) Je(a, k) = J[a][k];
+  const Eigen::Matrix3d want = Je * Eigen::Matrix<double, 5, 1>(var[0], var[1], var[2], var[3], var[4])
+                                       .asDiagonal() * Je.transpose() + 1e-8 * Eigen::Matrix3d::Identity();
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) EXPECT_NEAR(cov[a][b], want(a, b), 1e-18);
+  const double bad_var[5] = {1e-6, kNaN, 0, 0, 0};
+  EXPECT_EQ(rtc_inekf_fk_cov(&J[0][0], 5, bad_var, 0.0, cov), -1);
+  EXPECT_EQ(rtc_inekf_fk_cov(&J[0][0], 0, var, 0.0, cov), -1);
+}
+
 }  // namespace

@@ -1,7 +1,7 @@
 /* Per-tick cost of rtc_inekf_step: wall-time percentiles over many ticks of a
  * walking-like input (alternating feet with double support, so touchdowns,
  * lift-offs, 1- and 2-foot updates all occur).
- *   rtc_inekf_bench [--ticks N] [--no-bias] [--both-feet] [--quiet]
+ *   rtc_inekf_bench [--ticks N] [--warmup N] [--config all|walk|walk-nobias|double] [--quiet]
  * Under callgrind (instruction count per tick) see bench/callgrind_per_tick.sh. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -50,39 +50,18 @@ static void make_input(long k, int both, rtc_inekf_imu *imu, int c[2], double fk
   }
 }
 
-int main(int argc, char **argv) {
-  long ticks = 200000;
-  int bias = 1, both = 0, quiet = 0;
-  for (int i = 1; i < argc; ++i) {
-    if (!strcmp(argv[i], "--ticks") && i + 1 < argc) {
-      ticks = strtol(argv[++i], NULL, 10);
-    } else if (!strcmp(argv[i], "--no-bias")) {
-      bias = 0;
-    } else if (!strcmp(argv[i], "--both-feet")) {
-      both = 1;
-    } else if (!strcmp(argv[i], "--quiet")) {
-      quiet = 1;
-    } else {
-      fprintf(stderr, "rtc_inekf_bench: unknown argument '%s'\n", argv[i]);
-      return 2;
-    }
-  }
-  if (ticks < 100 || ticks > MAX_TICKS) {
-    fprintf(stderr, "rtc_inekf_bench: --ticks must be in [100, %d]\n", MAX_TICKS);
-    return 2;
-  }
+/* Times `ticks` steps of one configuration after `warmup` untimed ones.
+ * Returns 0, or 1 if the filter produced a non-finite estimate. */
+static int run_config(int bias, int both, long ticks, long warmup, int quiet) {
   static rtc_inekf f;
   rtc_inekf_params prm;
   rtc_inekf_params_default(&prm);
   prm.estimate_bias = bias;
-  if (rtc_inekf_init(&f, &prm) != 0) {
-    fprintf(stderr, "rtc_inekf_bench: init failed\n");
-    return 1;
-  }
+  if (rtc_inekf_init(&f, &prm) != 0) return 1;
   rtc_inekf_imu imu;
   int c[2];
   double fk[2][3], cov[2][3][3];
-  for (long k = 0; k < 2000; ++k) { /* warm-up: caches, branch predictors */
+  for (long k = 0; k < warmup; ++k) { /* caches, branch predictors */
     make_input(k, both, &imu, c, fk, cov);
     rtc_inekf_step(&f, &imu, c, fk, cov, 1e-3);
   }
@@ -92,17 +71,56 @@ int main(int argc, char **argv) {
     if (b - a < overhead) overhead = b - a;
   }
   for (long k = 0; k < ticks; ++k) {
-    make_input(k, both, &imu, c, fk, cov);
+    make_input(warmup + k, both, &imu, c, fk, cov);
     const double a = now_ns();
     rtc_inekf_step(&f, &imu, c, fk, cov, 1e-3);
     g_ns[k] = now_ns() - a;
   }
   qsort(g_ns, (size_t)ticks, sizeof(double), cmp_double);
   if (!quiet)
-    printf("rtc_inekf_step: %ld ticks, bias %s, feet %s, dim max %d: p50 %.0f ns, p90 %.0f ns, "
-           "p99 %.0f ns, p99.9 %.0f ns, max %.0f ns (timer overhead %.0f ns included)\n",
-           ticks, bias ? "on" : "off", both ? "both always" : "alternating", bias ? 21 : 15,
-           g_ns[ticks / 2], g_ns[ticks * 9 / 10], g_ns[ticks * 99 / 100],
+    printf("rtc_inekf_step [%-22s] %ld ticks: p50 %5.0f ns  p90 %5.0f ns  p99 %5.0f ns  "
+           "p99.9 %6.0f ns  max %8.0f ns  (timer %2.0f ns incl.)\n",
+           bias ? (both ? "bias, 2 feet always" : "bias, walking") :
+                  (both ? "no bias, 2 feet always" : "no bias, walking"),
+           ticks, g_ns[ticks / 2], g_ns[ticks * 9 / 10], g_ns[ticks * 99 / 100],
            g_ns[ticks * 999 / 1000], g_ns[ticks - 1], overhead);
   return isfinite(f.v[0]) && isfinite(f.P[3][3]) ? 0 : 1;
+}
+
+static int usage(const char *msg) {
+  fprintf(stderr, "rtc_inekf_bench: %s (usage: rtc_inekf_bench [--ticks N] [--warmup N] "
+                  "[--config all|walk|walk-nobias|double] [--quiet])\n", msg);
+  return 2;
+}
+
+int main(int argc, char **argv) {
+  long ticks = 200000, warmup = 2000;
+  const char *config = "all";
+  int quiet = 0;
+  for (int i = 1; i < argc; ++i) {
+    char *end = NULL;
+    if (!strcmp(argv[i], "--ticks") && i + 1 < argc) {
+      ticks = strtol(argv[++i], &end, 10);
+      if (*end) return usage("--ticks wants an integer");
+    } else if (!strcmp(argv[i], "--warmup") && i + 1 < argc) {
+      warmup = strtol(argv[++i], &end, 10);
+      if (*end || warmup < 0) return usage("--warmup wants a non-negative integer");
+    } else if (!strcmp(argv[i], "--config") && i + 1 < argc) {
+      config = argv[++i];
+    } else if (!strcmp(argv[i], "--quiet")) {
+      quiet = 1;
+    } else {
+      return usage("unknown argument");
+    }
+  }
+  if (ticks < 100 || ticks > MAX_TICKS) return usage("--ticks must be in [100, 2000000]");
+  const int all = !strcmp(config, "all");
+  if (!all && strcmp(config, "walk") && strcmp(config, "walk-nobias") && strcmp(config, "double"))
+    return usage("unknown --config");
+  int bad = 0;
+  if (all || !strcmp(config, "walk")) bad |= run_config(1, 0, ticks, warmup, quiet);
+  if (all || !strcmp(config, "walk-nobias")) bad |= run_config(0, 0, ticks, warmup, quiet);
+  if (all || !strcmp(config, "double")) bad |= run_config(1, 1, ticks, warmup, quiet);
+  if (bad) fprintf(stderr, "rtc_inekf_bench: non-finite estimate\n");
+  return bad;
 }
