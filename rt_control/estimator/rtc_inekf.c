@@ -109,6 +109,18 @@ int rtc_inekf_set_state(rtc_inekf *f, const double R[3][3], const double v[3],
   return 0;
 }
 
+int rtc_inekf_align(rtc_inekf *f, const double accel[3]) {
+  if (!rtc_inekf_all_finite(accel, 3)) return -1;
+  const double n = sqrt(accel[0] * accel[0] + accel[1] * accel[1] + accel[2] * accel[2]);
+  if (!(n >= 1.0)) return -1;
+  /* At rest the accelerometer reads R^T e_z |g| = |g| (-sin th, cos th sin ph, cos th cos ph). */
+  const double ph = atan2(accel[1], accel[2]);
+  const double th = atan2(-accel[0], sqrt(accel[1] * accel[1] + accel[2] * accel[2]));
+  const double cp = cos(ph), sp = sin(ph), ct = cos(th), st = sin(th);
+  const double R[3][3] = {{ct, st * sp, st * cp}, {0.0, cp, -sp}, {-st, ct * sp, ct * cp}};
+  return rtc_inekf_set_state(f, R, f->v, f->p);
+}
+
 int rtc_inekf_block_active(const rtc_inekf *f, int b) {
   if (b >= 0 && b <= RTC_INEKF_BLK_P) return 1;
   if (b >= RTC_INEKF_BLK_D0 && b < RTC_INEKF_BLK_D0 + RTC_INEKF_MAX_FEET)

@@ -118,6 +118,12 @@ void rtc_inekf_reset(rtc_inekf *f);
 int rtc_inekf_set_state(rtc_inekf *f, const double R[3][3], const double v[3],
                         const double p[3]);
 
+/* Level the estimate from one accelerometer sample taken at rest: roll and
+ * pitch from the measured gravity direction, yaw 0 (gravity must be along
+ * world -z, as by default). Keeps v, p and the covariance; drops the feet.
+ * Returns 0, or -1 if accel is non-finite or shorter than 1 m/s^2. */
+int rtc_inekf_align(rtc_inekf *f, const double accel[3]);
+
 /* One control tick: propagate with the IMU over dt, then handle contacts:
  *   contact[i] != 0 and foot i not in the state -> add it (touchdown) at
  *     d_i = p + R fk_pos[i]; its first correction is on the next tick;

@@ -11,7 +11,9 @@ add_executable(test_estimator
   test_contact_kinvel.cpp
   test_inekf_trajectory.cpp)
 target_link_libraries(test_estimator PRIVATE rtc_estimator Eigen3::Eigen GTest::gtest_main)
-add_test(NAME estimator.unit COMMAND test_estimator)
+include(GoogleTest)
+# One ctest entry per gtest case, so -j2 spreads them and failures name the behaviour.
+gtest_discover_tests(test_estimator TEST_PREFIX "estimator." DISCOVERY_TIMEOUT 30)
 
 # Allocation counter: heap calls from the static library are redirected to
 # counting wrappers in test_alloc.cpp.

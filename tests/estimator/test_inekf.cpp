@@ -280,4 +280,15 @@ TEST_F(InekfTest, FkCovarianceIsJacobianTimesEncoderVarianceTimesJacobianTranspo
   EXPECT_EQ(rtc_inekf_fk_cov(&J[0][0], 0, var, 0.0, cov), -1);
 }
 
+TEST_F(InekfTest, AlignLevelsEstimateFromGravityAtRest) {
+  const Matrix3d Rt = Ry(0.2) * Rx(-0.3);  // yaw 0
+  const Vector3d acc = Rt.transpose() * Vector3d(0, 0, 9.81);
+  const double a[3] = {acc[0], acc[1], acc[2]};
+  ASSERT_EQ(rtc_inekf_align(&f, a), 0);
+  EXPECT_LT((R_of(f) - Rt).cwiseAbs().maxCoeff(), 1e-12);
+  const double tiny[3] = {0, 0, 0.1}, nan[3] = {0, kNaN, 9.81};
+  EXPECT_EQ(rtc_inekf_align(&f, tiny), -1);
+  EXPECT_EQ(rtc_inekf_align(&f, nan), -1);
+}
+
 }  // namespace
