@@ -8,6 +8,7 @@
 #include <random>
 
 #include "rtc_inekf.h"
+#include "rtc_inekf_math.h"
 #include "synth.hpp"
 
 using namespace synth;
@@ -165,10 +166,13 @@ TEST(InekfRobustnessTest, CovarianceStaysSymmetricPositiveDefiniteOverMillionRan
     }
     for (int i = 0; i < 2; ++i) {
       if (U(rng) < (k % 50000 < 500 ? 0.5 : 0.004)) contact[i] = !contact[i];  // bursts of chatter
-      Eigen::Matrix3d A = Eigen::Matrix3d::Random() * (1e-3 + 1e-2 * U(rng));
-      const Eigen::Matrix3d C = A * A.transpose() + 1e-8 * Eigen::Matrix3d::Identity();
+      double A[3][3];  // cov = A A^T + 1e-8 I, A random with scale 1 mm .. 1 cm
+      const double sc = 1e-3 + 1e-2 * U(rng);
       for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) cov[i][a][b] = C(a, b);
+        for (int b = 0; b < 3; ++b) A[a][b] = sc * (2 * U(rng) - 1);
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          cov[i][a][b] = A[a][0] * A[b][0] + A[a][1] * A[b][1] + A[a][2] * A[b][2] + (a == b ? 1e-8 : 0);
     }
     rtc_inekf_imu imu = {{w[0], w[1], w[2]}, {acc[0], acc[1], acc[2]}};
     const double dt = U(rng) < 1e-4 ? 0.5 : kDt * (0.8 + 0.4 * U(rng));
@@ -177,19 +181,27 @@ TEST(InekfRobustnessTest, CovarianceStaysSymmetricPositiveDefiniteOverMillionRan
     for (int b = 0; b < RTC_INEKF_NBLK; ++b)
       if (rtc_inekf_block_active(&f, b))
         for (int a = 0; a < 3; ++a) idx[n++] = 3 * b + a;
-    Mat P(n, n);
+    // Every tick: exact symmetry and a Cholesky (the library's, itself checked
+    // against Eigen in InekfMathTest); every 1000th tick also Eigen's LLT.
+    double L[RTC_INEKF_NMAX][RTC_INEKF_NMAX];
     bool sym = true;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
-        P(i, j) = f.P[idx[i]][idx[j]];
+        L[i][j] = f.P[idx[i]][idx[j]];
         sym = sym && f.P[idx[i]][idx[j]] == f.P[idx[j]][idx[i]];
+        max_diag = std::max(max_diag, i == j ? L[i][j] : 0.0);
       }
-    Eigen::LLT<Mat> llt(P);
-    if (!sym || llt.info() != Eigen::Success || !P.allFinite()) {
+    bool ok = sym && rtc_inekf_chol(&L[0][0], n, RTC_INEKF_NMAX) == 0;
+    if (k % 1000 == 0) {
+      Mat P(n, n);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) P(i, j) = f.P[idx[i]][idx[j]];
+      ok = ok && Eigen::LLT<Mat>(P).info() == Eigen::Success;
+    }
+    if (!ok) {
       if (first_bad < 0) first_bad = k;
       bad++;
     }
-    max_diag = std::max(max_diag, P.diagonal().maxCoeff());
     max_v = std::max(max_v, v_of(f).norm());
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -25,7 +25,7 @@ struct RunStats {
   uint32_t faults = 0;
 };
 
-RunStats run(const Noise &n, double T, unsigned seed, int estimate_bias) {
+RunStats run(const Noise &n, double T, unsigned seed, int estimate_bias, double dt = kDt) {
   rtc_inekf_params prm;
   rtc_inekf_params_default(&prm);
   prm.estimate_bias = estimate_bias;
@@ -35,18 +35,18 @@ RunStats run(const Noise &n, double T, unsigned seed, int estimate_bias) {
   rtc_inekf_kinvel_params_default(&kp);
   rtc_inekf_kinvel base;
   rtc_inekf_kinvel_init(&base, &kp);
-  Walker w(kDt, n, seed);
+  Walker w(dt, n, seed);
   start_filter(f, w.motion.at(0.0));
   RunStats st;
-  const int N = (int)std::lround(T / kDt);
+  const int N = (int)std::lround(T / dt);
   double se = 0, sb = 0;
   int cnt = 0;
   for (int k = 0; k < N; ++k) {
     const Tick tk = w.next();
-    rtc_inekf_step(&f, &tk.imu, tk.contact, tk.fk, tk.fk_cov, kDt);
+    rtc_inekf_step(&f, &tk.imu, tk.contact, tk.fk, tk.fk_cov, dt);
     double gyro_c[3];
     for (int a = 0; a < 3; ++a) gyro_c[a] = tk.imu.gyro[a] - f.bg[a];
-    rtc_inekf_kinvel_step(&base, f.R, gyro_c, tk.contact, tk.fk, tk.fk_vel, kDt);
+    rtc_inekf_kinvel_step(&base, f.R, gyro_c, tk.contact, tk.fk, tk.fk_vel, dt);
     if (k % 100 == 0) st.spd = st.spd && active_cov_spd(f);
     if (k < N / 2) continue;
     const double e = (v_of(f) - tk.truth.v).norm();
@@ -77,6 +77,16 @@ TEST(InekfTrajectoryTest, ConvergesToTrueVelocityWithExactMeasurements) {
     EXPECT_LT(s.tilt_err_late, 1e-3);
     EXPECT_TRUE(s.spd);
     EXPECT_EQ(s.faults, 0u);
+  }
+}
+
+TEST(InekfTrajectoryTest, ConvergesAtOtherControlRates) {
+  const double dts[] = {0.5e-3, 2e-3, 5e-3};
+  for (double dt : dts) {
+    const RunStats s = run(Noise{}, 10.0, 1, 0, dt);
+    std::printf("[exact, dt=%.1f ms] v err max %.2e m/s\n", dt * 1e3, s.v_err_max_late);
+    EXPECT_LT(s.v_err_max_late, 1e-3) << dt;
+    EXPECT_TRUE(s.spd);
   }
 }
 
