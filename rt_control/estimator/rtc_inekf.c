@@ -37,6 +37,7 @@ void rtc_inekf_params_default(rtc_inekf_params *p) {
   p->accel_max = 156.9;
   p->saturation_std = 1.0;
   p->estimate_bias = 1;
+  p->contact_gate = 0.0; /* off: see the header and README before enabling */
 }
 
 static int params_valid(const rtc_inekf_params *p) {
@@ -46,8 +47,9 @@ static int params_valid(const rtc_inekf_params *p) {
                         p->gyro_max,        p->accel_max,       p->saturation_std};
   for (unsigned i = 0; i < sizeof(pos) / sizeof(pos[0]); ++i)
     if (!(pos[i] > 0.0) || !isfinite(pos[i])) return 0;
-  const double nonneg[] = {p->gyro_bias_noise, p->accel_bias_noise, p->fk_cov_floor};
-  for (unsigned i = 0; i < 3; ++i)
+  const double nonneg[] = {p->gyro_bias_noise, p->accel_bias_noise, p->fk_cov_floor,
+                           p->contact_gate};
+  for (unsigned i = 0; i < 4; ++i)
     if (!(nonneg[i] >= 0.0) || !isfinite(nonneg[i])) return 0;
   if (!rtc_inekf_all_finite(p->gravity, 3) || !(p->dt_max >= p->dt_min) || !isfinite(p->dt_max))
     return 0;
@@ -77,6 +79,7 @@ void rtc_inekf_reset(rtc_inekf *f) {
     set_diag_block(f, RTC_INEKF_BLK_BA, p->prior_accel_bias * p->prior_accel_bias);
   }
   f->faults = 0;
+  f->gate_streak = 0;
   memset(&f->counts, 0, sizeof(f->counts));
 }
 
@@ -521,6 +524,22 @@ static uint32_t correct(rtc_inekf *f, const int ft[], int m, const double fk[][3
   return 0;
 }
 
+/* Mahalanobis distance^2 of foot k's innovation under its own 3x3 block of
+ * S = H P H^T + N (negative if that block is not positive definite). */
+static double foot_nis(const rtc_inekf *f, int k, const double fk[3], const double Nw[3][3]) {
+  const int o = 3 * (RTC_INEKF_BLK_D0 + k), p = 3 * RTC_INEKF_BLK_P;
+  double S[3][3], z[3], t[3];
+  rtc_inekf_mat3_vec(f->R, fk, t);
+  for (int a = 0; a < 3; ++a) {
+    z[a] = t[a] - (f->d[k][a] - f->p[a]);
+    for (int b = 0; b < 3; ++b)
+      S[a][b] = f->P[o + a][o + b] - f->P[o + a][p + b] - f->P[p + a][o + b] + f->P[p + a][p + b] + Nw[a][b];
+  }
+  if (rtc_inekf_chol(&S[0][0], 3, 3) != 0) return -1.0;
+  rtc_inekf_chol_fwd(&S[0][0], 3, 3, z);
+  return z[0] * z[0] + z[1] * z[1] + z[2] * z[2];
+}
+
 /* Foot k's measurement usable? Fills Nw on success; else returns fault bits. */
 static uint32_t check_foot(const rtc_inekf *f, const double fk[3], const double C[3][3],
                            double Nw[3][3]) {
@@ -535,7 +554,9 @@ uint32_t rtc_inekf_contacts(rtc_inekf *f, const int contact[RTC_INEKF_MAX_FEET],
   uint32_t fl = 0;
   int ft[RTC_INEKF_MAX_FEET], m = 0;
   double fk[RTC_INEKF_MAX_FEET][3], Nw[RTC_INEKF_MAX_FEET][3][3];
+  int stance = 0;
   for (int k = 0; k < RTC_INEKF_MAX_FEET; ++k) {
+    stance |= contact[k] != 0;
     if (!contact[k]) {
       if (f->foot_active[k]) {
         drop_foot(f, k);
@@ -549,6 +570,15 @@ uint32_t rtc_inekf_contacts(rtc_inekf *f, const int contact[RTC_INEKF_MAX_FEET],
       fl |= bad;
       continue;
     }
+    /* The gate pauses after RTC_INEKF_GATE_STREAK ticks with stance feet but no
+     * accepted measurement, so a filter that has drifted cannot lock itself out. */
+    if (f->foot_active[k] && f->prm.contact_gate > 0.0 && f->gate_streak < RTC_INEKF_GATE_STREAK &&
+        !(foot_nis(f, k, fk_pos[k], Nw[m]) <= f->prm.contact_gate)) {
+      /* The foot is not where its state says: it slipped, or the contact
+       * flag was wrong. Start it afresh instead of dragging the body along. */
+      drop_foot(f, k);
+      f->counts.gated++;
+    }
     if (!f->foot_active[k]) {
       add_foot(f, k, fk_pos[k], Nw[m]);
       continue; /* its first measurement is its initial value */
@@ -560,6 +590,9 @@ uint32_t rtc_inekf_contacts(rtc_inekf *f, const int contact[RTC_INEKF_MAX_FEET],
     const uint32_t u = correct(f, ft, m, fk, Nw);
     if (u) f->counts.update_rejected++;
     fl |= u;
+    f->gate_streak = 0;
+  } else if (stance) {
+    f->gate_streak++;
   }
   f->faults |= fl;
   return fl;

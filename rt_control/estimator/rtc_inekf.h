@@ -33,6 +33,9 @@ enum {
   RTC_INEKF_NBLK = 5 + RTC_INEKF_MAX_FEET
 };
 #define RTC_INEKF_NMAX (3 * RTC_INEKF_NBLK) /* 21: covariance storage side */
+/* Ticks of stance without an accepted leg measurement after which the
+ * contact gate pauses for a tick (see rtc_inekf_params.contact_gate). */
+#define RTC_INEKF_GATE_STREAK 20
 
 /* Fault bits: latched in rtc_inekf.faults until rtc_inekf_reset/clear. */
 enum {
@@ -72,6 +75,11 @@ typedef struct {
   double accel_max;        /* m/s^2 per axis (sensor range), default 156.9 (16 g) */
   double saturation_std;   /* a clamped sample's std, as a fraction of the range, default 1 */
   int estimate_bias;       /* 1: estimate gyro/accel biases (21 states), 0: fixed at 0 */
+  double contact_gate;     /* chi^2 (3 dof) gate on a stance foot's innovation; beyond it
+                            * the foot is re-initialised (slip / false contact flag).
+                            * 16.27 = 99.9 %. Default 0 = off: a gate trusts P, and on
+                            * input far outside the noise model it rejects most data
+                            * (RTC_INEKF_GATE_STREAK limits, not removes, that). */
 } rtc_inekf_params;
 
 typedef struct {
@@ -83,6 +91,7 @@ typedef struct {
   uint32_t update_rejected;
   uint32_t touchdowns;     /* foot states added */
   uint32_t liftoffs;       /* foot states marginalised */
+  uint32_t gated;          /* stance feet re-initialised by contact_gate */
 } rtc_inekf_counts;
 
 typedef struct {
@@ -96,6 +105,7 @@ typedef struct {
   double P[RTC_INEKF_NMAX][RTC_INEKF_NMAX]; /* covariance, blocks as above */
   int foot_active[RTC_INEKF_MAX_FEET]; /* 1: foot i is part of the state */
   uint32_t faults;                   /* latched RTC_INEKF_FAULT_* bits */
+  int gate_streak;                   /* ticks with stance but no accepted measurement */
   rtc_inekf_counts counts;
   /* Scratch (kept here so the step needs no large stack arrays). */
   double U[3 * RTC_INEKF_MAX_FEET][RTC_INEKF_NMAX];

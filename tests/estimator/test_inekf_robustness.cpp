@@ -142,9 +142,8 @@ TEST(InekfRobustnessTest, OneFootChatteringDoesNotSpoilTheOther) {
 
 // Random, physically bounded input for 1,000,000 ticks: the covariance must
 // stay exactly symmetric and positive definite (Cholesky) at every tick.
-TEST(InekfRobustnessTest, CovarianceStaysSymmetricPositiveDefiniteOverMillionRandomSteps) {
-  rtc_inekf_params prm;
-  rtc_inekf_params_default(&prm);
+namespace {
+void random_spd_run(const rtc_inekf_params &prm, long steps) {
   static rtc_inekf f;
   ASSERT_EQ(rtc_inekf_init(&f, &prm), 0);
   std::mt19937 rng(2024);
@@ -158,7 +157,7 @@ TEST(InekfRobustnessTest, CovarianceStaysSymmetricPositiveDefiniteOverMillionRan
   long bad = 0, first_bad = -1;
   double max_diag = 0, max_v = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < 1000000; ++k) {
+  for (long k = 0; k < steps; ++k) {
     for (int a = 0; a < 3; ++a) {  // smooth, bounded random motion
       w[a] = std::clamp(w[a] + 0.05 * N(rng), -4.0, 4.0);
       acc[a] = std::clamp(acc[a] + 0.2 * N(rng), a == 2 ? 0.0 : -8.0, a == 2 ? 25.0 : 8.0);
@@ -205,11 +204,53 @@ TEST(InekfRobustnessTest, CovarianceStaysSymmetricPositiveDefiniteOverMillionRan
     max_v = std::max(max_v, v_of(f).norm());
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("1e6 random steps in %.1f s: %ld non-SPD (first at %ld), max diag %.3g, max |v| %.2f m/s, "
+  std::printf("%ld random steps (gate %.1f) in %.1f s: %ld non-SPD (first at %ld), max diag %.3g, max |v| %.2f m/s, "
               "touchdowns %u, updates rejected %u, dt clamped %u, saturated %u\n",
-              secs, bad, first_bad, max_diag, max_v, f.counts.touchdowns, f.counts.update_rejected,
+              steps, prm.contact_gate, secs, bad, first_bad, max_diag, max_v, f.counts.touchdowns, f.counts.update_rejected,
               f.counts.dt_clamped, f.counts.saturated);
   EXPECT_EQ(bad, 0);
   EXPECT_EQ(f.counts.update_rejected, 0u);
   EXPECT_TRUE(rtc_inekf_all_finite(&f.R[0][0], 9) && rtc_inekf_all_finite(f.v, 3));
+}
+}  // namespace
+
+TEST(InekfRobustnessTest, CovarianceStaysSymmetricPositiveDefiniteOverMillionRandomSteps) {
+  rtc_inekf_params prm;
+  rtc_inekf_params_default(&prm);
+  random_spd_run(prm, 1000000);
+}
+
+TEST(InekfRobustnessTest, CovarianceStaysSymmetricPositiveDefiniteWithContactGateOn) {
+  rtc_inekf_params prm;
+  rtc_inekf_params_default(&prm);
+  prm.contact_gate = 16.27;
+  random_spd_run(prm, 200000);
+}
+
+// Contact flags raised while a foot swings (a noisy force cell): with the
+// gate on, the foot is re-initialised instead of dragging the estimate.
+TEST(InekfRobustnessTest, ContactGateRejectsFalseContactFlagsDuringSwing) {
+  for (int period : {2, 5}) {
+    double rms[2], mx[2];
+    for (int gate = 0; gate <= 1; ++gate) {
+      rtc_inekf_params prm;
+      rtc_inekf_params_default(&prm);
+      prm.contact_gate = gate ? 16.27 : 0.0;
+      static rtc_inekf f;
+      bool spd;
+      const auto e = run_edited(f, prm, 10000, 7, [&](int k, Tick &t) {
+        for (int i = 0; i < 2; ++i)
+          if (!t.contact[i]) t.contact[i] = (k / period) % 2;
+      }, &spd);
+      EXPECT_TRUE(spd);
+      double s = 0;
+      for (int k = 5000; k < 10000; ++k) s += e[k] * e[k];
+      rms[gate] = std::sqrt(s / 5000);
+      mx[gate] = max_over(e, 5000, 10000);
+    }
+    std::printf("false swing contacts (period %d ticks): |v err| rms/max gate off %.3f/%.3f, "
+                "gate on %.3f/%.3f m/s\n", period, rms[0], mx[0], rms[1], mx[1]);
+    EXPECT_LT(rms[1], 0.5 * rms[0]);
+    EXPECT_LT(mx[1], 0.1);
+  }
 }
