@@ -1,0 +1,157 @@
+/* Cosmos feedback controller (Xie et al. 2023, Sec. 4, Fig. 2) as a fixed-rate,
+ * allocation-free C11 library. The caller owns every struct; rtc_step() does no I/O,
+ * never blocks and calls no allocator. One tick = one control period (1 ms). */
+#ifndef RTC_RTC_H
+#define RTC_RTC_H
+#include <stdint.h>
+
+#include "rtc/faults.h"
+#include "rtc/kin.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Modes: the values of control_request_t.MODE_*. */
+enum { RTC_MODE_IDLE = 0, RTC_MODE_STAND = 1, RTC_MODE_WALK = 2, RTC_MODE_ESTOP = 3,
+       RTC_MODE_RESET = 4 };
+
+/* Tasks input (Fig. 2 "Tasks"). */
+typedef struct {
+  int mode;        /* requested RTC_MODE_*; RESET clears latched faults, then idle */
+  double v_target; /* forward speed target, m/s */
+  double y_target; /* lateral target position, m (relative to where walking started) */
+} rtc_request;
+
+/* One sensor packet (robot_state_t) plus the velocity input. */
+typedef struct {
+  int64_t t_us;                 /* time the sample was taken, us */
+  double q[RTC_NJ];             /* rad */
+  double qd[RTC_NJ];            /* rad/s */
+  double tau[RTC_NJ];           /* measured actuator torque, N m */
+  double imu_quat[4];           /* world from IMU, w x y z */
+  double imu_gyro[3];           /* IMU frame, rad/s */
+  double imu_accel[3];          /* IMU frame, m/s^2 */
+  double ankle_force[2][3];     /* [left, right] site frame, N */
+  double ankle_torque[2][3];    /* N m */
+  double v_world[3];            /* torso linear velocity, world, m/s (estimator input) */
+} rtc_sensors;
+
+/* Joint command, MIT style: tau = tau_ff + kp (q_des - q) + kd (qd_des - qd). While
+ * controlling, kp = kd = 0 and tau_ff is the full torque; in damping, tau_ff = 0 and kd is
+ * the damping gain, so the drive damps even if the controller stops. */
+typedef struct {
+  double tau_ff[RTC_NJ], q_des[RTC_NJ], qd_des[RTC_NJ], kp[RTC_NJ], kd[RTC_NJ];
+  int mode;        /* RTC_MODE_* actually running */
+  uint32_t faults; /* latched RTC_FAULT_* bits */
+  int stance;      /* RTC_LEFT / RTC_RIGHT */
+  double phase;    /* 0..1 in the current step */
+  double step_time;/* s */
+  int contact[2];  /* touchdown detector [left, right] */
+} rtc_output;
+
+/* Gains and thresholds. rtc_params_default() gives the tuned values (README). */
+typedef struct {
+  double dt;                    /* control period, s */
+  int64_t stale_us;             /* sensor age that switches to damping, us */
+  double kd_damp;               /* damping gain, N m s / rad */
+  double kp[5], kd[5];          /* eq. (28), per leg joint (roll, yaw, pitch, knee, ankle) */
+  double kp_swing_scale;        /* swing leg gains = scale * kp, kd */
+  double kp_att[3], kd_att[3];  /* eq. (29) roll, pitch, yaw: N m / rad, N m s / rad */
+  double stand_height;          /* torso origin above the soles when standing, m */
+  double stand_com_x;           /* CoM ahead of the sole centre when standing, m */
+  double fz_touchdown;          /* normal ankle force that means touchdown, N */
+  double min_phase_touchdown;   /* phase before which touchdown is ignored */
+  double step_width;            /* nominal lateral foot offset from the CoM, m */
+  double k_lat_v;               /* lateral capture gain on v_y / omega */
+  double k_lat_y;               /* lateral position gain on (y - y_target) */
+  double k_fp_v;                /* sagittal foot placement gain on (v - v_target) / omega */
+  double k_v_gait;              /* gait lookup: v_lookup = v_t + k (v_t - v_meas) */
+  double k_v_int;               /* integral speed correction, 1/s */
+  double v_filter_tc;           /* measured-velocity filter time constant, s */
+  double shift_time;            /* weight shift before the first step, s */
+  double shift_y;               /* torso shift toward the first stance foot, m */
+  double support_blend_time;    /* weight transfer to the new stance leg, s */
+  double blend_time;            /* phase fraction over which touchdown offsets fade */
+  int use_gait_tau_ff;          /* add the gait's feed-forward torque (1) or not (0) */
+  double tilt_estop;            /* torso tilt that means e-stop, rad */
+  double q_limit_margin;        /* beyond the joint range by this much is a fault, rad */
+  int torque_sat_ticks;         /* consecutive saturated ticks that latch a fault */
+} rtc_params;
+
+void rtc_params_default(rtc_params *p);
+
+/* Gait Generation state. */
+typedef struct {
+  int stance;          /* RTC_LEFT / RTC_RIGHT */
+  double phase;        /* 0..1 */
+  double step_time;    /* s, of the current step */
+  double v_lookup;     /* speed the gait was looked up at, m/s */
+  int steps;           /* steps taken since walking started */
+  int just_switched;   /* 1 on the tick the stance leg changed */
+} rtc_gaitgen;
+
+/* Gait sample at one phase, LEFT-stance convention, relative to the stance sole. */
+typedef struct {
+  double body_x, body_z, body_pitch, swing_x, swing_z, swing_pitch;
+  double body_vx, body_vz, swing_vx, swing_vz; /* m/s */
+  double step_time;
+  double tau[RTC_NJ];
+} rtc_gait_sample;
+
+typedef struct {
+  rtc_params p;
+  rtc_leg_geom leg;
+  rtc_gaitgen gg;
+  int mode;
+  uint32_t faults;
+  int64_t ticks;
+  int torque_sat_count;
+  double mode_time;       /* s in the current mode */
+  double v_filt[3];       /* filtered measured velocity, m/s */
+  double v_int;           /* integral speed correction, m/s */
+  double y_est;           /* lateral position integrated from v, m */
+  double yaw_ref;         /* heading held while walking, rad */
+  double start_off[2][3]; /* per leg: measured - nominal foot position at step start, m */
+  double support_w[2];    /* weight carried by each leg, 0..1 */
+  rtc_tree_state tree;    /* scratch: FK in the heading frame */
+  double rpy[3], rpy_rate[3]; /* torso roll, pitch, yaw (ZYX) and their rates */
+  double tilt;            /* angle of the torso z axis from vertical, rad */
+  double v_now[3];        /* measured velocity, heading frame, m/s */
+  double fz[2];           /* ankle normal load [left, right], N */
+  double shift_t;         /* s into the weight shift before walking */
+  double since_switch;    /* s since the last stance switch */
+  int stop_requested;     /* walking: stand at the next touchdown */
+  double com_stand_x;     /* CoM x relative to the torso at the upright stand pose, m */
+  int capture;            /* capture touchdown offsets on the next walk tick */
+  double foot[2][3];      /* sole positions relative to the torso origin, heading frame */
+  double com[3];          /* CoM relative to the torso origin, heading frame */
+  int contact[2];
+} rtc_controller;
+
+/* Returns 0, or -1 if p is NULL or invalid. */
+int rtc_init(rtc_controller *c, const rtc_params *p);
+/* Back to idle; latched faults are kept (only a RESET request clears them). */
+void rtc_reset(rtc_controller *c);
+/* One control tick. now_us is the controller's clock for the staleness check. */
+void rtc_step(rtc_controller *c, const rtc_request *req, const rtc_sensors *s, int64_t now_us,
+              rtc_output *out);
+
+/* --- Blocks, public for unit tests --- */
+/* Gait library lookup at speed v (m/s) and phase s (0..1), bilinear between library
+ * speeds and phase samples; speeds outside the library clamp to its ends. */
+void rtc_gait_lookup(double v, double s, rtc_gait_sample *out);
+void rtc_gaitgen_init(rtc_gaitgen *g);
+/* Advances the phase; switches stance at touchdown of the swing foot (after
+ * min_phase) or when the phase reaches 1. Returns 1 on a switch. */
+int rtc_gaitgen_step(rtc_gaitgen *g, const rtc_params *p, double v_lookup, int swing_contact);
+
+/* Number of gaits in the library and its static size, bytes. */
+int rtc_gaitlib_count(void);
+unsigned long rtc_gaitlib_bytes(void);
+const rtc_robot_params *rtc_robot(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,61 @@
+/* Inverse Kinematics (sagittal, analytic) and Lateral Adjust: joint targets from the
+ * body / foot targets. */
+#include <math.h>
+
+#include "control.h"
+
+void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const double v[3],
+                     int world_placed, double q[5], double qd[5]) {
+  double s[3], sv[3], fp = 0;
+  if (world_placed) {
+    double R[9];
+    for (int i = 0; i < 9; ++i) R[i] = c->tree.R[0][i];
+    rtc_mat_tvec(R, p, s);
+    rtc_mat_tvec(R, v, sv);
+    fp = -c->rpy[1]; /* sole flat in the world */
+  } else {
+    for (int i = 0; i < 3; ++i) s[i] = p[i], sv[i] = v[i];
+  }
+  s[1] -= c->leg.hip_y[leg];
+  /* The sole and the ankle lie in the leg plane (no ankle roll), so hip roll is exact. */
+  const double r2 = s[1] * s[1] + s[2] * s[2], r = sqrt(r2);
+  q[0] = atan2(s[1], -s[2]);
+  q[1] = 0;
+  const double cf = cos(fp), sf = sin(fp);
+  const double ox = c->leg.sole[0] * cf + c->leg.sole[1] * sf;
+  const double oz = -c->leg.sole[0] * sf + c->leg.sole[1] * cf;
+  const double ankle[2] = {s[0] - ox, -r - oz};
+  rtc_leg_ik(&c->leg, ankle, fp, q + 2);
+  const double av[2] = {sv[0], r > 1e-6 ? -(s[1] * sv[1] + s[2] * sv[2]) / r : 0};
+  qd[0] = r2 > 1e-9 ? (-s[2] * sv[1] + s[1] * sv[2]) / r2 : 0;
+  qd[1] = 0;
+  rtc_leg_ik_vel(&c->leg, q + 2, av, 0, qd + 2);
+}
+
+static void copy_leg(int leg, const double q5[5], const double qd5[5], rtc_targets *t) {
+  for (int k = 0; k < 5; ++k) {
+    t->q[5 * leg + k] = q5[k];
+    t->qd[5 * leg + k] = qd5[k];
+  }
+}
+
+void rtc_stand_targets(rtc_controller *c, double shift, rtc_targets *t) {
+  const double zero[3] = {0, 0, 0};
+  for (int l = 0; l < 2; ++l) {
+    /* CoM over the sole centres (offset measured at the upright stand pose). */
+    const double p[3] = {c->com_stand_x - c->p.stand_com_x, c->leg.hip_y[l] - shift,
+                         -c->p.stand_height};
+    double q5[5], qd5[5];
+    rtc_leg_targets(c, l, p, zero, 0, q5, qd5);
+    copy_leg(l, q5, qd5, t);
+    for (int k = 0; k < 5; ++k) t->tau_ff[5 * l + k] = 0;
+    t->gain_scale[l] = 1;
+  }
+  /* Weight on each foot from where the CoM is between them (lateral). */
+  const double dy = c->foot[0][1] - c->foot[1][1];
+  double wl = fabs(dy) > 1e-3 ? (c->com[1] - c->foot[1][1]) / dy : 0.5;
+  wl = wl < 0 ? 0 : (wl > 1 ? 1 : wl);
+  c->support_w[0] = wl;
+  c->support_w[1] = 1 - wl;
+  t->posture_w[0] = t->posture_w[1] = 0.5;
+}

@@ -1,0 +1,211 @@
+/* rtc_step: Tasks -> safety -> Gait Generation -> IK / Lateral Adjust -> Joint and
+ * Posture Control + gravity compensation -> clamped torque (Fig. 2). */
+#include "rtc/rtc.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "control.h"
+#include "estimate.h"
+#include "internal.h"
+
+void rtc_params_default(rtc_params *p) {
+  static const double kp[5] = {300, 150, 300, 300, 200}, kd[5] = {8, 4, 8, 8, 3};
+  memset(p, 0, sizeof *p);
+  p->dt = 0.001;
+  p->stale_us = 5000;
+  p->kd_damp = 3.0;
+  for (int k = 0; k < 5; ++k) p->kp[k] = kp[k], p->kd[k] = kd[k];
+  p->kp_swing_scale = 0.5;
+  p->kp_att[0] = 150; p->kp_att[1] = 0; p->kp_att[2] = 50;
+  p->kd_att[0] = 10; p->kd_att[1] = 0; p->kd_att[2] = 5;
+  p->stand_height = 0.55;
+  p->stand_com_x = 0.0; /* CoM over the sole centre */
+  p->fz_touchdown = 40;
+  p->min_phase_touchdown = 0.6;
+  p->step_width = 0.06;
+  p->k_lat_v = 1.0;
+  p->k_lat_y = 0.0;
+  p->k_fp_v = 1.0;
+  p->k_v_gait = 0.5;
+  p->k_v_int = 0.3;
+  p->v_filter_tc = 0.05;
+  p->shift_time = 0.8;
+  p->shift_y = 0.04;
+  p->support_blend_time = 0.05;
+  p->blend_time = 0.4;
+  p->use_gait_tau_ff = 0;
+  p->tilt_estop = 0.6;
+  p->q_limit_margin = 0.05;
+  p->torque_sat_ticks = 200;
+}
+
+/* CoM x relative to the torso origin at the nominal upright stand pose. */
+static void stand_com_offset(rtc_controller *c) {
+  const rtc_robot_params *rp = rtc_robot();
+  double q[RTC_NJ] = {0}, com[3];
+  const double zero[3] = {0, 0, 0}, quat[4] = {1, 0, 0, 0};
+  for (int l = 0; l < 2; ++l)
+    for (int k = 0; k < 3; ++k) q[5 * l + 2 + k] = rp->stand_sagittal[k];
+  rtc_tree_fk(rp, zero, quat, q, &c->tree);
+  rtc_tree_com(rp, &c->tree, com);
+  c->com_stand_x = com[0];
+}
+
+int rtc_init(rtc_controller *c, const rtc_params *p) {
+  if (!c || !p || !(p->dt > 0) || rtc_gaitlib_count() < 1) return -1;
+  memset(c, 0, sizeof *c);
+  c->p = *p;
+  rtc_leg_geom_from_robot(rtc_robot(), &c->leg);
+  stand_com_offset(c);
+  rtc_reset(c);
+  return 0;
+}
+
+void rtc_reset(rtc_controller *c) {
+  rtc_gaitgen_init(&c->gg);
+  c->mode = RTC_MODE_IDLE;
+  c->mode_time = 0;
+  c->v_int = 0;
+  c->y_est = 0;
+  c->shift_t = 0;
+  c->since_switch = 0;
+  c->stop_requested = 0;
+  c->torque_sat_count = 0;
+  for (int i = 0; i < 3; ++i) c->v_filt[i] = 0;
+}
+
+static int finite_n(const double *v, int n) {
+  for (int i = 0; i < n; ++i)
+    if (!isfinite(v[i])) return 0;
+  return 1;
+}
+
+/* Checks the inputs; returns the new fault bits (the input is unusable if any is set). */
+static uint32_t input_faults(const rtc_controller *c, const rtc_request *r, const rtc_sensors *s,
+                             int64_t now_us) {
+  uint32_t f = 0;
+  if (!finite_n(s->q, RTC_NJ) || !finite_n(s->qd, RTC_NJ) || !finite_n(s->tau, RTC_NJ) ||
+      !finite_n(s->imu_quat, 4) || !finite_n(s->imu_gyro, 3) || !finite_n(s->imu_accel, 3) ||
+      !finite_n(&s->ankle_force[0][0], 6) || !finite_n(&s->ankle_torque[0][0], 6) ||
+      !finite_n(s->v_world, 3) || !isfinite(r->v_target) || !isfinite(r->y_target))
+    f |= RTC_FAULT_NONFINITE;
+  if (now_us - s->t_us > c->p.stale_us || s->t_us - now_us > c->p.stale_us)
+    f |= RTC_FAULT_STALE_SENSOR;
+  return f;
+}
+
+static uint32_t state_faults(rtc_controller *c, const rtc_sensors *s) {
+  const rtc_robot_params *rp = rtc_robot();
+  uint32_t f = 0;
+  for (int j = 0; j < RTC_NJ; ++j)
+    if (s->q[j] < rp->q_min[j] - c->p.q_limit_margin || s->q[j] > rp->q_max[j] + c->p.q_limit_margin)
+      f |= RTC_FAULT_JOINT_LIMIT;
+  if (c->tilt > c->p.tilt_estop) f |= RTC_FAULT_TILT;
+  return f;
+}
+
+static void set_mode(rtc_controller *c, int m) {
+  if (m == c->mode) return;
+  c->mode = m;
+  c->mode_time = 0;
+}
+
+/* Tasks input: requested mode, with e-stop and faults latched. */
+static void update_mode(rtc_controller *c, const rtc_request *r) {
+  if (r->mode == RTC_MODE_RESET) {
+    c->faults = 0;
+    rtc_reset(c);
+    return;
+  }
+  if (r->mode == RTC_MODE_ESTOP) c->faults |= RTC_FAULT_ESTOP;
+  if (r->mode < RTC_MODE_IDLE || r->mode > RTC_MODE_RESET) c->faults |= RTC_FAULT_BAD_REQUEST;
+  const uint32_t stop = RTC_FAULT_ESTOP | RTC_FAULT_TILT;
+  const uint32_t damp = RTC_FAULT_STALE_SENSOR | RTC_FAULT_NONFINITE | RTC_FAULT_JOINT_LIMIT |
+                        RTC_FAULT_TORQUE_LIMIT;
+  if (c->faults & stop) { set_mode(c, RTC_MODE_ESTOP); return; }
+  if (c->faults & damp) { set_mode(c, RTC_MODE_IDLE); return; }
+  if (r->mode == RTC_MODE_IDLE) set_mode(c, RTC_MODE_IDLE);
+  if (r->mode == RTC_MODE_STAND && c->mode != RTC_MODE_WALK) set_mode(c, RTC_MODE_STAND);
+  if (r->mode == RTC_MODE_STAND && c->mode == RTC_MODE_WALK) c->stop_requested = 1;
+  if (r->mode == RTC_MODE_WALK && c->mode != RTC_MODE_WALK) {
+    set_mode(c, RTC_MODE_WALK);
+    rtc_gaitgen_init(&c->gg);
+    c->shift_t = 0;
+    c->stop_requested = 0;
+    c->yaw_ref = c->rpy[2];
+    c->y_est = 0;
+  }
+}
+
+/* Safe output: no torque, drive-side damping (holds even if commands stop). */
+static void damping(const rtc_controller *c, const rtc_sensors *s, rtc_output *o) {
+  for (int j = 0; j < RTC_NJ; ++j) {
+    o->tau_ff[j] = 0;
+    o->q_des[j] = isfinite(s->q[j]) ? s->q[j] : 0;
+    o->qd_des[j] = 0;
+    o->kp[j] = 0;
+    o->kd[j] = c->p.kd_damp;
+  }
+}
+
+static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
+  if (c->gg.steps == 0 && c->shift_t < c->p.shift_time) {
+    /* Weight shift onto the first stance (left) foot before lifting the right one. */
+    c->shift_t += c->p.dt;
+    double x = c->shift_t / c->p.shift_time;
+    rtc_stand_targets(c, c->p.shift_y * x * x * (3 - 2 * x), t);
+    c->capture = 1;
+    return;
+  }
+  c->v_int += c->p.k_v_int * (r->v_target - c->v_filt[0]) * c->p.dt;
+  c->v_int = c->v_int > 0.3 ? 0.3 : (c->v_int < -0.3 ? -0.3 : c->v_int);
+  const double v_lookup = r->v_target + c->p.k_v_gait * (r->v_target - c->v_filt[0]) + c->v_int;
+  const int swing = 1 - c->gg.stance;
+  c->since_switch += c->p.dt;
+  if (rtc_gaitgen_step(&c->gg, &c->p, v_lookup, c->contact[swing])) {
+    c->since_switch = 0;
+    c->capture = 1;
+    if (c->stop_requested) {
+      set_mode(c, RTC_MODE_STAND);
+      rtc_stand_targets(c, 0, t);
+      return;
+    }
+  }
+  rtc_walk_targets(c, r, t);
+}
+
+static void fill_status(const rtc_controller *c, rtc_output *o) {
+  o->mode = c->mode;
+  o->faults = c->faults;
+  o->stance = c->gg.stance;
+  o->phase = c->gg.phase;
+  o->step_time = c->gg.step_time;
+  o->contact[0] = c->contact[0];
+  o->contact[1] = c->contact[1];
+}
+
+void rtc_step(rtc_controller *c, const rtc_request *r, const rtc_sensors *s, int64_t now_us,
+              rtc_output *o) {
+  c->ticks++;
+  c->mode_time += c->p.dt;
+  c->faults |= input_faults(c, r, s, now_us);
+  if (!(c->faults & (RTC_FAULT_NONFINITE | RTC_FAULT_STALE_SENSOR)) || r->mode == RTC_MODE_RESET) {
+    rtc_estimate(c, s);
+    c->y_est += c->v_filt[1] * c->p.dt;
+    if (c->mode != RTC_MODE_IDLE || r->mode != RTC_MODE_IDLE) c->faults |= state_faults(c, s);
+  }
+  update_mode(c, r);
+  fill_status(c, o);
+  if (c->mode != RTC_MODE_STAND && c->mode != RTC_MODE_WALK) {
+    damping(c, s, o);
+    return;
+  }
+  rtc_targets t;
+  if (c->mode == RTC_MODE_STAND) rtc_stand_targets(c, 0, &t);
+  else walk_tick(c, r, &t);
+  const int sat = rtc_torques(c, s, &t, o);
+  c->torque_sat_count = sat ? c->torque_sat_count + 1 : 0;
+  if (c->torque_sat_count >= c->p.torque_sat_ticks) c->faults |= RTC_FAULT_TORQUE_LIMIT;
+  fill_status(c, o);
+}

@@ -1,0 +1,95 @@
+/* Walking targets: Gait Generation output -> sagittal IK, Lateral Adjust (capture-point
+ * step width), velocity feedback (foot placement and gait lookup speed). */
+#include <math.h>
+
+#include "control.h"
+
+static double smooth01(double x) {
+  x = x < 0 ? 0 : (x > 1 ? 1 : x);
+  return x * x * (3 - 2 * x);
+}
+
+static double clampd(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+/* Lateral Adjust: swing sole y (heading frame, relative to the torso origin). With the
+ * hips 0.15 m apart and no ankle roll, lateral balance comes from where the swing foot
+ * lands: a capture-point rule on the CoM plus a nominal width. */
+static double swing_y(const rtc_controller *c, const rtc_request *req, int st, double omega) {
+  const double side = st == RTC_LEFT ? -1.0 : 1.0; /* the swing foot's side */
+  double y = c->com[1] + side * c->p.step_width + c->p.k_lat_v * c->v_filt[1] / omega -
+             c->p.k_lat_y * (c->y_est - req->y_target);
+  const double d = side * (y - c->foot[st][1]); /* width from the stance foot */
+  if (d < 0.10) y = c->foot[st][1] + side * 0.10; /* the soles must not touch */
+  if (d > 0.35) y = c->foot[st][1] + side * 0.35;
+  return y;
+}
+
+static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_gait_sample *g,
+                    double pst[3], double psw[3]) {
+  const int st = c->gg.stance;
+  const double omega = sqrt(rtc_robot()->gravity / g->body_z);
+  const double dx = c->p.k_fp_v * (c->v_filt[0] - req->v_target) / omega;
+  pst[0] = -g->body_x;
+  pst[1] = c->foot[st][1];
+  pst[2] = -g->body_z;
+  psw[0] = g->swing_x - g->body_x + dx;
+  psw[1] = swing_y(c, req, st, omega);
+  psw[2] = g->swing_z - g->body_z;
+}
+
+/* At a stance switch, remember how far each foot is from its nominal start, and fade
+ * that offset out, so targets do not jump. */
+static void capture_offsets(rtc_controller *c, const rtc_request *req) {
+  rtc_gait_sample g0;
+  double pst[3], psw[3];
+  rtc_gait_lookup(c->gg.v_lookup, 0, &g0);
+  nominal(c, req, &g0, pst, psw);
+  const int st = c->gg.stance, sw = 1 - st;
+  for (int i = 0; i < 3; ++i) {
+    c->start_off[st][i] = c->foot[st][i] - pst[i];
+    c->start_off[sw][i] = c->foot[sw][i] - psw[i];
+  }
+  c->capture = 0;
+}
+
+static void feed_forward(const rtc_controller *c, const rtc_gait_sample *g, rtc_targets *t) {
+  const int st = c->gg.stance;
+  for (int j = 0; j < RTC_NJ; ++j) t->tau_ff[j] = 0;
+  if (!c->p.use_gait_tau_ff) return;
+  for (int k = 0; k < 5; ++k) {
+    const double m = (st == RTC_RIGHT && k < 2) ? -1.0 : 1.0; /* roll, yaw mirror */
+    t->tau_ff[5 * st + k] = m * g->tau[k];
+    t->tau_ff[5 * (1 - st) + k] = m * g->tau[5 + k];
+  }
+}
+
+void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t) {
+  const int st = c->gg.stance, sw = 1 - st;
+  if (c->capture) capture_offsets(c, req);
+  rtc_gait_sample g;
+  rtc_gait_lookup(c->gg.v_lookup, c->gg.phase, &g);
+  double pst[3], psw[3];
+  nominal(c, req, &g, pst, psw);
+  const double fade = 1 - smooth01(c->gg.phase / c->p.blend_time);
+  for (int i = 0; i < 3; ++i) {
+    if (i != 1) pst[i] += fade * c->start_off[st][i];
+    psw[i] += fade * c->start_off[sw][i];
+  }
+  const double vst[3] = {-g.body_vx, 0, -g.body_vz};
+  const double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - g.body_vz};
+  double q5[5], qd5[5];
+  rtc_leg_targets(c, st, pst, vst, 0, q5, qd5);
+  for (int k = 0; k < 5; ++k) t->q[5 * st + k] = q5[k], t->qd[5 * st + k] = qd5[k];
+  rtc_leg_targets(c, sw, psw, vsw, 1, q5, qd5);
+  double yaw_err = atan2(sin(c->rpy[2] - c->yaw_ref), cos(c->rpy[2] - c->yaw_ref));
+  q5[1] = clampd(-yaw_err, -0.3, 0.3); /* swing toe along the held heading */
+  for (int k = 0; k < 5; ++k) t->q[5 * sw + k] = q5[k], t->qd[5 * sw + k] = qd5[k];
+  feed_forward(c, &g, t);
+  const double w = smooth01(c->since_switch / c->p.support_blend_time);
+  c->support_w[st] = c->gg.steps == 0 ? 1.0 : w;
+  c->support_w[sw] = 1 - c->support_w[st];
+  t->gain_scale[st] = 1;
+  t->gain_scale[sw] = c->p.kp_swing_scale;
+  t->posture_w[st] = 1;
+  t->posture_w[sw] = 0;
+}

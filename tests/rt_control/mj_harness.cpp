@@ -1,0 +1,129 @@
+#include "mj_harness.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace rtc_test {
+
+int Harness::sensor_adr(const char* name) {
+  int id = mj_name2id(m_, mjOBJ_SENSOR, name);
+  return id < 0 ? -1 : m_->sensor_adr[id];
+}
+
+std::string Harness::init(const std::string& path, const rtc_params& p) {
+  char err[1000] = "";
+  m_ = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+  if (!m_) return std::string("cannot load model: ") + err;
+  d_ = mj_makeData(m_);
+  int key = mj_name2id(m_, mjOBJ_KEY, "stand");
+  if (key >= 0) mj_resetDataKeyframe(m_, d_, key);
+  mj_forward(m_, d_);
+  adr_q_ = sensor_adr("q_l_hip_roll");
+  adr_qd_ = sensor_adr("qd_l_hip_roll");
+  adr_tau_ = sensor_adr("tau_l_hip_roll");
+  adr_quat_ = sensor_adr("imu_quat");
+  adr_gyro_ = sensor_adr("imu_gyro");
+  adr_acc_ = sensor_adr("imu_accel");
+  adr_f_[0] = sensor_adr("l_ankle_force");
+  adr_f_[1] = sensor_adr("r_ankle_force");
+  adr_t_[0] = sensor_adr("l_ankle_torque");
+  adr_t_[1] = sensor_adr("r_ankle_torque");
+  adr_v_ = sensor_adr("gt_torso_linvel");
+  adr_pos_ = sensor_adr("gt_torso_pos");
+  if (adr_q_ < 0 || adr_f_[1] < 0 || adr_v_ < 0) return "model lacks the expected sensors";
+  if (rtc_init(&ctl_, &p) != 0) return "rtc_init failed";
+  return "";
+}
+
+Harness::~Harness() {
+  if (d_) mj_deleteData(d_);
+  if (m_) mj_deleteModel(m_);
+}
+
+void Harness::read_sensors(rtc_sensors* s) {
+  const mjtNum* sd = d_->sensordata;
+  s->t_us = (int64_t)std::llround(d_->time * 1e6);
+  for (int j = 0; j < RTC_NJ; ++j) {
+    s->q[j] = sd[adr_q_ + j];
+    s->qd[j] = sd[adr_qd_ + j];
+    s->tau[j] = sd[adr_tau_ + j];
+  }
+  for (int i = 0; i < 4; ++i) s->imu_quat[i] = sd[adr_quat_ + i];
+  for (int i = 0; i < 3; ++i) {
+    s->imu_gyro[i] = sd[adr_gyro_ + i];
+    s->imu_accel[i] = sd[adr_acc_ + i];
+    s->v_world[i] = sd[adr_v_ + i];  // ground-truth velocity stands in for the estimator
+    for (int l = 0; l < 2; ++l) {
+      s->ankle_force[l][i] = sd[adr_f_[l] + i];
+      s->ankle_torque[l][i] = sd[adr_t_[l] + i];
+    }
+  }
+}
+
+// MIT-style joint command, evaluated every physics step like a motor driver would.
+void Harness::apply(const rtc_output& o) {
+  for (int j = 0; j < RTC_NJ; ++j) {
+    double q = d_->qpos[7 + j], qd = d_->qvel[6 + j];
+    double t = o.tau_ff[j] + o.kp[j] * (o.q_des[j] - q) + o.kd[j] * (o.qd_des[j] - qd);
+    d_->ctrl[j] = std::fmax(-200.0, std::fmin(200.0, t));
+  }
+}
+
+static double torso_rp(const mjData* d, int which) {
+  double w = d->qpos[3], x = d->qpos[4], y = d->qpos[5], z = d->qpos[6];
+  if (which == 0) return std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
+  double sp = 2 * (w * y - z * x);
+  return std::asin(std::fmax(-1.0, std::fmin(1.0, sp)));
+}
+
+void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
+                  const std::string& csv) {
+  FILE* f = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
+  if (f) std::fprintf(f, "t,mode,faults,stance,phase,x,y,z,roll,pitch,yaw,vx,vy,fzl,fzr,steps,footly,footry,comy,footlx,footrx,comx\n");
+  const int sub = (int)std::lround(ctl_.p.dt / m_->opt.timestep);
+  rtc_sensors s{};
+  rtc_output o{};
+  for (const Phase& ph : phases) {
+    Stats st;
+    rtc_request r{ph.mode, ph.v_target, 0.0};
+    const int n = (int)std::lround(ph.duration / ctl_.p.dt);
+    const int steps0 = ctl_.gg.steps;
+    double vx_sum = 0;
+    for (int k = 0; k < n; ++k) {
+      read_sensors(&s);
+      const int prev_steps = ctl_.gg.steps;
+      const double prev_phase = ctl_.gg.phase;
+      rtc_step(&ctl_, &r, &s, s.t_us, &o);
+      if (ctl_.gg.steps != prev_steps && prev_phase + ctl_.p.dt / ctl_.gg.step_time < 1.0)
+        st.touchdowns++;
+      for (int i = 0; i < sub; ++i) {
+        apply(o);
+        mj_step(m_, d_);
+      }
+      const double z = d_->qpos[2], rl = torso_rp(d_, 0), pt = torso_rp(d_, 1);
+      st.z_min = std::fmin(st.z_min, z), st.z_max = std::fmax(st.z_max, z);
+      st.roll_min = std::fmin(st.roll_min, rl), st.roll_max = std::fmax(st.roll_max, rl);
+      st.pitch_min = std::fmin(st.pitch_min, pt), st.pitch_max = std::fmax(st.pitch_max, pt);
+      if (z < 0.35) st.fell = true;
+      vx_sum += d_->qvel[0];
+      if (f && k % 10 == 0)
+        std::fprintf(f, "%.3f,%d,%u,%d,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.1f,%.1f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
+                     d_->time, o.mode, o.faults, o.stance, o.phase, d_->qpos[0], d_->qpos[1], z,
+                     rl, pt, ctl_.rpy[2], d_->qvel[0], d_->qvel[1], ctl_.fz[0], ctl_.fz[1],
+                     ctl_.gg.steps, ctl_.foot[0][1], ctl_.foot[1][1], ctl_.com[1],
+                     ctl_.foot[0][0], ctl_.foot[1][0], ctl_.com[0]);
+    }
+    st.steps = ctl_.gg.steps - steps0;
+    st.faults = ctl_.faults;
+    st.final_mode = ctl_.mode;
+    st.x_final = d_->qpos[0];
+    st.y_final = d_->qpos[1];
+    st.yaw_final = ctl_.rpy[2];
+    st.vx_mean = n ? vx_sum / n : 0;
+    st.sim_time = d_->time;
+    out->push_back(st);
+  }
+  if (f) std::fclose(f);
+}
+
+}  // namespace rtc_test

@@ -1,0 +1,59 @@
+// In-process closed loop: MuJoCo (models/cosmos.xml) + rtc_core at 1 kHz. The test links
+// MuJoCo; the core never does. Each tick: read the model's sensors into rtc_sensors,
+// rtc_step, apply the MIT-style command for one control period (2 physics steps).
+#pragma once
+#include <mujoco/mujoco.h>
+
+#include <string>
+#include <vector>
+
+extern "C" {
+#include "rtc/rtc.h"
+}
+
+namespace rtc_test {
+
+struct Phase {
+  int mode;         // RTC_MODE_*
+  double duration;  // s
+  double v_target;  // m/s
+};
+
+struct Stats {
+  double z_min = 1e9, z_max = -1e9;        // torso origin height, m
+  double roll_min = 1e9, roll_max = -1e9;  // rad
+  double pitch_min = 1e9, pitch_max = -1e9;
+  double x_final = 0, y_final = 0, yaw_final = 0;
+  double vx_mean = 0;   // mean forward speed over the last phase, m/s
+  int steps = 0;        // stance switches
+  int touchdowns = 0;   // switches triggered by the F/T detector (phase < 1)
+  uint32_t faults = 0;
+  int final_mode = 0;
+  bool fell = false;    // torso origin below 0.35 m
+  double sim_time = 0;
+};
+
+class Harness {
+ public:
+  // Returns "" or an error. params: the controller gains.
+  std::string init(const std::string& model_path, const rtc_params& params);
+  ~Harness();
+  // Runs the phases back to back; per-phase stats in out (one per phase). If csv is
+  // non-empty, logs every 10 ms.
+  void run(const std::vector<Phase>& phases, std::vector<Stats>* out, const std::string& csv = "");
+  mjModel* model() { return m_; }
+  mjData* data() { return d_; }
+  rtc_controller* controller() { return &ctl_; }
+  void read_sensors(rtc_sensors* s);
+
+ private:
+  void apply(const rtc_output& o);
+  int sensor_adr(const char* name);
+  mjModel* m_ = nullptr;
+  mjData* d_ = nullptr;
+  rtc_controller ctl_{};
+  int adr_q_ = 0, adr_qd_ = 0, adr_tau_ = 0, adr_quat_ = 0, adr_gyro_ = 0, adr_acc_ = 0;
+  int adr_f_[2] = {0, 0}, adr_t_[2] = {0, 0}, adr_v_ = 0, adr_pos_ = 0;
+};
+
+}  // namespace rtc_test

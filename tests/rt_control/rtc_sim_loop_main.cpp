@@ -1,0 +1,88 @@
+// rtc_sim_loop: runs the in-process closed loop (MuJoCo + rtc_core) and prints the
+// stats per phase. For tuning: --set name=value overrides a gain (names: see table).
+//   rtc_sim_loop [--stand 10] [--step 10] [--walk 0] [--v 0.2] [--csv log.csv] [--set k=v]...
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "mj_harness.hpp"
+
+namespace {
+struct Named {
+  const char* name;
+  double* v;
+};
+
+bool set_param(rtc_params* p, const char* kv) {
+  const Named t[] = {{"kp0", &p->kp[0]}, {"kp1", &p->kp[1]}, {"kp2", &p->kp[2]},
+                     {"kp3", &p->kp[3]}, {"kp4", &p->kp[4]}, {"kd0", &p->kd[0]},
+                     {"kd1", &p->kd[1]}, {"kd2", &p->kd[2]}, {"kd3", &p->kd[3]},
+                     {"kd4", &p->kd[4]}, {"swing_scale", &p->kp_swing_scale},
+                     {"kp_roll", &p->kp_att[0]}, {"kp_pitch", &p->kp_att[1]},
+                     {"kp_yaw", &p->kp_att[2]}, {"kd_roll", &p->kd_att[0]},
+                     {"kd_pitch", &p->kd_att[1]}, {"kd_yaw", &p->kd_att[2]},
+                     {"stand_height", &p->stand_height}, {"stand_com_x", &p->stand_com_x},
+                     {"fz_td", &p->fz_touchdown}, {"min_phase_td", &p->min_phase_touchdown},
+                     {"step_width", &p->step_width}, {"k_lat_v", &p->k_lat_v},
+                     {"k_lat_y", &p->k_lat_y}, {"k_fp_v", &p->k_fp_v},
+                     {"k_v_gait", &p->k_v_gait}, {"k_v_int", &p->k_v_int},
+                     {"shift_time", &p->shift_time}, {"shift_y", &p->shift_y},
+                     {"blend_time", &p->blend_time}, {"support_blend", &p->support_blend_time},
+                     {"tilt_estop", &p->tilt_estop}, {"v_tc", &p->v_filter_tc}};
+  const char* eq = std::strchr(kv, '=');
+  if (!eq) return false;
+  std::string name(kv, eq - kv);
+  if (name == "ff") {
+    p->use_gait_tau_ff = std::atoi(eq + 1);
+    return true;
+  }
+  for (const Named& n : t)
+    if (name == n.name) {
+      *n.v = std::atof(eq + 1);
+      return true;
+    }
+  return false;
+}
+
+void print(const char* what, const rtc_test::Stats& s) {
+  std::printf("%-6s t=%5.1f z=[%.3f %.3f] roll=[%+.3f %+.3f] pitch=[%+.3f %+.3f] steps=%d "
+              "touchdowns=%d x=%+.3f y=%+.3f yaw=%+.3f vx_mean=%+.3f mode=%d faults=0x%x%s\n",
+              what, s.sim_time, s.z_min, s.z_max, s.roll_min, s.roll_max, s.pitch_min,
+              s.pitch_max, s.steps, s.touchdowns, s.x_final, s.y_final, s.yaw_final, s.vx_mean,
+              s.final_mode, s.faults, s.fell ? " FELL" : "");
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  double stand = 10, step = 10, walk = 0, v = 0.2;
+  std::string csv;
+  rtc_params p;
+  rtc_params_default(&p);
+  for (int i = 1; i < argc; ++i) {
+    const bool has = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--stand") && has) stand = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--step") && has) step = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--walk") && has) walk = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--v") && has) v = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--csv") && has) csv = argv[++i];
+    else if (!std::strcmp(argv[i], "--set") && has && set_param(&p, argv[i + 1])) ++i;
+    else {
+      std::fprintf(stderr, "rtc_sim_loop: bad argument '%s'\n", argv[i]);
+      return 2;
+    }
+  }
+  rtc_test::Harness h;
+  std::string e = h.init(COSMOS_MODEL_DIR "/cosmos.xml", p);
+  if (!e.empty()) {
+    std::fprintf(stderr, "rtc_sim_loop: %s\n", e.c_str());
+    return 1;
+  }
+  std::vector<rtc_test::Phase> ph = {{RTC_MODE_STAND, stand, 0}, {RTC_MODE_WALK, step, 0}};
+  if (walk > 0) ph.push_back({RTC_MODE_WALK, walk, v});
+  std::vector<rtc_test::Stats> st;
+  h.run(ph, &st, csv);
+  const char* names[] = {"stand", "step", "walk"};
+  for (size_t i = 0; i < st.size(); ++i) print(names[i], st[i]);
+  return 0;
+}
