@@ -76,10 +76,15 @@ static double torso_rp(const mjData* d, int which) {
   return std::asin(std::fmax(-1.0, std::fmin(1.0, sp)));
 }
 
+static double body_pitch(const mjModel* m, const mjData* d, const char* name) {
+  const mjtNum* R = d->xmat + 9 * mj_name2id(m, mjOBJ_BODY, name);
+  return std::asin(std::fmax(-1.0, std::fmin(1.0, -R[6])));
+}
+
 void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
                   const std::string& csv) {
   FILE* f = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
-  if (f) std::fprintf(f, "t,mode,faults,stance,phase,x,y,z,roll,pitch,yaw,vx,vy,fzl,fzr,steps,footly,footry,comy,footlx,footrx,comx\n");
+  if (f) std::fprintf(f, "t,mode,faults,stance,phase,x,y,z,roll,pitch,yaw,vx,vy,fzl,fzr,steps,footly,footry,comy,footlx,footrx,comx,lfp,rfp,e_hp,e_kn,e_an,t_hp,t_kn,t_an,t_sw_hp\n");
   const int sub = (int)std::lround(ctl_.p.dt / m_->opt.timestep);
   rtc_sensors s{};
   rtc_output o{};
@@ -107,11 +112,17 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
       if (z < 0.35) st.fell = true;
       vx_sum += d_->qvel[0];
       if (f && k % 10 == 0)
-        std::fprintf(f, "%.3f,%d,%u,%d,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.1f,%.1f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
+        std::fprintf(f, "%.3f,%d,%u,%d,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.1f,%.1f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%.1f,%.1f\n",
                      d_->time, o.mode, o.faults, o.stance, o.phase, d_->qpos[0], d_->qpos[1], z,
                      rl, pt, ctl_.rpy[2], d_->qvel[0], d_->qvel[1], ctl_.fz[0], ctl_.fz[1],
                      ctl_.gg.steps, ctl_.foot[0][1], ctl_.foot[1][1], ctl_.com[1],
-                     ctl_.foot[0][0], ctl_.foot[1][0], ctl_.com[0]);
+                     ctl_.foot[0][0], ctl_.foot[1][0], ctl_.com[0],
+                     body_pitch(m_, d_, "l_foot"), body_pitch(m_, d_, "r_foot"),
+                     o.q_des[5 * o.stance + 2] - s.q[5 * o.stance + 2],
+                     o.q_des[5 * o.stance + 3] - s.q[5 * o.stance + 3],
+                     o.q_des[5 * o.stance + 4] - s.q[5 * o.stance + 4], o.tau_ff[5 * o.stance + 2],
+                     o.tau_ff[5 * o.stance + 3], o.tau_ff[5 * o.stance + 4],
+                     o.tau_ff[5 * (1 - o.stance) + 2]);
     }
     st.steps = ctl_.gg.steps - steps0;
     st.faults = ctl_.faults;

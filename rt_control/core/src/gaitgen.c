@@ -27,6 +27,8 @@ static void sample_one(const rtc_gait *g, double s, rtc_gait_sample *o) {
   o->swing_x = lerp_series(g->swing_x, k, f);
   o->swing_z = lerp_series(g->swing_z, k, f);
   o->swing_pitch = lerp_series(g->swing_pitch, k, f);
+  o->com_x = lerp_series(g->com_x, k, f);
+  o->com_z = lerp_series(g->com_z, k, f);
   o->body_vx = (g->body_x[k + 1] - g->body_x[k]) * rate;
   o->body_vz = (g->body_z[k + 1] - g->body_z[k]) * rate;
   o->swing_vx = (g->swing_x[k + 1] - g->swing_x[k]) * rate;
@@ -38,7 +40,7 @@ static void sample_one(const rtc_gait *g, double s, rtc_gait_sample *o) {
 static void mix(rtc_gait_sample *a, const rtc_gait_sample *b, double w) {
 #define RTC_MIX(f) a->f = a->f * (1 - w) + b->f * w
   RTC_MIX(body_x); RTC_MIX(body_z); RTC_MIX(body_pitch);
-  RTC_MIX(swing_x); RTC_MIX(swing_z); RTC_MIX(swing_pitch);
+  RTC_MIX(swing_x); RTC_MIX(swing_z); RTC_MIX(swing_pitch); RTC_MIX(com_x); RTC_MIX(com_z);
   RTC_MIX(body_vx); RTC_MIX(body_vz); RTC_MIX(swing_vx); RTC_MIX(swing_vz);
   RTC_MIX(step_time);
   for (int j = 0; j < RTC_NJ; ++j) RTC_MIX(tau[j]);

@@ -10,28 +10,28 @@
 #include "internal.h"
 
 void rtc_params_default(rtc_params *p) {
-  static const double kp[5] = {300, 150, 300, 300, 200}, kd[5] = {8, 4, 8, 8, 3};
+  static const double kp[5] = {600, 150, 300, 300, 200}, kd[5] = {8, 4, 8, 8, 3};
   memset(p, 0, sizeof *p);
   p->dt = 0.001;
   p->stale_us = 5000;
   p->kd_damp = 3.0;
   for (int k = 0; k < 5; ++k) p->kp[k] = kp[k], p->kd[k] = kd[k];
-  p->kp_swing_scale = 0.5;
+  p->kp_swing_scale = 1.0;
   p->kp_att[0] = 150; p->kp_att[1] = 0; p->kp_att[2] = 50;
   p->kd_att[0] = 10; p->kd_att[1] = 0; p->kd_att[2] = 5;
   p->stand_height = 0.55;
   p->stand_com_x = 0.0; /* CoM over the sole centre */
   p->fz_touchdown = 40;
   p->min_phase_touchdown = 0.6;
-  p->step_width = 0.06;
-  p->k_lat_v = 1.0;
-  p->k_lat_y = 0.0;
+  p->step_width = 0.07;
+  p->k_lat_v = 1.1;
+  p->k_lat_y = 0.2;
   p->k_fp_v = 1.0;
-  p->k_v_gait = 0.5;
-  p->k_v_int = 0.3;
+  p->k_v_gait = 0.0;
+  p->k_v_int = 0.0;
   p->v_filter_tc = 0.05;
-  p->shift_time = 0.8;
-  p->shift_y = 0.04;
+  p->shift_time = 1.0;
+  p->shift_y = 0.06;
   p->support_blend_time = 0.05;
   p->blend_time = 0.4;
   p->use_gait_tau_ff = 0;

@@ -13,15 +13,24 @@ static double clampd(double x, double lo, double hi) { return x < lo ? lo : (x >
 
 /* Lateral Adjust: swing sole y (heading frame, relative to the torso origin). With the
  * hips 0.15 m apart and no ankle roll, lateral balance comes from where the swing foot
- * lands: a capture-point rule on the CoM plus a nominal width. */
-static double swing_y(const rtc_controller *c, const rtc_request *req, int st, double omega) {
+ * lands. LIP step-width rule: predict the CoM at the end of this step, then place the
+ * foot so that the next step ends with the CoM step_width inside the new stance foot,
+ * the symmetric orbit of stepping in place (deadbeat for the linear pendulum). */
+static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   const double side = st == RTC_LEFT ? -1.0 : 1.0; /* the swing foot's side */
-  double y = c->com[1] + side * c->p.step_width + c->p.k_lat_v * c->v_filt[1] / omega -
-             c->p.k_lat_y * (c->y_est - req->y_target);
-  const double d = side * (y - c->foot[st][1]); /* width from the stance foot */
-  if (d < 0.10) y = c->foot[st][1] + side * 0.10; /* the soles must not touch */
-  if (d > 0.35) y = c->foot[st][1] + side * 0.35;
-  return y;
+  const double h = c->com[2] - c->foot[st][2];
+  const double w = sqrt(rtc_robot()->gravity / (h > 0.2 ? h : 0.2));
+  const double T = c->gg.step_time, rem = (1 - c->gg.phase) * T;
+  const double y = c->com[1] - c->foot[st][1], v = c->v_now[1];
+  const double ch = cosh(w * rem), sh = sinh(w * rem);
+  const double yT = y * ch + v / w * sh, vT = y * w * sh + v * ch;
+  const double y0 = (-side * c->p.step_width - c->p.k_lat_v * vT / w * sinh(w * T)) / cosh(w * T);
+  /* Feet a little toward the side we are on make the CoM fall toward the target. */
+  double p = c->foot[st][1] + yT - y0 + c->p.k_lat_y * (c->y_est - req->y_target);
+  const double d = side * (p - c->foot[st][1]); /* width from the stance foot */
+  if (d < 0.10) p = c->foot[st][1] + side * 0.10; /* the soles must not touch */
+  if (d > 0.40) p = c->foot[st][1] + side * 0.40;
+  return p;
 }
 
 static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_gait_sample *g,
@@ -32,8 +41,10 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
   pst[0] = -g->body_x;
   pst[1] = c->foot[st][1];
   pst[2] = -g->body_z;
-  psw[0] = g->swing_x - g->body_x + dx;
-  psw[1] = swing_y(c, req, st, omega);
+  /* The gait's swing foot relative to its CoM, placed relative to the measured CoM, so a
+   * torso pitch error does not bias the foothold. */
+  psw[0] = c->com[0] + g->swing_x - g->com_x + dx;
+  psw[1] = swing_y(c, req, st);
   psw[2] = g->swing_z - g->body_z;
 }
 

@@ -93,7 +93,7 @@ typedef struct {
 
 /* Gait sample at one phase, LEFT-stance convention, relative to the stance sole. */
 typedef struct {
-  double body_x, body_z, body_pitch, swing_x, swing_z, swing_pitch;
+  double body_x, body_z, body_pitch, swing_x, swing_z, swing_pitch, com_x, com_z;
   double body_vx, body_vz, swing_vx, swing_vz; /* m/s */
   double step_time;
   double tau[RTC_NJ];
