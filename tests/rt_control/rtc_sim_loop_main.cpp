@@ -29,7 +29,7 @@ bool set_param(rtc_params* p, const char* kv) {
                      {"k_v_gait", &p->k_v_gait}, {"k_v_int", &p->k_v_int},
                      {"shift_time", &p->shift_time}, {"shift_y", &p->shift_y},
                      {"blend_time", &p->blend_time}, {"support_blend", &p->support_blend_time},
-                     {"tilt_estop", &p->tilt_estop}, {"v_tc", &p->v_filter_tc}};
+                     {"tilt_estop", &p->tilt_estop}, {"v_accel", &p->v_accel_max}, {"v_tc", &p->v_filter_tc}};
   const char* eq = std::strchr(kv, '=');
   if (!eq) return false;
   std::string name(kv, eq - kv);

@@ -17,8 +17,8 @@ void rtc_params_default(rtc_params *p) {
   p->kd_damp = 3.0;
   for (int k = 0; k < 5; ++k) p->kp[k] = kp[k], p->kd[k] = kd[k];
   p->kp_swing_scale = 1.0;
-  p->kp_att[0] = 150; p->kp_att[1] = 0; p->kp_att[2] = 50;
-  p->kd_att[0] = 10; p->kd_att[1] = 0; p->kd_att[2] = 5;
+  p->kp_att[0] = 150; p->kp_att[1] = 600; p->kp_att[2] = 50;
+  p->kd_att[0] = 10; p->kd_att[1] = 20; p->kd_att[2] = 5;
   p->stand_height = 0.55;
   p->stand_com_x = 0.0; /* CoM over the sole centre */
   p->fz_touchdown = 40;
@@ -28,7 +28,8 @@ void rtc_params_default(rtc_params *p) {
   p->k_lat_y = 0.2;
   p->k_fp_v = 1.0;
   p->k_v_gait = 0.0;
-  p->k_v_int = 0.0;
+  p->k_v_int = 1.0;
+  p->v_accel_max = 0.2;
   p->v_filter_tc = 0.05;
   p->shift_time = 1.0;
   p->shift_y = 0.06;
@@ -67,6 +68,7 @@ void rtc_reset(rtc_controller *c) {
   c->mode = RTC_MODE_IDLE;
   c->mode_time = 0;
   c->v_int = 0;
+  c->v_cmd = 0;
   c->y_est = 0;
   c->shift_t = 0;
   c->since_switch = 0;
@@ -158,9 +160,13 @@ static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
     c->capture = 1;
     return;
   }
-  c->v_int += c->p.k_v_int * (r->v_target - c->v_filt[0]) * c->p.dt;
+  /* Tasks: the speed command follows the target at a bounded acceleration. */
+  const double dv = c->p.v_accel_max * c->p.dt;
+  const double e = r->v_target - c->v_cmd;
+  c->v_cmd += e > dv ? dv : (e < -dv ? -dv : e);
+  c->v_int += c->p.k_v_int * (c->v_cmd - c->v_filt[0]) * c->p.dt;
   c->v_int = c->v_int > 0.3 ? 0.3 : (c->v_int < -0.3 ? -0.3 : c->v_int);
-  const double v_lookup = r->v_target + c->p.k_v_gait * (r->v_target - c->v_filt[0]) + c->v_int;
+  const double v_lookup = c->v_cmd + c->p.k_v_gait * (c->v_cmd - c->v_filt[0]);
   const int swing = 1 - c->gg.stance;
   c->since_switch += c->p.dt;
   if (rtc_gaitgen_step(&c->gg, &c->p, v_lookup, c->contact[swing])) {

@@ -37,7 +37,9 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
                     double pst[3], double psw[3]) {
   const int st = c->gg.stance;
   const double omega = sqrt(rtc_robot()->gravity / g->body_z);
-  const double dx = c->p.k_fp_v * (c->v_filt[0] - req->v_target) / omega;
+  /* Velocity feedback at joint level (Sec. 5.2.1): Raibert-style foot placement on the
+   * speed error, with an integral term that removes the gait's steady speed error. */
+  const double dx = c->p.k_fp_v * (c->v_filt[0] - c->v_cmd - c->v_int) / omega;
   pst[0] = -g->body_x;
   pst[1] = c->foot[st][1];
   pst[2] = -g->body_z;

@@ -68,6 +68,7 @@ typedef struct {
   double k_fp_v;                /* sagittal foot placement gain on (v - v_target) / omega */
   double k_v_gait;              /* gait lookup: v_lookup = v_t + k (v_t - v_meas) */
   double k_v_int;               /* integral speed correction, 1/s */
+  double v_accel_max;           /* Tasks: speed command slew limit, m/s^2 */
   double v_filter_tc;           /* measured-velocity filter time constant, s */
   double shift_time;            /* weight shift before the first step, s */
   double shift_y;               /* torso shift toward the first stance foot, m */
@@ -110,6 +111,7 @@ typedef struct {
   double mode_time;       /* s in the current mode */
   double v_filt[3];       /* filtered measured velocity, m/s */
   double v_int;           /* integral speed correction, m/s */
+  double v_cmd;           /* slew-limited speed command, m/s */
   double y_est;           /* lateral position integrated from v, m */
   double yaw_ref;         /* heading held while walking, rad */
   double start_off[2][3]; /* per leg: measured - nominal foot position at step start, m */
