@@ -16,7 +16,9 @@ static int level_gaits(int idx[RTC_GAIT_MAX]) {
 static double lerp_series(const double *v, int k, double f) { return v[k] * (1 - f) + v[k + 1] * f; }
 
 static void sample_one(const rtc_gait *g, double s, rtc_gait_sample *o) {
-  const double x = s * (RTC_GAIT_NPHASE - 1);
+  double x = s * (RTC_GAIT_NPHASE - 1);
+  const double xr = floor(x + 0.5);
+  if (fabs(x - xr) < 1e-9) x = xr; /* exact at the samples despite rounding in s */
   int k = (int)x;
   if (k > RTC_GAIT_NPHASE - 2) k = RTC_GAIT_NPHASE - 2;
   if (k < 0) k = 0;

@@ -148,6 +148,12 @@ void rtc_gaitgen_init(rtc_gaitgen *g);
  * min_phase) or when the phase reaches 1. Returns 1 on a switch. */
 int rtc_gaitgen_step(rtc_gaitgen *g, const rtc_params *p, double v_lookup, int swing_contact);
 
+/* Inverse Kinematics block: joint targets putting leg's sole at p (heading frame,
+ * relative to the torso origin, m) with velocity v (m/s). world_placed = 1 places the
+ * foot in the heading frame given the measured attitude (swing leg); 0 assumes the torso
+ * upright, which makes the stance leg's PD hold the torso upright (stance legs). */
+void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const double v[3],
+                     int world_placed, double q[5], double qd[5]);
 /* Number of gaits in the library and its static size, bytes. */
 int rtc_gaitlib_count(void);
 unsigned long rtc_gaitlib_bytes(void);

@@ -1,0 +1,51 @@
+// The research risk, closed in-process: MuJoCo + rtc_core at 1 kHz. Ground-truth
+// torso velocity stands in for the estimator (the core takes velocity as an input).
+#include <gtest/gtest.h>
+
+#include "mj_harness.hpp"
+
+namespace {
+
+rtc_test::Harness* make(const rtc_params& p) {
+  auto* h = new rtc_test::Harness;
+  std::string e = h->init(COSMOS_MODEL_DIR "/cosmos.xml", p);
+  EXPECT_EQ(e, "");
+  return h;
+}
+
+void expect_upright(const rtc_test::Stats& s, const char* what) {
+  EXPECT_FALSE(s.fell) << what;
+  EXPECT_GT(s.z_min, 0.50) << what;
+  EXPECT_LT(s.z_max, 0.60) << what;
+  EXPECT_LT(std::max(-s.roll_min, s.roll_max), 0.15) << what;
+  EXPECT_LT(std::max(-s.pitch_min, s.pitch_max), 0.15) << what;
+  EXPECT_EQ(s.faults, 0u) << what;
+}
+
+TEST(ClosedLoopTest, StandsTenSecondsThenStepsInPlaceTenSeconds) {
+  rtc_params p;
+  rtc_params_default(&p);
+  std::unique_ptr<rtc_test::Harness> h(make(p));
+  std::vector<rtc_test::Stats> st;
+  h->run({{RTC_MODE_STAND, 10.0, 0.0}, {RTC_MODE_WALK, 10.0, 0.0}}, &st);
+  ASSERT_EQ(st.size(), 2u);
+  expect_upright(st[0], "stand");
+  EXPECT_EQ(st[0].final_mode, RTC_MODE_STAND);
+  expect_upright(st[1], "step in place");
+  EXPECT_EQ(st[1].final_mode, RTC_MODE_WALK);
+  EXPECT_GE(st[1].steps, 20) << "steps in 10 s";
+  EXPECT_LT(std::fabs(st[1].x_final), 0.2) << "stepping in place stays in place";
+}
+
+TEST(ClosedLoopTest, WalksForwardAtTheTargetSpeed) {
+  rtc_params p;
+  rtc_params_default(&p);
+  std::unique_ptr<rtc_test::Harness> h(make(p));
+  std::vector<rtc_test::Stats> st;
+  h->run({{RTC_MODE_STAND, 1.0, 0.0}, {RTC_MODE_WALK, 2.0, 0.0}, {RTC_MODE_WALK, 10.0, 0.2}}, &st);
+  expect_upright(st[2], "walk 0.2 m/s");
+  EXPECT_GT(st[2].vx_mean, 0.15) << "mean forward speed over 10 s incl. the 1 s ramp";
+  EXPECT_LT(st[2].vx_mean, 0.25);
+}
+
+}  // namespace
