@@ -16,3 +16,9 @@ rtc_gtest(test_kinematics)
 rtc_gtest(test_gaitgen)
 rtc_gtest(test_safety)
 rtc_gtest(test_closed_loop)
+
+# Allocation counting: a shared library linked before libc interposes on every malloc.
+add_library(rtc_alloc_counter SHARED alloc_counter.c)
+add_executable(test_daemon test_daemon.cpp)
+target_link_libraries(test_daemon PRIVATE rtc_alloc_counter rtcd GTest::gtest_main)
+add_test(NAME rt_control.test_daemon COMMAND test_daemon)

@@ -1,0 +1,159 @@
+/* rt_control: the Cosmos controller daemon (rtc_core over LCM). Flags: --help. */
+#define _GNU_SOURCE
+#include <sched.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+
+#include "rtcd.h"
+
+static volatile sig_atomic_t g_stop = 0;
+static void on_signal(int sig) { (void)sig; g_stop = 1; }
+
+static const char *USAGE =
+    "usage: rt_control [options]\n"
+    "  --lockstep              tick once per received STATE (default: real time)\n"
+    "  --realtime              fixed-rate loop on clock_nanosleep(TIMER_ABSTIME)\n"
+    "  --rate HZ               real-time rate (default 1000)\n"
+    "  --priority N            SCHED_FIFO priority 1..99 (default: none)\n"
+    "  --cpu N                 pin to CPU N\n"
+    "  --no-mlock              skip mlockall\n"
+    "  --velocity-source=ground-truth|zero\n"
+    "                          torso velocity input: the simulator's GROUND_TRUTH (sim\n"
+    "                          only, until the estimator is integrated) or zero (stand only)\n"
+    "  --mode idle|stand|walk  request until the first REQUEST message (default idle)\n"
+    "  --stale-ms MS           sensor age that means damping (default 5)\n"
+    "  --telemetry-every N     telemetry every N ticks (default 1)\n"
+    "  --max-ticks N           exit after N ticks\n"
+    "  --timeout-ms MS         lockstep: exit 3 if no STATE for MS (default 0: wait)\n"
+    "  --lcm-url URL           (default udpm://239.255.76.67:7667?ttl=0)\n"
+    "  --prefix P              channel prefix (default COSMOS_)\n";
+
+typedef struct {
+  rtcd_config c;
+  int priority, cpu, mlock, timeout_ms;
+  long long max_ticks;
+} options;
+
+static int parse_mode(const char *s) {
+  if (!strcmp(s, "idle")) return RTC_MODE_IDLE;
+  if (!strcmp(s, "stand")) return RTC_MODE_STAND;
+  if (!strcmp(s, "walk")) return RTC_MODE_WALK;
+  return -1;
+}
+
+static int parse_long(const char *s, long long lo, long long hi, long long *out) {
+  char *end;
+  long long v = strtoll(s, &end, 10);
+  if (!*s || *end || v < lo || v > hi) return -1;
+  *out = v;
+  return 0;
+}
+
+/* Returns 0, 1 for --help, -1 on a bad option (message printed). */
+static int parse(int argc, char **argv, options *o) {
+  for (int i = 1; i < argc; ++i) {
+    const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    long long n;
+    if (!strcmp(a, "--help")) return 1;
+    else if (!strcmp(a, "--lockstep")) o->c.lockstep = 1;
+    else if (!strcmp(a, "--realtime")) o->c.lockstep = 0;
+    else if (!strcmp(a, "--no-mlock")) o->mlock = 0;
+    else if (!strcmp(a, "--velocity-source=ground-truth")) o->c.velocity_source = RTCD_VEL_GROUND_TRUTH;
+    else if (!strcmp(a, "--velocity-source=zero")) o->c.velocity_source = RTCD_VEL_ZERO;
+    else if (v && !strcmp(a, "--rate") && !parse_long(v, 1, 10000, &n)) o->c.period_ns = 1000000000LL / n, ++i;
+    else if (v && !strcmp(a, "--priority") && !parse_long(v, 1, 99, &n)) o->priority = (int)n, ++i;
+    else if (v && !strcmp(a, "--cpu") && !parse_long(v, 0, 1023, &n)) o->cpu = (int)n, ++i;
+    else if (v && !strcmp(a, "--stale-ms") && !parse_long(v, 1, 10000, &n)) o->c.stale_us = n * 1000, ++i;
+    else if (v && !strcmp(a, "--telemetry-every") && !parse_long(v, 0, 1000000, &n)) o->c.telemetry_every = (int)n, ++i;
+    else if (v && !strcmp(a, "--max-ticks") && !parse_long(v, 1, 1LL << 50, &n)) o->max_ticks = n, ++i;
+    else if (v && !strcmp(a, "--timeout-ms") && !parse_long(v, 0, 1 << 30, &n)) o->timeout_ms = (int)n, ++i;
+    else if (v && !strcmp(a, "--mode") && parse_mode(v) >= 0) o->c.initial_mode = parse_mode(v), ++i;
+    else if (v && !strcmp(a, "--lcm-url")) o->c.lcm_url = v, ++i;
+    else if (v && !strcmp(a, "--prefix")) o->c.prefix = v, ++i;
+    else {
+      fprintf(stderr, "rt_control: bad option '%s' (see --help)\n", a);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+/* Real-time setup; each failure is reported and fatal (asked for explicitly). */
+static int setup_realtime(const options *o) {
+  if (o->mlock && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    perror("rt_control: mlockall");
+    return -1;
+  }
+  if (o->cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(o->cpu, &set);
+    if (sched_setaffinity(0, sizeof set, &set) != 0) {
+      perror("rt_control: sched_setaffinity");
+      return -1;
+    }
+  }
+  if (o->priority > 0) {
+    struct sched_param sp = {.sched_priority = o->priority};
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+      perror("rt_control: sched_setscheduler(SCHED_FIFO)");
+      return -1;
+    }
+  }
+  return 0;
+}
+
+static void summary(const rtcd *d, int rc) {
+  fprintf(stderr,
+          "rt_control: exit %d: ticks %lld, deadline misses %lld, rx state %lld (repeats %lld), "
+          "request %lld, ground truth %lld, dropped %lld, faults 0x%x, mode %d\n",
+          rc, (long long)d->ticks, (long long)d->deadline_misses, (long long)d->rx_state,
+          (long long)d->rx_repeats, (long long)d->rx_req, (long long)d->rx_gt,
+          (long long)d->rx_dropped, d->ctl.faults, d->ctl.mode);
+  fprintf(stderr, "rt_control: compute p50 %lld us p99 %lld us max %.1f us (bin upper edges)\n",
+          (long long)rtcd_hist_percentile(&d->compute, 0.5) / 1000,
+          (long long)rtcd_hist_percentile(&d->compute, 0.99) / 1000, d->compute.max_ns / 1e3);
+  if (d->latency.n)
+    fprintf(stderr, "rt_control: wake-up latency p50 %lld us p99 %lld us max %.1f us\n",
+            (long long)rtcd_hist_percentile(&d->latency, 0.5) / 1000,
+            (long long)rtcd_hist_percentile(&d->latency, 0.99) / 1000, d->latency.max_ns / 1e3);
+}
+
+int main(int argc, char **argv) {
+  options o = {{"udpm://239.255.76.67:7667?ttl=0", "COSMOS_", 0, 1000000, RTCD_VEL_ZERO, 1, 5000,
+                RTC_MODE_IDLE},
+               0, -1, 1, 0, 0};
+  int p = parse(argc, argv, &o);
+  if (p > 0) fputs(USAGE, stdout);
+  if (p) return p > 0 ? 0 : 1;
+  if (o.c.velocity_source == RTCD_VEL_ZERO)
+    fprintf(stderr, "rt_control: velocity input is ZERO: standing works, walking needs "
+                    "--velocity-source=ground-truth (simulation) until the estimator is integrated\n");
+  else
+    fprintf(stderr, "rt_control: velocity input is the simulator's GROUND TRUTH (not for hardware)\n");
+  static rtcd d;
+  char err[256];
+  if (rtcd_init(&d, &o.c, err, sizeof err) != 0) {
+    fprintf(stderr, "rt_control: %s\n", err);
+    return 2;
+  }
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  if (!o.c.lockstep && setup_realtime(&o) != 0) return 2;
+  int rc = o.c.lockstep ? rtcd_run_lockstep(&d, &g_stop, o.max_ticks, o.timeout_ms)
+                        : rtcd_run_realtime(&d, &g_stop, o.max_ticks);
+  rtcd_send_damping(&d, 10);
+  summary(&d, rc);
+  rtcd_destroy(&d);
+  if (rc == -2) {
+    fprintf(stderr, "rt_control: lockstep timeout: no STATE for %d ms\n", o.timeout_ms);
+    return 3;
+  }
+  return rc == 0 ? 0 : 1;
+}

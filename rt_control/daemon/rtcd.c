@@ -1,0 +1,269 @@
+/* rt_control daemon core: see rtcd.h. */
+#define _GNU_SOURCE
+#include "rtcd.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+int64_t rtcd_now_ns(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (int64_t)t.tv_sec * 1000000000LL + t.tv_nsec;
+}
+
+void rtcd_hist_add(rtcd_hist *h, int64_t ns) {
+  int64_t us = ns / 1000;
+  int b = 0;
+  while (b < RTCD_HIST_BINS - 1 && us >= (1LL << b)) ++b;
+  h->bins[b]++;
+  h->n++;
+  if (ns > h->max_ns) h->max_ns = ns;
+}
+
+int64_t rtcd_hist_percentile(const rtcd_hist *h, double p) {
+  int64_t want = (int64_t)(p * (double)h->n + 0.5), acc = 0;
+  for (int b = 0; b < RTCD_HIST_BINS; ++b) {
+    acc += h->bins[b];
+    if (acc >= want && acc > 0) return (1LL << b) * 1000;
+  }
+  return h->max_ns;
+}
+
+/* --- Receive: fixed-size types only; wrong size or fingerprint is dropped, counted. --- */
+
+static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *u) {
+  rtcd *d = (rtcd *)u;
+  cosmos_robot_state_t m;
+  if (rb->data_size != (uint32_t)cosmos_robot_state_t_encoded_size(&d->state) ||
+      cosmos_robot_state_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) {
+    d->rx_dropped++;
+    return;
+  }
+  d->rx_state++;
+  if (d->have_state && m.seq == d->last_seq) { /* lockstep re-send of the same state */
+    d->rx_repeats++;
+    return;
+  }
+  d->state = m;
+  d->last_seq = m.seq;
+  d->have_state = 1;
+  d->new_state = 1;
+  d->state_rx_us = rtcd_now_ns() / 1000;
+}
+
+static void on_request(const lcm_recv_buf_t *rb, const char *ch, void *u) {
+  rtcd *d = (rtcd *)u;
+  cosmos_control_request_t m;
+  memset(&m, 0, sizeof m);
+  if (rb->data_size != (uint32_t)cosmos_control_request_t_encoded_size(&m) ||
+      cosmos_control_request_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) {
+    d->rx_dropped++;
+    return;
+  }
+  d->rx_req++;
+  d->req.mode = m.mode;
+  d->req.v_target = m.v_target;
+  d->req.y_target = m.y_target;
+}
+
+static void on_gt(const lcm_recv_buf_t *rb, const char *ch, void *u) {
+  rtcd *d = (rtcd *)u;
+  if (rb->data_size != (uint32_t)cosmos_sim_ground_truth_t_encoded_size(&d->gt) ||
+      cosmos_sim_ground_truth_t_decode(rb->data, 0, (int)rb->data_size, &d->gt) < 0) {
+    d->rx_dropped++;
+    return;
+  }
+  d->rx_gt++;
+}
+
+int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
+  memset(d, 0, sizeof *d);
+  d->cfg = *cfg;
+  rtc_params p;
+  rtc_params_default(&p);
+  p.stale_us = cfg->stale_us;
+  p.dt = 1e-9 * (double)cfg->period_ns;
+  if (rtc_init(&d->ctl, &p) != 0) {
+    snprintf(err, (size_t)errlen, "controller init failed");
+    return -1;
+  }
+  d->req.mode = cfg->initial_mode;
+  snprintf(d->ch_state, sizeof d->ch_state, "%sSTATE", cfg->prefix);
+  snprintf(d->ch_cmd, sizeof d->ch_cmd, "%sCMD", cfg->prefix);
+  snprintf(d->ch_req, sizeof d->ch_req, "%sREQUEST", cfg->prefix);
+  snprintf(d->ch_tel, sizeof d->ch_tel, "%sTELEMETRY", cfg->prefix);
+  snprintf(d->ch_gt, sizeof d->ch_gt, "%sGROUND_TRUTH", cfg->prefix);
+  d->lcm = lcm_create(cfg->lcm_url);
+  if (!d->lcm) {
+    snprintf(err, (size_t)errlen, "cannot open LCM at '%s'", cfg->lcm_url);
+    return -1;
+  }
+  lcm_subscription_t *s1 = lcm_subscribe(d->lcm, d->ch_state, on_state, d);
+  lcm_subscription_t *s2 = lcm_subscribe(d->lcm, d->ch_req, on_request, d);
+  if (!s1 || !s2) {
+    snprintf(err, (size_t)errlen, "LCM subscribe failed");
+    return -1;
+  }
+  lcm_subscription_set_queue_capacity(s1, 4);
+  if (cfg->velocity_source == RTCD_VEL_GROUND_TRUTH &&
+      !lcm_subscribe(d->lcm, d->ch_gt, on_gt, d)) {
+    snprintf(err, (size_t)errlen, "LCM subscribe failed");
+    return -1;
+  }
+  d->last_seq = -1;
+  d->ticked_seq = -1;
+  return 0;
+}
+
+void rtcd_destroy(rtcd *d) {
+  if (d->lcm) lcm_destroy(d->lcm);
+  d->lcm = NULL;
+}
+
+int rtcd_poll(rtcd *d, int timeout_ms) {
+  int n = 0, r = lcm_handle_timeout(d->lcm, timeout_ms);
+  while (r > 0) {
+    ++n;
+    r = lcm_handle_timeout(d->lcm, 0);
+  }
+  return r < 0 ? -1 : n;
+}
+
+/* --- Tick --- */
+
+static void fill_sensors(rtcd *d) {
+  const cosmos_robot_state_t *m = &d->state;
+  rtc_sensors *s = &d->sens;
+  s->t_us = d->state_rx_us;
+  memcpy(s->q, m->q, sizeof s->q);
+  memcpy(s->qd, m->qd, sizeof s->qd);
+  memcpy(s->tau, m->tau, sizeof s->tau);
+  memcpy(s->imu_quat, m->imu_quat, sizeof s->imu_quat);
+  memcpy(s->imu_gyro, m->imu_gyro, sizeof s->imu_gyro);
+  memcpy(s->imu_accel, m->imu_accel, sizeof s->imu_accel);
+  memcpy(s->ankle_force, m->ankle_force, sizeof s->ankle_force);
+  memcpy(s->ankle_torque, m->ankle_torque, sizeof s->ankle_torque);
+  if (d->cfg.velocity_source == RTCD_VEL_GROUND_TRUTH)
+    memcpy(s->v_world, d->gt.base_linvel, sizeof s->v_world);
+  else
+    s->v_world[0] = s->v_world[1] = s->v_world[2] = 0;
+}
+
+static void publish_cmd(rtcd *d) {
+  cosmos_joint_cmd_t c;
+  c.utime = d->state.utime;
+  c.seq = d->state.seq;
+  memcpy(c.tau_ff, d->out.tau_ff, sizeof c.tau_ff);
+  memcpy(c.q_des, d->out.q_des, sizeof c.q_des);
+  memcpy(c.qd_des, d->out.qd_des, sizeof c.qd_des);
+  memcpy(c.kp, d->out.kp, sizeof c.kp);
+  memcpy(c.kd, d->out.kd, sizeof c.kd);
+  int n = cosmos_joint_cmd_t_encode(d->cmd_buf, 0, (int)sizeof d->cmd_buf, &c);
+  if (n > 0) lcm_publish(d->lcm, d->ch_cmd, d->cmd_buf, (unsigned)n);
+}
+
+static void publish_telemetry(rtcd *d) {
+  cosmos_controller_telemetry_t t;
+  memset(&t, 0, sizeof t);
+  t.utime = d->state.utime;
+  t.seq = d->state.seq;
+  t.mode = (int8_t)d->out.mode;
+  t.faults = (int32_t)d->out.faults;
+  t.stance = (int8_t)d->out.stance;
+  t.phase = d->out.phase;
+  t.step_time = d->out.step_time;
+  t.v_target = d->req.v_target;
+  memcpy(t.v_est, d->sens.v_world, sizeof t.v_est);
+  t.contact[0] = (int8_t)d->out.contact[0];
+  t.contact[1] = (int8_t)d->out.contact[1];
+  memcpy(t.q_des, d->out.q_des, sizeof t.q_des);
+  memcpy(t.qd_des, d->out.qd_des, sizeof t.qd_des);
+  memcpy(t.tau_out, d->out.tau_ff, sizeof t.tau_out);
+  t.ticks = d->ticks;
+  t.deadline_misses = d->deadline_misses;
+  t.rx_dropped = d->rx_dropped;
+  t.compute_ns = d->last_compute_ns;
+  t.wake_latency_ns = d->last_latency_ns;
+  memcpy(t.compute_hist, d->compute.bins, sizeof t.compute_hist);
+  memcpy(t.latency_hist, d->latency.bins, sizeof t.latency_hist);
+  int n = cosmos_controller_telemetry_t_encode(d->tel_buf, 0, (int)sizeof d->tel_buf, &t);
+  if (n > 0) lcm_publish(d->lcm, d->ch_tel, d->tel_buf, (unsigned)n);
+}
+
+void rtcd_tick(rtcd *d, int64_t wake_latency_ns) {
+  const int64_t t0 = rtcd_now_ns();
+  if (d->have_state) {
+    fill_sensors(d);
+  } else {
+    d->sens.t_us = -1000000000LL; /* no data yet: stale, so the core damps */
+  }
+  rtc_step(&d->ctl, &d->req, &d->sens, t0 / 1000, &d->out);
+  if (d->req.mode == RTC_MODE_RESET) d->req.mode = RTC_MODE_IDLE; /* reset is one-shot */
+  const int64_t t1 = rtcd_now_ns();
+  d->last_compute_ns = (int32_t)(t1 - t0);
+  d->last_latency_ns = (int32_t)wake_latency_ns;
+  rtcd_hist_add(&d->compute, t1 - t0);
+  d->ticks++;
+  d->ticked_seq = d->state.seq;
+  d->new_state = 0;
+  if (d->have_state) publish_cmd(d);
+  if (d->cfg.telemetry_every > 0 && d->ticks % d->cfg.telemetry_every == 0) publish_telemetry(d);
+}
+
+void rtcd_send_damping(rtcd *d, int n) {
+  for (int j = 0; j < RTC_NJ; ++j) {
+    d->out.tau_ff[j] = 0;
+    d->out.kp[j] = 0;
+    d->out.kd[j] = d->ctl.p.kd_damp;
+    d->out.qd_des[j] = 0;
+  }
+  for (int i = 0; i < n; ++i) publish_cmd(d);
+}
+
+/* --- Loops --- */
+
+static void ts_add_ns(struct timespec *t, int64_t ns) {
+  t->tv_nsec += ns;
+  while (t->tv_nsec >= 1000000000L) {
+    t->tv_nsec -= 1000000000L;
+    t->tv_sec++;
+  }
+}
+
+int rtcd_run_realtime(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks) {
+  struct timespec next;
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  while (!*stop && (max_ticks <= 0 || d->ticks < max_ticks)) {
+    ts_add_ns(&next, d->cfg.period_ns);
+    int r;
+    do r = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL);
+    while (r == EINTR && !*stop);
+    const int64_t deadline = (int64_t)next.tv_sec * 1000000000LL + next.tv_nsec;
+    const int64_t lat = rtcd_now_ns() - deadline;
+    rtcd_hist_add(&d->latency, lat);
+    if (rtcd_poll(d, 0) < 0) return -1;
+    rtcd_tick(d, lat);
+    if (rtcd_now_ns() > deadline + d->cfg.period_ns) {
+      d->deadline_misses++;
+      /* Skip the periods we lost instead of bursting to catch up. */
+      clock_gettime(CLOCK_MONOTONIC, &next);
+    }
+  }
+  return 0;
+}
+
+int rtcd_run_lockstep(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks, int timeout_ms) {
+  int64_t last_rx = rtcd_now_ns();
+  while (!*stop && (max_ticks <= 0 || d->ticks < max_ticks)) {
+    if (rtcd_poll(d, 10) < 0) return -1;
+    if (d->new_state) {
+      rtcd_tick(d, 0);
+      last_rx = rtcd_now_ns();
+    } else if (timeout_ms > 0 && rtcd_now_ns() - last_rx > (int64_t)timeout_ms * 1000000LL) {
+      return -2;
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,76 @@
+/* rt_control daemon core: LCM I/O around rtc_core, the fixed-rate and lockstep loops,
+ * timing histograms. A library so tests can drive the very loop the daemon runs.
+ * Everything after rtcd_init() is allocation-free: messages are fixed-size, decoded into
+ * the struct, encoded into static buffers and sent with raw lcm_publish(). */
+#ifndef RTCD_H
+#define RTCD_H
+#include <lcm/lcm.h>
+#include <signal.h>
+#include <stdint.h>
+
+#include "cosmos_controller_telemetry_t.h"
+#include "cosmos_control_request_t.h"
+#include "cosmos_joint_cmd_t.h"
+#include "cosmos_robot_state_t.h"
+#include "cosmos_sim_ground_truth_t.h"
+#include "rtc/rtc.h"
+
+enum { RTCD_VEL_ZERO = 0, RTCD_VEL_GROUND_TRUTH = 1 };
+#define RTCD_HIST_BINS 16
+
+typedef struct {
+  const char *lcm_url;
+  const char *prefix;
+  int lockstep;            /* 1: tick once per new STATE seq; 0: fixed rate */
+  int64_t period_ns;       /* real-time period */
+  int velocity_source;     /* RTCD_VEL_* */
+  int telemetry_every;     /* publish telemetry every N ticks */
+  int64_t stale_us;        /* sensor age that means damping */
+  int initial_mode;        /* request until the first REQUEST message */
+} rtcd_config;
+
+typedef struct {
+  int64_t n;
+  int64_t max_ns;
+  int32_t bins[RTCD_HIST_BINS]; /* bin i: < 2^i us (last bin: everything above) */
+} rtcd_hist;
+
+typedef struct {
+  rtcd_config cfg;
+  lcm_t *lcm;
+  char ch_state[64], ch_cmd[64], ch_req[64], ch_tel[64], ch_gt[64];
+  rtc_controller ctl;
+  rtc_request req;
+  rtc_sensors sens;
+  rtc_output out;
+  cosmos_robot_state_t state;      /* last decoded STATE */
+  cosmos_sim_ground_truth_t gt;    /* last decoded GROUND_TRUTH */
+  int64_t state_rx_us;             /* monotonic arrival time of the last STATE */
+  int64_t last_seq, ticked_seq;    /* newest STATE seq; the seq last answered */
+  int have_state, new_state;
+  int64_t ticks, deadline_misses, rx_dropped, rx_state, rx_req, rx_gt, rx_repeats;
+  int32_t last_compute_ns, last_latency_ns;
+  rtcd_hist compute, latency;
+  unsigned char cmd_buf[1024], tel_buf[2048];
+} rtcd;
+
+/* Monotonic clock, ns. */
+int64_t rtcd_now_ns(void);
+/* Creates the LCM instance and subscriptions. Returns 0, or -1 with a message in err. */
+int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen);
+void rtcd_destroy(rtcd *d);
+/* Handles pending messages; waits up to timeout_ms for the first. Returns the number
+ * handled, or -1 on an LCM error. */
+int rtcd_poll(rtcd *d, int timeout_ms);
+/* One controller tick with the newest state: step the core, publish CMD (+ telemetry). */
+void rtcd_tick(rtcd *d, int64_t wake_latency_ns);
+/* The loops. They return when *stop is set or after max_ticks (<= 0: no limit); lockstep
+ * also returns -2 if no state came for timeout_ms. Return 0 on a normal stop. */
+int rtcd_run_realtime(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks);
+int rtcd_run_lockstep(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks, int timeout_ms);
+/* Sends n damping commands (answering the newest seq). */
+void rtcd_send_damping(rtcd *d, int n);
+/* Histogram percentile (0..1) as the upper edge of its bin, ns. */
+int64_t rtcd_hist_percentile(const rtcd_hist *h, double p);
+void rtcd_hist_add(rtcd_hist *h, int64_t ns);
+#endif

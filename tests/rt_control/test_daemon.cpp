@@ -1,0 +1,151 @@
+// The daemon's loops over real LCM (udpm on a private port): zero allocations after
+// init over 100,000 ticks, malformed and wrong-fingerprint messages dropped and counted,
+// lockstep answers each seq once.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+
+#include "alloc_counter.h"
+
+extern "C" {
+#include "rtcd.h"
+}
+
+namespace {
+
+class DaemonTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    rtcd_config c{url_, "RTCTEST_", 1, 1000000, RTCD_VEL_GROUND_TRUTH, 1, 5000, RTC_MODE_STAND};
+    char err[256];
+    ASSERT_EQ(rtcd_init(&d, &c, err, sizeof err), 0) << err;
+    std::memset(&st, 0, sizeof st);
+    const rtc_robot_params* rp = rtc_robot();
+    for (int l = 0; l < 2; ++l)
+      for (int k = 0; k < 3; ++k) st.q[5 * l + 2 + k] = rp->stand_sagittal[k];
+    st.imu_quat[0] = 1;
+    st.ankle_force[0][2] = st.ankle_force[1][2] = -130;
+    std::memset(&gt, 0, sizeof gt);
+  }
+  void TearDown() override { rtcd_destroy(&d); }
+  void publish_state(int64_t seq) {
+    st.seq = seq;
+    st.utime = seq * 1000;
+    int n = cosmos_robot_state_t_encode(buf, 0, sizeof buf, &st);
+    lcm_publish(d.lcm, "RTCTEST_STATE", buf, n);
+    gt.seq = seq;
+    n = cosmos_sim_ground_truth_t_encode(buf, 0, sizeof buf, &gt);
+    lcm_publish(d.lcm, "RTCTEST_GROUND_TRUTH", buf, n);
+  }
+  void publish_request(int mode) {
+    cosmos_control_request_t r{};
+    r.mode = (int8_t)mode;
+    int n = cosmos_control_request_t_encode(buf, 0, sizeof buf, &r);
+    lcm_publish(d.lcm, "RTCTEST_REQUEST", buf, n);
+  }
+  // One lockstep tick through the daemon's own loop; republishes if a datagram was lost.
+  bool lockstep_tick(int64_t seq) {
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      publish_state(seq);
+      volatile sig_atomic_t stop = 0;
+      if (rtcd_run_lockstep(&d, &stop, d.ticks + 1, 200) == 0) return true;
+    }
+    return false;
+  }
+  const char* url_ = "udpm://239.255.76.67:7713?ttl=0";
+  static rtcd d;
+  cosmos_robot_state_t st;
+  cosmos_sim_ground_truth_t gt;
+  unsigned char buf[4096];
+};
+rtcd DaemonTest::d;
+
+TEST_F(DaemonTest, LockstepLoopMakesZeroAllocationsOver100000Ticks) {
+  for (int64_t k = 0; k < 100; ++k) ASSERT_TRUE(lockstep_tick(k));  // warm-up after init
+  publish_request(RTC_MODE_WALK);
+  alloc_counter_start();
+  int64_t lost = 0;
+  for (int64_t k = 100; k < 100100; ++k) {
+    if (k % 1000 == 0) publish_request(k % 2000 ? RTC_MODE_WALK : RTC_MODE_STAND);
+    if (!lockstep_tick(k)) ++lost;
+  }
+  alloc_counter_stop();
+  EXPECT_EQ(alloc_counter_allocs(), 0);
+  EXPECT_EQ(alloc_counter_frees(), 0);
+  EXPECT_EQ(lost, 0);
+  EXPECT_GE(d.ticks, 100100);
+  EXPECT_GT(d.rx_req, 0);
+}
+
+TEST_F(DaemonTest, RealtimeLoopMakesZeroAllocations) {
+  for (int64_t k = 0; k < 10; ++k) ASSERT_TRUE(lockstep_tick(k));
+  volatile sig_atomic_t stop = 0;
+  d.cfg.lockstep = 0;
+  rtcd_run_realtime(&d, &stop, d.ticks + 50);  // warm-up
+  alloc_counter_start();
+  rtcd_run_realtime(&d, &stop, d.ticks + 2000);  // 2 s at 1 kHz, going stale: damping path
+  alloc_counter_stop();
+  EXPECT_EQ(alloc_counter_allocs(), 0);
+  EXPECT_GT(d.latency.n, 2000);
+}
+
+TEST_F(DaemonTest, LockstepAnswersEachSeqOnceAndIgnoresRepeats) {
+  ASSERT_TRUE(lockstep_tick(7));
+  const int64_t ticks = d.ticks;
+  publish_state(7);  // the bridge re-sends while it waits
+  rtcd_poll(&d, 100);
+  EXPECT_EQ(d.new_state, 0);
+  EXPECT_EQ(d.rx_repeats, 1);
+  EXPECT_EQ(d.ticks, ticks);
+  EXPECT_EQ(d.ticked_seq, 7);
+}
+
+TEST_F(DaemonTest, MalformedAndWrongFingerprintMessagesAreDroppedAndCounted) {
+  ASSERT_TRUE(lockstep_tick(1));
+  int n = cosmos_robot_state_t_encode(buf, 0, sizeof buf, &st);
+  lcm_publish(d.lcm, "RTCTEST_STATE", buf, n - 3);  // truncated
+  buf[0] ^= 0xff;                                   // wrong fingerprint
+  lcm_publish(d.lcm, "RTCTEST_STATE", buf, n);
+  lcm_publish(d.lcm, "RTCTEST_REQUEST", "garbage", 7);
+  for (int i = 0; i < 20 && d.rx_dropped < 3; ++i) rtcd_poll(&d, 50);
+  EXPECT_EQ(d.rx_dropped, 3);
+  EXPECT_EQ(d.last_seq, 1);
+}
+
+TEST_F(DaemonTest, StandingStateGivesTorqueCommandsAnsweringTheSeq) {
+  ASSERT_TRUE(lockstep_tick(42));
+  EXPECT_EQ(d.out.mode, RTC_MODE_STAND);
+  EXPECT_EQ(d.ticked_seq, 42);
+  double sum = 0;
+  for (double t : d.out.tau_ff) sum += std::fabs(t);
+  EXPECT_GT(sum, 10.0);
+}
+
+// The counter must see allocations, including those inside liblcm: otherwise the zero
+// above would prove nothing.
+TEST(AllocCounterTest, SeesAllocationsInOurCodeAndInsideLcm) {
+  alloc_counter_start();
+  void* volatile p = std::malloc(16);
+  std::free(p);
+  const long ours = alloc_counter_allocs();
+  lcm_t* l = lcm_create("udpm://239.255.76.67:7714?ttl=0");
+  alloc_counter_stop();
+  ASSERT_NE(l, nullptr);
+  lcm_destroy(l);
+  EXPECT_EQ(ours, 1);
+  EXPECT_GT(alloc_counter_allocs(), 1);
+}
+
+TEST(HistogramTest, BinsByLog2OfMicrosecondsAndReportsPercentiles) {
+  rtcd_hist h{};
+  for (int i = 0; i < 99; ++i) rtcd_hist_add(&h, 1500);  // 1.5 us -> bin 1 (< 2 us)
+  rtcd_hist_add(&h, 70000);                             // 70 us -> bin 7 (< 128 us)
+  EXPECT_EQ(h.bins[1], 99);
+  EXPECT_EQ(h.bins[7], 1);
+  EXPECT_EQ(rtcd_hist_percentile(&h, 0.5), 2000);
+  EXPECT_EQ(h.max_ns, 70000);
+}
+
+}  // namespace
