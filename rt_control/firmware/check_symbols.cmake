@@ -1,0 +1,22 @@
+# cmake -DNM=arm-none-eabi-nm -DELF=rtc_firmware.elf -P check_symbols.cmake
+# Fails if the bare-metal image links an allocator or stdio, or lacks the controller.
+execute_process(COMMAND ${NM} ${ELF} OUTPUT_VARIABLE syms RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "nm failed on ${ELF}")
+endif()
+foreach(want rtc_step rtc_init Reset_Handler)
+  if(NOT syms MATCHES "[TtWw] ${want}\n")
+    message(FATAL_ERROR "${ELF} does not contain ${want}: the check would prove nothing")
+  endif()
+endforeach()
+set(bad "")
+foreach(sym malloc free calloc realloc _malloc_r _free_r _calloc_r _realloc_r _sbrk printf
+            fprintf sprintf snprintf vprintf puts putchar _printf_r _vfprintf_r __sfvwrite_r)
+  if(syms MATCHES "[ \t][A-Za-z] ${sym}\n")
+    list(APPEND bad ${sym})
+  endif()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "${ELF} links forbidden symbols: ${bad}")
+endif()
+message(STATUS "${ELF}: no allocator or stdio linked; rtc_step present")
