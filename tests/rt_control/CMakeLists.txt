@@ -22,3 +22,17 @@ add_library(rtc_alloc_counter SHARED alloc_counter.c)
 add_executable(test_daemon test_daemon.cpp)
 target_link_libraries(test_daemon PRIVATE rtc_alloc_counter rtcd GTest::gtest_main)
 add_test(NAME rt_control.test_daemon COMMAND test_daemon)
+
+# The LCM closed loop with sim_bridge (another part): only when its target exists.
+if(TARGET sim_bridge)
+  add_executable(test_lcm_closed_loop test_lcm_closed_loop.cpp)
+  target_compile_definitions(test_lcm_closed_loop PRIVATE
+    COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}" RTC_CONTROL_BIN="$<TARGET_FILE:rt_control>"
+    SIM_BRIDGE_BIN="$<TARGET_FILE:sim_bridge>")
+  target_link_libraries(test_lcm_closed_loop PRIVATE cosmos_lcm_c GTest::gtest_main)
+  add_dependencies(test_lcm_closed_loop rt_control sim_bridge)
+  add_test(NAME rt_control.test_lcm_closed_loop COMMAND test_lcm_closed_loop)
+  set_tests_properties(rt_control.test_lcm_closed_loop PROPERTIES TIMEOUT 120)
+else()
+  message(WARNING "rt_control: sim_bridge target missing: LCM closed-loop test NOT built")
+endif()
