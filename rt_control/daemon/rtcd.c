@@ -78,6 +78,31 @@ static void on_gt(const lcm_recv_buf_t *rb, const char *ch, void *u) {
   d->rx_gt++;
 }
 
+/* LCM's UDP receiver takes a buffer per datagram from a free list and mallocs a new one
+ * when the list is empty, so the first burst of N pending datagrams allocates N buffers.
+ * Grow that pool at init with a burst to ourselves, so the loop only reuses buffers. */
+static void on_prime(const lcm_recv_buf_t *rb, const char *ch, void *u) { ++*(int *)u; }
+
+static int prime_receive_pool(rtcd *d, char *err, int errlen) {
+  char ch[80];
+  snprintf(ch, sizeof ch, "%sRTCD_PRIME", d->cfg.prefix);
+  static int got;
+  got = 0;
+  lcm_subscription_t *s = lcm_subscribe(d->lcm, ch, on_prime, &got);
+  if (!s) {
+    snprintf(err, (size_t)errlen, "LCM subscribe failed");
+    return -1;
+  }
+  lcm_subscription_set_queue_capacity(s, RTCD_PRIME_BURST);
+  for (int i = 0; i < RTCD_PRIME_BURST; ++i) lcm_publish(d->lcm, ch, d->tel_buf, sizeof d->tel_buf / 2);
+  const struct timespec pause = {0, 100000000L}; /* let the receiver queue all of them */
+  nanosleep(&pause, NULL);
+  const int64_t until = rtcd_now_ns() + 500000000LL;
+  while (got < RTCD_PRIME_BURST && rtcd_now_ns() < until) lcm_handle_timeout(d->lcm, 20);
+  lcm_unsubscribe(d->lcm, s);
+  return 0;
+}
+
 int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   memset(d, 0, sizeof *d);
   d->cfg = *cfg;
@@ -114,7 +139,7 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   }
   d->last_seq = -1;
   d->ticked_seq = -1;
-  return 0;
+  return prime_receive_pool(d, err, errlen);
 }
 
 void rtcd_destroy(rtcd *d) {
@@ -128,6 +153,7 @@ int rtcd_poll(rtcd *d, int timeout_ms) {
     ++n;
     r = lcm_handle_timeout(d->lcm, 0);
   }
+  if (r < 0 && errno == EINTR) return n; /* a signal (SIGINT, SIGTERM) woke the wait */
   return r < 0 ? -1 : n;
 }
 
@@ -136,7 +162,9 @@ int rtcd_poll(rtcd *d, int timeout_ms) {
 static void fill_sensors(rtcd *d) {
   const cosmos_robot_state_t *m = &d->state;
   rtc_sensors *s = &d->sens;
-  s->t_us = d->state_rx_us;
+  /* Real time: the age is wall time since arrival. Lockstep: the simulator waits for us,
+   * so the sample is as old as its simulated time says (the core sees zero age). */
+  s->t_us = d->cfg.lockstep ? m->utime : d->state_rx_us;
   memcpy(s->q, m->q, sizeof s->q);
   memcpy(s->qd, m->qd, sizeof s->qd);
   memcpy(s->tau, m->tau, sizeof s->tau);
@@ -199,7 +227,8 @@ void rtcd_tick(rtcd *d, int64_t wake_latency_ns) {
   } else {
     d->sens.t_us = -1000000000LL; /* no data yet: stale, so the core damps */
   }
-  rtc_step(&d->ctl, &d->req, &d->sens, t0 / 1000, &d->out);
+  const int64_t now_us = d->cfg.lockstep && d->have_state ? d->state.utime : t0 / 1000;
+  rtc_step(&d->ctl, &d->req, &d->sens, now_us, &d->out);
   if (d->req.mode == RTC_MODE_RESET) d->req.mode = RTC_MODE_IDLE; /* reset is one-shot */
   const int64_t t1 = rtcd_now_ns();
   d->last_compute_ns = (int32_t)(t1 - t0);

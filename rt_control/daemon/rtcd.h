@@ -17,6 +17,7 @@
 
 enum { RTCD_VEL_ZERO = 0, RTCD_VEL_GROUND_TRUTH = 1 };
 #define RTCD_HIST_BINS 16
+#define RTCD_PRIME_BURST 64 /* datagrams sent to ourselves at init (see rtcd.c) */
 
 typedef struct {
   const char *lcm_url;

@@ -54,7 +54,7 @@ class DaemonTest : public ::testing::Test {
     }
     return false;
   }
-  const char* url_ = "udpm://239.255.76.67:7713?ttl=0";
+  const char* url_ = "udpm://239.255.76.67:7791?ttl=0";  // rt_control tests: 7790-7799
   static rtcd d;
   cosmos_robot_state_t st;
   cosmos_sim_ground_truth_t gt;
@@ -63,8 +63,10 @@ class DaemonTest : public ::testing::Test {
 rtcd DaemonTest::d;
 
 TEST_F(DaemonTest, LockstepLoopMakesZeroAllocationsOver100000Ticks) {
-  for (int64_t k = 0; k < 100; ++k) ASSERT_TRUE(lockstep_tick(k));  // warm-up after init
+  // Warm-up after init. LCM's receive thread allocates (g_regex) the first time it sees a
+  // channel name, so every channel is seen before counting starts.
   publish_request(RTC_MODE_WALK);
+  for (int64_t k = 0; k < 100; ++k) ASSERT_TRUE(lockstep_tick(k));
   alloc_counter_start();
   int64_t lost = 0;
   for (int64_t k = 100; k < 100100; ++k) {
@@ -130,7 +132,7 @@ TEST(AllocCounterTest, SeesAllocationsInOurCodeAndInsideLcm) {
   void* volatile p = std::malloc(16);
   std::free(p);
   const long ours = alloc_counter_allocs();
-  lcm_t* l = lcm_create("udpm://239.255.76.67:7714?ttl=0");
+  lcm_t* l = lcm_create("udpm://239.255.76.67:7792?ttl=0");
   alloc_counter_stop();
   ASSERT_NE(l, nullptr);
   lcm_destroy(l);
