@@ -271,6 +271,8 @@ int rtcd_run_realtime(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks) {
     while (r == EINTR && !*stop);
     const int64_t deadline = (int64_t)next.tv_sec * 1000000000LL + next.tv_nsec;
     const int64_t lat = rtcd_now_ns() - deadline;
+    if (d->latency_samples && d->latency.n < d->latency_cap)
+      d->latency_samples[d->latency.n] = (int32_t)lat;
     rtcd_hist_add(&d->latency, lat);
     if (rtcd_poll(d, 0) < 0) return -1;
     rtcd_tick(d, lat);

@@ -53,6 +53,8 @@ typedef struct {
   int32_t last_compute_ns, last_latency_ns;
   rtcd_hist compute, latency;
   unsigned char cmd_buf[1024], tel_buf[2048];
+  int32_t *latency_samples; /* optional caller-owned array for exact percentiles (bench) */
+  int64_t latency_cap;      /* its length */
 } rtcd;
 
 /* Monotonic clock, ns. */

@@ -36,3 +36,7 @@ if(TARGET sim_bridge)
 else()
   message(WARNING "rt_control: sim_bridge target missing: LCM closed-loop test NOT built")
 endif()
+
+add_executable(rtc_bench rtc_bench.cpp)
+target_compile_definitions(rtc_bench PRIVATE COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}")
+target_link_libraries(rtc_bench PRIVATE rtc_mj_harness rtcd)
