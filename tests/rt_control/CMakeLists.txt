@@ -40,3 +40,9 @@ endif()
 add_executable(rtc_bench rtc_bench.cpp)
 target_compile_definitions(rtc_bench PRIVATE COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}")
 target_link_libraries(rtc_bench PRIVATE rtc_mj_harness rtcd)
+
+add_executable(test_gaitlib_writer test_gaitlib_writer.cpp)
+target_compile_definitions(test_gaitlib_writer PRIVATE COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}"
+  COSMOS_SOURCE_DIR="${COSMOS_SOURCE_DIR}" CMAKE_BIN="${CMAKE_COMMAND}")
+target_link_libraries(test_gaitlib_writer PRIVATE cosmos_bootstrap_gaits rtc_gaitlib GTest::gtest_main)
+add_test(NAME rt_control.test_gaitlib_writer COMMAND test_gaitlib_writer)
