@@ -20,9 +20,9 @@ static const char *USAGE =
     "  --priority N            SCHED_FIFO priority 1..99 (default: none)\n"
     "  --cpu N                 pin to CPU N\n"
     "  --no-mlock              skip mlockall\n"
-    "  --velocity-source=ground-truth|zero\n"
-    "                          torso velocity input: the simulator's GROUND_TRUTH (sim\n"
-    "                          only, until the estimator is integrated) or zero (stand only)\n"
+    "  --velocity-source=estimator|ground-truth|zero\n"
+    "                          torso velocity input: the contact-aided InEKF (default), the\n"
+    "                          simulator's GROUND_TRUTH (simulation only), or zero\n"
     "  --mode idle|stand|walk  request until the first REQUEST message (default idle)\n"
     "  --stale-ms MS           sensor age that means damping (default 5)\n"
     "  --telemetry-every N     telemetry every N ticks (default 1)\n"
@@ -63,6 +63,7 @@ static int parse(int argc, char **argv, options *o) {
     else if (!strcmp(a, "--no-mlock")) o->mlock = 0;
     else if (!strcmp(a, "--velocity-source=ground-truth")) o->c.velocity_source = RTCD_VEL_GROUND_TRUTH;
     else if (!strcmp(a, "--velocity-source=zero")) o->c.velocity_source = RTCD_VEL_ZERO;
+    else if (!strcmp(a, "--velocity-source=estimator")) o->c.velocity_source = RTCD_VEL_ESTIMATOR;
     else if (v && !strcmp(a, "--rate") && !parse_long(v, 1, 10000, &n)) o->c.period_ns = 1000000000LL / n, ++i;
     else if (v && !strcmp(a, "--priority") && !parse_long(v, 1, 99, &n)) o->priority = (int)n, ++i;
     else if (v && !strcmp(a, "--cpu") && !parse_long(v, 0, 1023, &n)) o->cpu = (int)n, ++i;
@@ -123,16 +124,15 @@ static void summary(const rtcd *d, int rc) {
 }
 
 int main(int argc, char **argv) {
-  options o = {{"udpm://239.255.76.67:7667?ttl=0", "COSMOS_", 0, 1000000, RTCD_VEL_ZERO, 1, 5000,
+  options o = {{"udpm://239.255.76.67:7667?ttl=0", "COSMOS_", 0, 1000000, RTCD_VEL_ESTIMATOR, 1, 5000,
                 RTC_MODE_IDLE},
                0, -1, 1, 0, 0};
   int p = parse(argc, argv, &o);
   if (p > 0) fputs(USAGE, stdout);
   if (p) return p > 0 ? 0 : 1;
   if (o.c.velocity_source == RTCD_VEL_ZERO)
-    fprintf(stderr, "rt_control: velocity input is ZERO: standing works, walking needs "
-                    "--velocity-source=ground-truth (simulation) until the estimator is integrated\n");
-  else
+    fprintf(stderr, "rt_control: velocity input is ZERO: standing only\n");
+  else if (o.c.velocity_source == RTCD_VEL_GROUND_TRUTH)
     fprintf(stderr, "rt_control: velocity input is the simulator's GROUND TRUTH (not for hardware)\n");
   static rtcd d;
   char err[256];

@@ -115,6 +115,10 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
     return -1;
   }
   d->req.mode = cfg->initial_mode;
+  if (rtcd_velest_init(&d->est) != 0) {
+    snprintf(err, (size_t)errlen, "estimator init failed");
+    return -1;
+  }
   snprintf(d->ch_state, sizeof d->ch_state, "%sSTATE", cfg->prefix);
   snprintf(d->ch_cmd, sizeof d->ch_cmd, "%sCMD", cfg->prefix);
   snprintf(d->ch_req, sizeof d->ch_req, "%sREQUEST", cfg->prefix);
@@ -175,6 +179,8 @@ static void fill_sensors(rtcd *d) {
   memcpy(s->ankle_torque, m->ankle_torque, sizeof s->ankle_torque);
   if (d->cfg.velocity_source == RTCD_VEL_GROUND_TRUTH)
     memcpy(s->v_world, d->gt.base_linvel, sizeof s->v_world);
+  else if (d->cfg.velocity_source == RTCD_VEL_ESTIMATOR)
+    rtcd_velest_step(&d->est, s, s->v_world); /* non-finite input: NaN -> controller faults */
   else
     s->v_world[0] = s->v_world[1] = s->v_world[2] = 0;
 }

@@ -14,8 +14,9 @@
 #include "cosmos_robot_state_t.h"
 #include "cosmos_sim_ground_truth_t.h"
 #include "rtc/rtc.h"
+#include "rtcd_velest.h"
 
-enum { RTCD_VEL_ZERO = 0, RTCD_VEL_GROUND_TRUTH = 1 };
+enum { RTCD_VEL_ZERO = 0, RTCD_VEL_GROUND_TRUTH = 1, RTCD_VEL_ESTIMATOR = 2 };
 #define RTCD_HIST_BINS 16
 #define RTCD_PRIME_BURST 64 /* datagrams sent to ourselves at init (see rtcd.c) */
 
@@ -41,6 +42,7 @@ typedef struct {
   lcm_t *lcm;
   char ch_state[64], ch_cmd[64], ch_req[64], ch_tel[64], ch_gt[64];
   rtc_controller ctl;
+  rtcd_velest est;                 /* InEKF velocity (RTCD_VEL_ESTIMATOR) */
   rtc_request req;
   rtc_sensors sens;
   rtc_output out;

@@ -9,6 +9,7 @@
 
 extern "C" {
 #include "rtc/rtc.h"
+#include "rtcd_velest.h"
 }
 
 namespace rtc_test {
@@ -45,6 +46,12 @@ class Harness {
   mjData* data() { return d_; }
   rtc_controller* controller() { return &ctl_; }
   void read_sensors(rtc_sensors* s);
+  // true: the velocity input comes from the invariant EKF (rtcd_velest) fed with the
+  // model's IMU, joint and ankle F/T sensors; false: MuJoCo's ground truth.
+  bool use_estimator = false;
+  bool shadow_estimator = false;  // run the estimator, measure its error, feed ground truth
+  double v_err_max = 0, v_err_sum2 = 0;  // estimator - ground truth, horizontal, m/s
+  long v_err_n = 0;
 
  private:
   void apply(const rtc_output& o);
@@ -52,6 +59,7 @@ class Harness {
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   rtc_controller ctl_{};
+  rtcd_velest est_{};
   int adr_q_ = 0, adr_qd_ = 0, adr_tau_ = 0, adr_quat_ = 0, adr_gyro_ = 0, adr_acc_ = 0;
   int adr_f_[2] = {0, 0}, adr_t_[2] = {0, 0}, adr_v_ = 0, adr_pos_ = 0;
 };

@@ -3,7 +3,9 @@
 //   rtc_sim_loop [--stand 10] [--step 10] [--walk 0] [--v 0.2] [--csv log.csv] [--set k=v]...
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <cstring>
+#include <algorithm>
 #include <string>
 
 #include "mj_harness.hpp"
@@ -57,6 +59,7 @@ void print(const char* what, const rtc_test::Stats& s) {
 int main(int argc, char** argv) {
   double stand = 10, step = 10, walk = 0, v = 0.2;
   std::string csv;
+  bool use_est = false, shadow = false;
   rtc_params p;
   rtc_params_default(&p);
   for (int i = 1; i < argc; ++i) {
@@ -66,6 +69,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--walk") && has) walk = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--v") && has) v = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--csv") && has) csv = argv[++i];
+    else if (!std::strcmp(argv[i], "--estimator")) use_est = true;
+    else if (!std::strcmp(argv[i], "--estimator-shadow")) shadow = true;
     else if (!std::strcmp(argv[i], "--set") && has && set_param(&p, argv[i + 1])) ++i;
     else {
       std::fprintf(stderr, "rtc_sim_loop: bad argument '%s'\n", argv[i]);
@@ -78,11 +83,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rtc_sim_loop: %s\n", e.c_str());
     return 1;
   }
+  h.use_estimator = use_est;
+  h.shadow_estimator = shadow;
   std::vector<rtc_test::Phase> ph = {{RTC_MODE_STAND, stand, 0}, {RTC_MODE_WALK, step, 0}};
   if (walk > 0) ph.push_back({RTC_MODE_WALK, walk, v});
   std::vector<rtc_test::Stats> st;
   h.run(ph, &st, csv);
   const char* names[] = {"stand", "step", "walk"};
   for (size_t i = 0; i < st.size(); ++i) print(names[i], st[i]);
+  if (use_est || shadow)
+    std::printf("velocity from the InEKF: horizontal error vs ground truth rms %.3f max %.3f m/s\n",
+                std::sqrt(h.v_err_sum2 / std::max(1L, h.v_err_n)), h.v_err_max);
   return 0;
 }

@@ -2,6 +2,8 @@
 // torso velocity stands in for the estimator (the core takes velocity as an input).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mj_harness.hpp"
 
 namespace {
@@ -35,6 +37,21 @@ TEST(ClosedLoopTest, StandsTenSecondsThenStepsInPlaceTenSeconds) {
   EXPECT_EQ(st[1].final_mode, RTC_MODE_WALK);
   EXPECT_GE(st[1].steps, 20) << "steps in 10 s";
   EXPECT_LT(std::fabs(st[1].x_final), 0.2) << "stepping in place stays in place";
+}
+
+TEST(ClosedLoopTest, StandsStepsAndWalksWithTheEstimatedVelocity) {
+  rtc_params p;
+  rtc_params_default(&p);
+  std::unique_ptr<rtc_test::Harness> h(make(p));
+  h->use_estimator = true;  // rtcd_velest (InEKF) from IMU, joints and ankle F/T only
+  std::vector<rtc_test::Stats> st;
+  h->run({{RTC_MODE_STAND, 5.0, 0.0}, {RTC_MODE_WALK, 10.0, 0.0}, {RTC_MODE_WALK, 5.0, 0.2}}, &st);
+  expect_upright(st[0], "stand");
+  expect_upright(st[1], "step in place");
+  EXPECT_GE(st[1].steps, 20);
+  expect_upright(st[2], "walk 0.2 m/s");
+  EXPECT_GT(st[2].x_final - st[1].x_final, 0.4) << "walked forward";
+  EXPECT_LT(std::sqrt(h->v_err_sum2 / h->v_err_n), 0.03) << "estimator rms error, m/s";
 }
 
 TEST(ClosedLoopTest, WalksForwardAtTheTargetSpeed) {

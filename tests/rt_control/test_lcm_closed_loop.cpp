@@ -1,5 +1,5 @@
-// The whole loop over LCM: sim_bridge (lockstep) <-> rt_control (lockstep,
-// --velocity-source=ground-truth) as separate processes. Stand 10 s, then step in place
+// The whole loop over LCM: sim_bridge (lockstep) <-> rt_control (lockstep, velocity from
+// the invariant EKF, the default) as separate processes. Stand 10 s, then step in place
 // 10 s: the torso must stay up and the controller must not e-stop or fault.
 #include <gtest/gtest.h>
 #include <lcm/lcm.h>
@@ -80,7 +80,7 @@ TEST(LcmClosedLoopTest, SimBridgeAndRtControlStandTenSecondsThenStepInPlaceTenSe
   Watch w;
   lcm_subscribe(l, (std::string(kPrefix) + "GROUND_TRUTH").c_str(), on_gt, &w);
   lcm_subscribe(l, (std::string(kPrefix) + "TELEMETRY").c_str(), on_tel, &w);
-  pid_t ctl = spawn({RTC_CONTROL_BIN, "--lockstep", "--velocity-source=ground-truth", "--mode",
+  pid_t ctl = spawn({RTC_CONTROL_BIN, "--lockstep", "--mode",
                      "stand", "--lcm-url", kUrl, "--prefix", kPrefix, "--telemetry-every", "10"});
   usleep(200000);
   pid_t sim = spawn({SIM_BRIDGE_BIN, "--model", COSMOS_MODEL_DIR "/cosmos.xml", "--duration",
