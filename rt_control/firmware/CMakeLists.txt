@@ -10,20 +10,28 @@ if(NOT ARM_GCC OR NOT ARM_NM)
 endif()
 set(_elf ${CMAKE_CURRENT_BINARY_DIR}/rtc_firmware.elf)
 set(_src ${CMAKE_CURRENT_SOURCE_DIR}/fw_main.c ${RTC_CORE_SOURCES} ${RTC_KIN_SOURCES})
+set(_inc -I${CMAKE_SOURCE_DIR}/rt_control/core/include -I${CMAKE_SOURCE_DIR}/rt_control/core/src
+         -I${CMAKE_SOURCE_DIR}/rt_control/gaitlib)
+# With the estimator present, the image runs the velocity input too (daemon's rtcd_velest).
+set(_with_est OFF)
+if(RTC_ESTIMATOR_SOURCES)
+  set(_with_est ON)
+  list(APPEND _src ${RTC_ESTIMATOR_SOURCES} ${CMAKE_SOURCE_DIR}/rt_control/daemon/rtcd_velest.c)
+  list(APPEND _inc -I${CMAKE_SOURCE_DIR}/rt_control/estimator -I${CMAKE_SOURCE_DIR}/rt_control/daemon
+                   -DRTC_FW_WITH_ESTIMATOR=1)
+endif()
 set(_flags -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb -std=c11 -O2 -Wall
            -ffunction-sections -fdata-sections --specs=nano.specs -nostartfiles
            -Wl,--gc-sections -Wl,-T,${CMAKE_CURRENT_SOURCE_DIR}/cortex_m7.ld
            -Wl,-Map,${CMAKE_CURRENT_BINARY_DIR}/rtc_firmware.map)
 add_custom_command(
   OUTPUT ${_elf}
-  COMMAND ${ARM_GCC} ${_flags} -I${CMAKE_SOURCE_DIR}/rt_control/core/include
-          -I${CMAKE_SOURCE_DIR}/rt_control/core/src -I${CMAKE_SOURCE_DIR}/rt_control/gaitlib
-          ${_src} -lm -o ${_elf}
+  COMMAND ${ARM_GCC} ${_flags} ${_inc} ${_src} -lm -o ${_elf}
   COMMAND ${ARM_SIZE} ${_elf}
   DEPENDS ${_src} ${CMAKE_CURRENT_SOURCE_DIR}/cortex_m7.ld rtc_gaitlib_hash_check
           ${CMAKE_SOURCE_DIR}/rt_control/gaitlib/cosmos_gaitlib.h
   COMMENT "arm-none-eabi-gcc: bare-metal Cortex-M7 image of rtc_core")
 add_custom_target(rtc_firmware ALL DEPENDS ${_elf})
 add_test(NAME rt_control.firmware_links_no_malloc_free_printf
-         COMMAND ${CMAKE_COMMAND} -DNM=${ARM_NM} -DELF=${_elf}
+         COMMAND ${CMAKE_COMMAND} -DNM=${ARM_NM} -DELF=${_elf} -DWANT_ESTIMATOR=${_with_est}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.cmake)
