@@ -111,6 +111,9 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
       rtc_step(&ctl_, &r, &s, s.t_us, &o);
       if (ctl_.gg.steps != prev_steps && prev_phase + ctl_.p.dt / ctl_.gg.step_time < 1.0)
         st.touchdowns++;
+      const double tp = k * ctl_.p.dt;
+      const bool pushing = tp >= ph.push_at && tp < ph.push_at + ph.push_for;
+      for (int i = 0; i < 3; ++i) d_->xfrc_applied[6 + i] = pushing ? ph.push[i] : 0.0;
       for (int i = 0; i < sub; ++i) {
         apply(o);
         mj_step(m_, d_);

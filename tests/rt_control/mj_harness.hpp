@@ -18,6 +18,8 @@ struct Phase {
   int mode;         // RTC_MODE_*
   double duration;  // s
   double v_target;  // m/s
+  double push[3] = {0, 0, 0};  // force on the torso CoM, world, N, from push_at for push_for s
+  double push_at = 0, push_for = 0;
 };
 
 struct Stats {

@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   double stand = 10, step = 10, walk = 0, v = 0.2;
   std::string csv;
   bool use_est = false, shadow = false;
+  double push[3] = {0, 0, 0};  // N for 0.1 s, 5 s into stepping in place
   rtc_params p;
   rtc_params_default(&p);
   for (int i = 1; i < argc; ++i) {
@@ -70,6 +71,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--v") && has) v = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--csv") && has) csv = argv[++i];
     else if (!std::strcmp(argv[i], "--estimator")) use_est = true;
+    else if (!std::strcmp(argv[i], "--push-x") && has) push[0] = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--push-y") && has) push[1] = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--estimator-shadow")) shadow = true;
     else if (!std::strcmp(argv[i], "--set") && has && set_param(&p, argv[i + 1])) ++i;
     else {
@@ -86,6 +89,9 @@ int main(int argc, char** argv) {
   h.use_estimator = use_est;
   h.shadow_estimator = shadow;
   std::vector<rtc_test::Phase> ph = {{RTC_MODE_STAND, stand, 0}, {RTC_MODE_WALK, step, 0}};
+  for (int i = 0; i < 3; ++i) ph[1].push[i] = push[i];
+  ph[1].push_at = 5.0;
+  ph[1].push_for = 0.1;
   if (walk > 0) ph.push_back({RTC_MODE_WALK, walk, v});
   std::vector<rtc_test::Stats> st;
   h.run(ph, &st, csv);
