@@ -54,6 +54,23 @@ TEST(ClosedLoopTest, StandsStepsAndWalksWithTheEstimatedVelocity) {
   EXPECT_LT(std::sqrt(h->v_err_sum2 / h->v_err_n), 0.03) << "estimator rms error, m/s";
 }
 
+TEST(ClosedLoopTest, RecoversFromPushesWhileSteppingInPlace) {
+  for (int axis = 0; axis < 2; ++axis) {
+    rtc_params p;
+    rtc_params_default(&p);
+    std::unique_ptr<rtc_test::Harness> h(make(p));
+    h->use_estimator = true;
+    rtc_test::Phase step{RTC_MODE_WALK, 8.0, 0.0};
+    step.push[axis] = axis == 0 ? 50.0 : 100.0;  // 5 N s forward, 10 N s sideways
+    step.push_at = 4.0;
+    step.push_for = 0.1;
+    std::vector<rtc_test::Stats> st;
+    h->run({{RTC_MODE_STAND, 1.0, 0.0}, step}, &st);
+    EXPECT_FALSE(st[1].fell) << "push axis " << axis;
+    EXPECT_EQ(st[1].faults, 0u) << "push axis " << axis;
+  }
+}
+
 TEST(ClosedLoopTest, WalksForwardAtTheTargetSpeed) {
   rtc_params p;
   rtc_params_default(&p);
