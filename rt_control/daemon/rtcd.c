@@ -177,12 +177,18 @@ static void fill_sensors(rtcd *d) {
   memcpy(s->imu_accel, m->imu_accel, sizeof s->imu_accel);
   memcpy(s->ankle_force, m->ankle_force, sizeof s->ankle_force);
   memcpy(s->ankle_torque, m->ankle_torque, sizeof s->ankle_torque);
-  if (d->cfg.velocity_source == RTCD_VEL_GROUND_TRUTH)
+  if (d->cfg.velocity_source == RTCD_VEL_GROUND_TRUTH) {
     memcpy(s->v_world, d->gt.base_linvel, sizeof s->v_world);
-  else if (d->cfg.velocity_source == RTCD_VEL_ESTIMATOR)
-    rtcd_velest_step(&d->est, s, s->v_world); /* non-finite input: NaN -> controller faults */
-  else
+  } else if (d->cfg.velocity_source == RTCD_VEL_ESTIMATOR && d->new_state) {
+    /* Once per new packet, timed by the packet's own clock (arrival jitter is not dt).
+     * A non-finite input gives NaN, which the controller turns into a safe fault. */
+    const int64_t age_ref = s->t_us;
+    s->t_us = m->utime;
+    rtcd_velest_step(&d->est, s, s->v_world);
+    s->t_us = age_ref;
+  } else if (d->cfg.velocity_source == RTCD_VEL_ZERO) {
     s->v_world[0] = s->v_world[1] = s->v_world[2] = 0;
+  }
 }
 
 static void publish_cmd(rtcd *d) {
@@ -230,11 +236,13 @@ void rtcd_tick(rtcd *d, int64_t wake_latency_ns) {
   const int64_t t0 = rtcd_now_ns();
   if (d->have_state) {
     fill_sensors(d);
+    const int64_t now_us = d->cfg.lockstep ? d->state.utime : t0 / 1000;
+    rtc_step(&d->ctl, &d->req, &d->sens, now_us, &d->out);
   } else {
-    d->sens.t_us = -1000000000LL; /* no data yet: stale, so the core damps */
+    /* No sensor packet yet (robot or simulator not up): nothing to control, and not a
+     * fault to latch; nothing is sent either (no seq to answer). */
+    d->out.mode = RTC_MODE_IDLE;
   }
-  const int64_t now_us = d->cfg.lockstep && d->have_state ? d->state.utime : t0 / 1000;
-  rtc_step(&d->ctl, &d->req, &d->sens, now_us, &d->out);
   if (d->req.mode == RTC_MODE_RESET) d->req.mode = RTC_MODE_IDLE; /* reset is one-shot */
   const int64_t t1 = rtcd_now_ns();
   d->last_compute_ns = (int32_t)(t1 - t0);
