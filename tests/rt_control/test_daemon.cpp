@@ -116,6 +116,14 @@ TEST_F(DaemonTest, MalformedAndWrongFingerprintMessagesAreDroppedAndCounted) {
   EXPECT_EQ(d.last_seq, 1);
 }
 
+TEST_F(DaemonTest, TicksBeforeTheFirstStateLatchNoFault) {
+  for (int i = 0; i < 20; ++i) rtcd_tick(&d, 0);
+  EXPECT_EQ(d.ctl.faults, 0u);
+  EXPECT_EQ(d.out.mode, RTC_MODE_IDLE);
+  ASSERT_TRUE(lockstep_tick(1));
+  EXPECT_EQ(d.out.mode, RTC_MODE_STAND) << "the requested mode runs once data comes";
+}
+
 TEST_F(DaemonTest, StandingStateGivesTorqueCommandsAnsweringTheSeq) {
   ASSERT_TRUE(lockstep_tick(42));
   EXPECT_EQ(d.out.mode, RTC_MODE_STAND);
