@@ -71,6 +71,19 @@ TEST(ClosedLoopTest, RecoversFromPushesWhileSteppingInPlace) {
   }
 }
 
+TEST(ClosedLoopTest, StandRequestWhileSteppingStandsAtTheNextTouchdown) {
+  rtc_params p;
+  rtc_params_default(&p);
+  std::unique_ptr<rtc_test::Harness> h(make(p));
+  std::vector<rtc_test::Stats> st;
+  h->run({{RTC_MODE_STAND, 1.0, 0.0}, {RTC_MODE_WALK, 5.0, 0.0}, {RTC_MODE_STAND, 0.5, 0.0},
+          {RTC_MODE_STAND, 3.0, 0.0}}, &st);
+  EXPECT_LE(st[2].steps, 1) << "at most the step in progress is finished";
+  EXPECT_EQ(st[2].final_mode, RTC_MODE_STAND);
+  EXPECT_EQ(st[3].steps, 0);
+  expect_upright(st[3], "standing again");
+}
+
 TEST(ClosedLoopTest, WalksForwardAtTheTargetSpeed) {
   rtc_params p;
   rtc_params_default(&p);
