@@ -24,6 +24,7 @@ static const char *USAGE =
     "                          torso velocity input: the contact-aided InEKF (default), the\n"
     "                          simulator's GROUND_TRUTH (simulation only), or zero\n"
     "  --mode idle|stand|walk  request until the first REQUEST message (default idle)\n"
+    "  --v-target V            forward speed of that request, m/s (default 0)\n"
     "  --stale-ms MS           sensor age that means damping (default 5)\n"
     "  --telemetry-every N     telemetry every N ticks (default 1)\n"
     "  --max-ticks N           exit after N ticks\n"
@@ -52,6 +53,14 @@ static int parse_long(const char *s, long long lo, long long hi, long long *out)
   return 0;
 }
 
+static int parse_double(const char *s, double lo, double hi, double *out) {
+  char *end;
+  double v = strtod(s, &end);
+  if (!*s || *end || !(v >= lo && v <= hi)) return 0;
+  *out = v;
+  return 1;
+}
+
 /* Returns 0, 1 for --help, -1 on a bad option (message printed). */
 static int parse(int argc, char **argv, options *o) {
   for (int i = 1; i < argc; ++i) {
@@ -72,6 +81,7 @@ static int parse(int argc, char **argv, options *o) {
     else if (v && !strcmp(a, "--max-ticks") && !parse_long(v, 1, 1LL << 50, &n)) o->max_ticks = n, ++i;
     else if (v && !strcmp(a, "--timeout-ms") && !parse_long(v, 0, 1 << 30, &n)) o->timeout_ms = (int)n, ++i;
     else if (v && !strcmp(a, "--mode") && parse_mode(v) >= 0) o->c.initial_mode = parse_mode(v), ++i;
+    else if (v && !strcmp(a, "--v-target") && parse_double(v, -2.0, 2.0, &o->c.initial_v)) ++i;
     else if (v && !strcmp(a, "--lcm-url")) o->c.lcm_url = v, ++i;
     else if (v && !strcmp(a, "--prefix")) o->c.prefix = v, ++i;
     else {
@@ -125,7 +135,7 @@ static void summary(const rtcd *d, int rc) {
 
 int main(int argc, char **argv) {
   options o = {{"udpm://239.255.76.67:7667?ttl=0", "COSMOS_", 0, 1000000, RTCD_VEL_ESTIMATOR, 1, 5000,
-                RTC_MODE_IDLE},
+                RTC_MODE_IDLE, 0.0},
                0, -1, 1, 0, 0};
   int p = parse(argc, argv, &o);
   if (p > 0) fputs(USAGE, stdout);

@@ -115,6 +115,7 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
     return -1;
   }
   d->req.mode = cfg->initial_mode;
+  d->req.v_target = cfg->initial_v;
   if (rtcd_velest_init(&d->est) != 0) {
     snprintf(err, (size_t)errlen, "estimator init failed");
     return -1;

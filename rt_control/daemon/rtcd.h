@@ -29,6 +29,7 @@ typedef struct {
   int telemetry_every;     /* publish telemetry every N ticks */
   int64_t stale_us;        /* sensor age that means damping */
   int initial_mode;        /* request until the first REQUEST message */
+  double initial_v;        /* its v_target, m/s */
 } rtcd_config;
 
 typedef struct {

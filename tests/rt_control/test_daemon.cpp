@@ -18,7 +18,7 @@ namespace {
 class DaemonTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    rtcd_config c{url_, "RTCTEST_", 1, 1000000, RTCD_VEL_ESTIMATOR, 1, 5000, RTC_MODE_STAND};
+    rtcd_config c{url_, "RTCTEST_", 1, 1000000, RTCD_VEL_ESTIMATOR, 1, 5000, RTC_MODE_STAND, 0.0};
     char err[256];
     ASSERT_EQ(rtcd_init(&d, &c, err, sizeof err), 0) << err;
     std::memset(&st, 0, sizeof st);
