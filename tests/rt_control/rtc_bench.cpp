@@ -100,7 +100,7 @@ int latency_bench(int ticks, int prio, int cpu) {
     if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) std::perror("rtc_bench: SCHED_FIFO");
   }
   static rtcd d;
-  rtcd_config cfg{"udpm://239.255.76.67:7799?ttl=0", "RTCBENCH_", 0, 1000000, RTCD_VEL_ZERO, 1,
+  rtcd_config cfg{"udpm://239.255.76.67:7990?ttl=0", "RTCBENCH_", 0, 1000000, RTCD_VEL_ZERO, 1,
                   5000, RTC_MODE_IDLE, 0.0};
   char err[256];
   if (rtcd_init(&d, &cfg, err, sizeof err) != 0) {
