@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "cosmos_sim_status_t.h"
+#include "lcm_quiet.hpp"
 
 #ifndef COSMOS_DEFAULT_MODEL
 #define COSMOS_DEFAULT_MODEL "models/cosmos.xml"
@@ -84,8 +85,9 @@ std::string Bridge::setup() {
   substeps_ = static_cast<int>(std::lround(period / world_->timestep()));
   if (substeps_ < 1 || std::fabs(substeps_ * world_->timestep() - period) > 1e-9)
     return "the control period must be a whole number of model timesteps";
-  lcm_ = lcm_create(opt_.lcm_url.c_str());
-  if (!lcm_) return "cannot open LCM at '" + opt_.lcm_url + "'";
+  std::string lcm_says;
+  lcm_ = create_lcm_quietly(opt_.lcm_url, &lcm_says);
+  if (!lcm_) return "cannot open LCM at '" + opt_.lcm_url + "': " + lcm_says;
   ch_state_ = opt_.prefix + "STATE";
   ch_cmd_ = opt_.prefix + "CMD";
   ch_gt_ = opt_.prefix + "GROUND_TRUTH";
@@ -144,11 +146,15 @@ void Bridge::publish_state() {
   world_->read_state(seq_, &g_state);
   int n = cosmos_robot_state_t_encode(g_state_buf, 0, sizeof g_state_buf, &g_state);
   if (n > 0) lcm_publish(lcm_, ch_state_.c_str(), g_state_buf, n);
-  if (opt_.gt_every > 0 && seq_ % opt_.gt_every == 0) {
-    world_->read_ground_truth(seq_, &g_gt);
-    n = cosmos_sim_ground_truth_t_encode(g_gt_buf, 0, sizeof g_gt_buf, &g_gt);
-    if (n > 0) lcm_publish(lcm_, ch_gt_.c_str(), g_gt_buf, n);
-  }
+  sum_.publish_s += mono_now() - t0;
+}
+
+void Bridge::publish_truth() {
+  if (opt_.gt_every <= 0 || seq_ % opt_.gt_every != 0) return;
+  const double t0 = mono_now();
+  world_->read_ground_truth(seq_, &g_gt);
+  const int n = cosmos_sim_ground_truth_t_encode(g_gt_buf, 0, sizeof g_gt_buf, &g_gt);
+  if (n > 0) lcm_publish(lcm_, ch_gt_.c_str(), g_gt_buf, n);
   sum_.publish_s += mono_now() - t0;
 }
 
@@ -194,12 +200,13 @@ void Bridge::step_period(const cosmos_joint_cmd_t& chosen, bool chosen_safe) {
   maybe_render();
 }
 
-bool Bridge::wait_for_answer(long long seq) {
+Bridge::Wait Bridge::wait_for_answer() {
   const double deadline = mono_now() + 1e-3 * opt_.timeout_ms;
   double next_resend = mono_now() + kResendS;
-  while (!answered_ && !g_stop) {
+  while (!answered_) {
+    if (g_stop) return Wait::kStopped;
     const double now = mono_now();
-    if (now >= deadline) return false;
+    if (now >= deadline) return Wait::kTimeout;
     if (now >= next_resend) {  // the same bytes again: the stream stays deterministic
       lcm_publish(lcm_, ch_state_.c_str(), g_state_buf,
                   cosmos_robot_state_t_encoded_size(&g_state));
@@ -207,10 +214,10 @@ bool Bridge::wait_for_answer(long long seq) {
       next_resend = now + kResendS;
     }
     const double wait = std::min(deadline, next_resend) - now;
-    if (lcm_handle_timeout(lcm_, 1 + static_cast<int>(wait * 1e3)) < 0) return false;
+    if (lcm_handle_timeout(lcm_, 1 + static_cast<int>(wait * 1e3)) < 0)
+      return g_stop ? Wait::kStopped : Wait::kLcmError;
   }
-  (void)seq;
-  return true;
+  return Wait::kAnswered;
 }
 
 int Bridge::run_lockstep() {
@@ -219,11 +226,13 @@ int Bridge::run_lockstep() {
     if (opt_.duration > 0 && world_->time() >= opt_.duration - 1e-9) break;
     answered_ = false;
     publish_state();
+    publish_truth();  // before the wait: measured faster than after the answer
     const double t0 = mono_now();
-    const bool answered = wait_for_answer(seq_);
+    const Wait w = wait_for_answer();
     sum_.wait_s += mono_now() - t0;
-    if (!answered) {
-      if (g_stop) break;
+    if (w == Wait::kStopped) break;
+    if (w == Wait::kLcmError) return finish(kExitRuntime, "LCM receive failed");
+    if (w == Wait::kTimeout) {
       char b[256];
       std::snprintf(b, sizeof b,
                     "lockstep timeout: no command answering seq %lld on %s within %d ms",
@@ -234,6 +243,7 @@ int Bridge::run_lockstep() {
     step_period(answer_safe_ ? safe : answer_, answer_safe_);
   }
   publish_state();
+  publish_truth();
   return finish(kExitOk, "");
 }
 
@@ -248,8 +258,10 @@ int Bridge::run_realtime() {
     if (opt_.duration > 0 && world_->time() >= opt_.duration - 1e-9) break;
     rejected_this_period_ = false;
     publish_state();
+    publish_truth();
     t_next += period;
     sleep_until(t_next);
+    if (mono_now() > t_next + period) ++sum_.c.late_wakeups;
     while (lcm_handle_timeout(lcm_, 0) > 0) {
     }
     const bool fresh =
@@ -261,6 +273,7 @@ int Bridge::run_realtime() {
     if (mono_now() > t_next + 0.1) t_next = mono_now();  // far behind: do not burst
   }
   publish_state();
+  publish_truth();
   return finish(kExitOk, "");
 }
 

@@ -7,6 +7,7 @@
 
 #include "cosmos_joint_cmd_t.h"
 #include "cosmos_robot_state_t.h"
+#include "cosmos_sim_status_t.h"
 #include "proc_helpers.hpp"
 
 using namespace simtest;
@@ -73,6 +74,19 @@ TEST(SimBridgeBadInput, ModelWithoutCosmosJointsIsRejected) {
   EXPECT_NE(o.err.find("l_hip_roll"), std::string::npos) << o.err;
 }
 
+TEST(SimBridgeBadInput, BadLcmUrlGivesOneLineFromBridgeAndCommander) {
+  Outcome o = run_sim({"--lcm-url", "bogus://nowhere"});
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_EQ(lines(o.err), 1) << o.err;
+  EXPECT_NE(o.err.find("cannot open LCM"), std::string::npos) << o.err;
+  const std::string err = tmp_path("hold_url.err");
+  Proc hold({PD_HOLD_EXE, "--lcm-url", "udpm://999.1.1.1:7667"}, "/dev/null", err);
+  EXPECT_EQ(hold.wait(10), 2);
+  const std::string e = slurp(err);
+  EXPECT_EQ(lines(e), 1) << e;
+  std::remove(err.c_str());
+}
+
 TEST(SimBridgeBadInput, BadOptionValuesGiveOneLineAndUsageExit) {
   for (auto args : std::vector<std::vector<std::string>>{{"--rate", "abc"},
                                                          {"--push", "1,2,3"},
@@ -115,10 +129,25 @@ TEST(SimBridgeBadInput, RejectsEveryBadCommandCountsItAndRunsThatTickOnDamping) 
       default: return {};
     }
   });
+  Recorder status_rec(url, {pre + "SIM_STATUS"});
   Outcome o = run_sim({"--lcm-url", url, "--prefix", pre, "--duration", "1", "--summary",
                        sum, "--safe-kd", "2"});
   ASSERT_EQ(o.rc, 0) << o.err;
   const std::string js = slurp(sum);
+  // SIM_STATUS (10 Hz and at exit) reports the same counters as the summary.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  cosmos_sim_status_t last;
+  std::memset(&last, 0, sizeof last);
+  for (const auto& m : status_rec.messages(pre + "SIM_STATUS")) {
+    cosmos_sim_status_t st;
+    ASSERT_GT(cosmos_sim_status_t_decode(m.data(), 0, static_cast<int>(m.size()), &st), 0);
+    if (st.steps >= last.steps) last = st;
+  }
+  EXPECT_EQ(last.steps, 1000);
+  EXPECT_EQ(last.rejected_decode, 4);
+  EXPECT_EQ(last.rejected_nonfinite, 3);
+  EXPECT_EQ(last.damping_fallbacks, 7);
+  EXPECT_EQ(static_cast<double>(last.rejected_stale), json_number(js, "rejected_stale"));
   EXPECT_EQ(json_number(js, "steps"), 1000);
   EXPECT_EQ(json_number(js, "rejected_decode"), 4);
   EXPECT_EQ(json_number(js, "rejected_nonfinite"), 3);
@@ -136,4 +165,30 @@ TEST(SimBridgeBadInput, RejectsEveryBadCommandCountsItAndRunsThatTickOnDamping) 
   }
   EXPECT_GT(json_number(js, "min_torso_z"), 0.5);
   std::remove(sum.c_str());
+}
+
+TEST(SimBridgeBadInput, PdHoldRejectsBadOptionsAndModelsWithOneLine) {
+  for (auto args : std::vector<std::vector<std::string>>{{"--kp", "x"},
+                                                         {"--kd", "-1"},
+                                                         {"--slope", "90"},
+                                                         {"--model", "/nonexistent.xml"},
+                                                         {"--bogus"}}) {
+    const std::string err = tmp_path("hold.err");
+    std::vector<std::string> a = {PD_HOLD_EXE};
+    a.insert(a.end(), args.begin(), args.end());
+    Proc p(a, "/dev/null", err);
+    EXPECT_EQ(p.wait(10), 1) << args[0];
+    const std::string e = slurp(err);
+    EXPECT_EQ(lines(e), 1) << e;
+    EXPECT_EQ(e.rfind("pd_hold: ", 0), 0u) << e;
+    std::remove(err.c_str());
+  }
+}
+
+TEST(SimBridgeBadInput, PdHoldExitsOnItsOwnAfterTheBridgeIsGone) {
+  const std::string url = url_for(7723), pre = prefix_for("idle");
+  Proc hold({PD_HOLD_EXE, "--lcm-url", url, "--prefix", pre, "--idle-exit-ms", "300"});
+  Outcome o = run_sim({"--lcm-url", url, "--prefix", pre, "--duration", "0.2"});
+  ASSERT_EQ(o.rc, 0) << o.err;
+  EXPECT_EQ(hold.wait(10), 0);  // idle for 300 ms after the last state, then a clean exit
 }
