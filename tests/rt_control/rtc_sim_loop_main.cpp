@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   std::string csv;
   bool use_est = false, shadow = false;
   double push[3] = {0, 0, 0};  // N for 0.1 s, 5 s into stepping in place
+  double mass_scale = 1.0;     // the simulated robot's masses vs the controller's model
   rtc_params p;
   rtc_params_default(&p);
   for (int i = 1; i < argc; ++i) {
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--csv") && has) csv = argv[++i];
     else if (!std::strcmp(argv[i], "--estimator")) use_est = true;
     else if (!std::strcmp(argv[i], "--push-x") && has) push[0] = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--mass-scale") && has) mass_scale = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--push-y") && has) push[1] = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--estimator-shadow")) shadow = true;
     else if (!std::strcmp(argv[i], "--set") && has && set_param(&p, argv[i + 1])) ++i;
@@ -85,6 +87,10 @@ int main(int argc, char** argv) {
   if (!e.empty()) {
     std::fprintf(stderr, "rtc_sim_loop: %s\n", e.c_str());
     return 1;
+  }
+  for (int b = 0; b < h.model()->nbody; ++b) {
+    h.model()->body_mass[b] *= mass_scale;
+    for (int k = 0; k < 3; ++k) h.model()->body_inertia[3 * b + k] *= mass_scale;
   }
   h.use_estimator = use_est;
   h.shadow_estimator = shadow;
