@@ -1,5 +1,5 @@
-/* Walking targets: Gait Generation output -> sagittal IK, Lateral Adjust (capture-point
- * step width), velocity feedback (foot placement and gait lookup speed). */
+/* Walking targets: Gait Generation output -> sagittal IK, Lateral Adjust (LIP step-width
+ * rule), velocity feedback (foot placement). */
 #include <math.h>
 
 #include "control.h"

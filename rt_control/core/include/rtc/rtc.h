@@ -62,10 +62,10 @@ typedef struct {
   double stand_com_x;           /* CoM ahead of the sole centre when standing, m */
   double fz_touchdown;          /* normal ankle force that means touchdown, N */
   double min_phase_touchdown;   /* phase before which touchdown is ignored */
-  double step_width;            /* nominal lateral foot offset from the CoM, m */
-  double k_lat_v;               /* lateral capture gain on v_y / omega */
-  double k_lat_y;               /* lateral position gain on (y - y_target) */
-  double k_fp_v;                /* sagittal foot placement gain on (v - v_target) / omega */
+  double step_width;            /* CoM inside the stance foot at the end of a step, m */
+  double k_lat_v;               /* gain on the predicted end-of-step lateral speed (1 = LIP deadbeat) */
+  double k_lat_y;               /* foot offset per metre of (y - y_target) */
+  double k_fp_v;                /* sagittal foot placement gain on (v - v_cmd - v_int) / omega */
   double k_v_gait;              /* gait lookup: v_lookup = v_t + k (v_t - v_meas) */
   double k_v_int;               /* integral speed correction, 1/s */
   double v_accel_max;           /* Tasks: speed command slew limit, m/s^2 */
