@@ -27,7 +27,7 @@ void rtc_params_default(rtc_params *p) {
   p->k_lat_v = 1.1;
   p->k_lat_y = 0.2;
   p->k_fp_v = 1.5;
-  p->k_v_gait = 0.0;
+  p->k_v_gait = 0.2;
   p->k_v_int = 0.5;
   p->v_accel_max = 0.2;
   p->v_filter_tc = 0.05;
