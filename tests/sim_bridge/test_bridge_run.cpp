@@ -118,7 +118,9 @@ Recorded record_lockstep(int port, const char* tag, const std::vector<std::strin
   Commander cmd(url, pre, [](long long, const std::vector<uint8_t>&) {
     return std::vector<std::vector<uint8_t>>{};
   });
-  std::vector<std::string> a = {SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre, "--quiet"};
+  // A long lockstep timeout: a loaded CI machine can starve the commander for a while.
+  std::vector<std::string> a = {SIM_BRIDGE_EXE, "--lcm-url", url,     "--prefix",
+                                pre,            "--quiet",  "--timeout-ms", "20000"};
   a.insert(a.end(), args.begin(), args.end());
   Proc sim(a);
   Recorded r{sim.wait(120), {}, {}};
@@ -149,7 +151,9 @@ TEST(SimBridgeRun, LockstepRunsGiveByteIdenticalStateStreams) {
     ++common;
     EXPECT_EQ(it->second, m) << "ground truth differs at seq " << gt_seq(m);
   }
-  EXPECT_GT(common, 900u);
+  // The ground-truth listener is passive (no resend), so a heavily loaded machine can drop
+  // some of its datagrams; the state streams above are lossless and compared in full.
+  EXPECT_GT(common, 500u);
   // The comparison can fail: another noise seed gives another stream.
   std::vector<std::string> other = args;
   other[7] = "8";

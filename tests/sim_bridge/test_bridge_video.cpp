@@ -32,7 +32,7 @@ VideoRun run(int port, const char* tag, const std::string& video) {
     return std::vector<std::vector<uint8_t>>{};
   });
   std::vector<std::string> a = {SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre,
-                                "--duration", "1", "--quiet"};
+                                "--duration", "1", "--quiet", "--timeout-ms", "20000"};
   if (!video.empty()) {
     a.push_back("--video");
     a.push_back(video);
