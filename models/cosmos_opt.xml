@@ -4,7 +4,11 @@
      the optimiser's coordinates. No terrain: contact is the optimiser's constraint. -->
 <mujoco model="cosmos_opt">
   <include file="cosmos_common.xml"/>
-  <option timestep="0.0005" gravity="0 0 -9.81"/>
+  <!-- Contacts off: the body geoms of cosmos_body.xml collide with the soles in the
+       simulator; here contact is the optimiser's constraint, not MuJoCo's. -->
+  <option timestep="0.0005" gravity="0 0 -9.81">
+    <flag contact="disable"/>
+  </option>
   <worldbody>
     <body name="torso" pos="0 0 0">
       <joint name="base_x" type="slide" axis="1 0 0" limited="false"/>
