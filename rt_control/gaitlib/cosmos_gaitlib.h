@@ -4,11 +4,11 @@
 #define COSMOS_GAITLIB_H
 #include "rtc_gaitlib_types.h"
 
-#define RTC_GAITLIB_MODEL_HASH "e511bc940603cdbef04a6c3e42b35708245755b035f6479d7d590b0b088d5694"
+#define RTC_GAITLIB_MODEL_HASH "f107bfd1cf2aacc476083e9633166a0ceee839af3f9258af9e554b1a4d3ae05d"
 #define RTC_GAITLIB_GENERATOR "gaitlib_gen bootstrap 0.1.0 (NOT optimised)"
 #define RTC_GAITLIB_OPTIONS_JSON "{\"bootstrap\": true, \"speeds_mps\": [0.000, 0.100, 0.200, 0.300, 0.400], \"step_time_s\": 0.400, \"body_height_m\": 0.550, \"swing_height_m\": 0.050}"
 #define RTC_GAITLIB_IPOPT_VERSION ""
-#define RTC_GAITLIB_CREATED_UTC "2026-12-13T02:01:06Z"
+#define RTC_GAITLIB_CREATED_UTC "2026-12-13T02:28:28Z"
 #define RTC_GAIT_COUNT 5
 
 static const rtc_robot_params rtc_gaitlib_robot = {
