@@ -1,22 +1,29 @@
 #!/usr/bin/env bash
-# The main job: setup, build, then run the current headline scenario headless and
-# say where its outputs are. Today: the simulated Cosmos standing for 5 s under a joint
-# PD hold (sim_bridge + pd_hold, separate processes over LCM multicast, lockstep),
-# rendered to MP4. Later issues make it the paper's level-walking scenario.
+# The main job: setup, build, then run the paper's Case 1 (scenarios/level_walk.json: 20 s
+# level walking, 0 -> 1 m/s -> 0) through the scenario runner: sim_bridge + rt_control +
+# the LCM logger as separate processes over LCM multicast, lockstep, headless MP4.
+# It prints where the video, figures, summary and LCM log are.
+#   scripts/main.sh [SCENARIO.json] [OUT_DIR]
+# Exit: 0 when the run completed (the pass/fail verdict of the scenario's criteria is
+# printed loudly either way), non-zero when the run itself broke.
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${COSMOS_BUILD:-$top/build}"
-out="${1:-$top/out/stand}"
+scen="${1:-$top/scenarios/level_walk.json}"
+out="${2:-$top/out/$(basename "$scen" .json)}"
 "$top/scripts/build.sh"
-mkdir -p "$out"
-
-url="udpm://239.255.76.67:7667?ttl=0"
-prefix="MAIN_"
-"$build/sim_bridge/pd_hold" --lcm-url "$url" --prefix "$prefix" &
-hold=$!
-trap 'kill $hold 2>/dev/null || true' EXIT
-"$build/sim_bridge/sim_bridge" --lcm-url "$url" --prefix "$prefix" --duration 5 \
-  --video "$out/stand.mp4" --summary "$out/summary.json"
+rc=0
+/usr/bin/python3 "$top/tools/scenario/run_scenario.py" "$scen" --out "$out" --build "$build" || rc=$?
 echo
-echo "main: outputs in $out:"
-ls -l "$out"
+if [ "$rc" -eq 0 ]; then
+  echo "main: $(basename "$scen"): PASSES its criteria"
+elif [ "$rc" -eq 1 ]; then
+  echo "main: $(basename "$scen"): run complete but it FAILS its pass criteria (listed above;"
+  echo "main: the controller with bootstrap gaits does not reproduce the paper yet, see docs/results.md)"
+else
+  echo "main: the run broke (exit $rc): see the logs in $out" >&2
+  exit "$rc"
+fi
+echo "main: video:   $out/run.mp4"
+echo "main: figures: $(ls "$out"/fig*.png | tr '\n' ' ')"
+echo "main: summary: $out/summary.json   LCM log: $out/run.lcmlog (lcm-logplayer, lcm-spy)"

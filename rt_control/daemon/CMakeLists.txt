@@ -1,5 +1,5 @@
 # rt_control daemon (Linux, C): rtc_core over LCM.
-add_library(rtcd STATIC rtcd.c rtcd_velest.c)
+add_library(rtcd STATIC rtcd.c rtcd_velest.c rtcd_profile.c)
 target_include_directories(rtcd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rtcd PUBLIC rtc_core rtc_estimator cosmos_lcm_c)
 target_compile_options(rtcd PRIVATE -Wall -Wextra -Wno-unused-parameter)

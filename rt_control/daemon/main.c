@@ -24,6 +24,9 @@ static const char *USAGE =
     "                          torso velocity input: the contact-aided InEKF (default), the\n"
     "                          simulator's GROUND_TRUTH (simulation only), or zero\n"
     "  --mode idle|stand|walk  request until the first REQUEST message (default idle)\n"
+    "  --profile FILE          walk mode: v_target follows FILE's 't_s v_mps' points\n"
+    "                          (piecewise linear in the STATE's sim time, <= 64 points)\n"
+    "  --walk-at S             stand -> walk at sim time S (deterministic, no REQUEST)\n"
     "  --stale-ms MS           sensor age that means damping (default 5)\n"
     "  --telemetry-every N     telemetry every N ticks (default 1)\n"
     "  --max-ticks N           exit after N ticks\n"
@@ -35,6 +38,8 @@ typedef struct {
   rtcd_config c;
   int priority, cpu, mlock, timeout_ms;
   long long max_ticks;
+  const char *profile_path;
+  double walk_at_s;
 } options;
 
 static int parse_mode(const char *s) {
@@ -48,6 +53,14 @@ static int parse_long(const char *s, long long lo, long long hi, long long *out)
   char *end;
   long long v = strtoll(s, &end, 10);
   if (!*s || *end || v < lo || v > hi) return -1;
+  *out = v;
+  return 0;
+}
+
+static int parse_seconds(const char *s, double *out) {
+  char *end;
+  double v = strtod(s, &end);
+  if (!*s || *end || !(v >= 0 && v < 1e6)) return -1;
   *out = v;
   return 0;
 }
@@ -72,6 +85,8 @@ static int parse(int argc, char **argv, options *o) {
     else if (v && !strcmp(a, "--max-ticks") && !parse_long(v, 1, 1LL << 50, &n)) o->max_ticks = n, ++i;
     else if (v && !strcmp(a, "--timeout-ms") && !parse_long(v, 0, 1 << 30, &n)) o->timeout_ms = (int)n, ++i;
     else if (v && !strcmp(a, "--mode") && parse_mode(v) >= 0) o->c.initial_mode = parse_mode(v), ++i;
+    else if (v && !strcmp(a, "--profile")) o->profile_path = v, ++i;
+    else if (v && !strcmp(a, "--walk-at") && parse_seconds(v, &o->walk_at_s) == 0) ++i;
     else if (v && !strcmp(a, "--lcm-url")) o->c.lcm_url = v, ++i;
     else if (v && !strcmp(a, "--prefix")) o->c.prefix = v, ++i;
     else {
@@ -126,7 +141,7 @@ static void summary(const rtcd *d, int rc) {
 int main(int argc, char **argv) {
   options o = {{"udpm://239.255.76.67:7667?ttl=0", "COSMOS_", 0, 1000000, RTCD_VEL_ESTIMATOR, 1, 5000,
                 RTC_MODE_IDLE},
-               0, -1, 1, 0, 0};
+               0, -1, 1, 0, 0, NULL, -1.0};
   int p = parse(argc, argv, &o);
   if (p > 0) fputs(USAGE, stdout);
   if (p) return p > 0 ? 0 : 1;
@@ -135,7 +150,15 @@ int main(int argc, char **argv) {
   else if (o.c.velocity_source == RTCD_VEL_GROUND_TRUTH)
     fprintf(stderr, "rt_control: velocity input is the simulator's GROUND TRUTH (not for hardware)\n");
   static rtcd d;
+  static rtcd_profile profile;
   char err[256];
+  rtcd_profile_init(&profile);
+  profile.walk_at_s = o.walk_at_s;
+  if (o.profile_path && rtcd_profile_load(&profile, o.profile_path, err, sizeof err) != 0) {
+    fprintf(stderr, "rt_control: %s\n", err);
+    return 1;
+  }
+  if (o.profile_path || o.walk_at_s >= 0) o.c.profile = &profile;
   if (rtcd_init(&d, &o.c, err, sizeof err) != 0) {
     fprintf(stderr, "rt_control: %s\n", err);
     return 2;

@@ -234,6 +234,7 @@ void rtcd_tick(rtcd *d, int64_t wake_latency_ns) {
     d->sens.t_us = -1000000000LL; /* no data yet: stale, so the core damps */
   }
   const int64_t now_us = d->cfg.lockstep && d->have_state ? d->state.utime : t0 / 1000;
+  if (d->cfg.profile && d->have_state) rtcd_profile_apply(d->cfg.profile, d->state.sim_time, &d->req);
   rtc_step(&d->ctl, &d->req, &d->sens, now_us, &d->out);
   if (d->req.mode == RTC_MODE_RESET) d->req.mode = RTC_MODE_IDLE; /* reset is one-shot */
   const int64_t t1 = rtcd_now_ns();

@@ -14,6 +14,7 @@
 #include "cosmos_robot_state_t.h"
 #include "cosmos_sim_ground_truth_t.h"
 #include "rtc/rtc.h"
+#include "rtcd_profile.h"
 #include "rtcd_velest.h"
 
 enum { RTCD_VEL_ZERO = 0, RTCD_VEL_GROUND_TRUTH = 1, RTCD_VEL_ESTIMATOR = 2 };
@@ -29,6 +30,7 @@ typedef struct {
   int telemetry_every;     /* publish telemetry every N ticks */
   int64_t stale_us;        /* sensor age that means damping */
   int initial_mode;        /* request until the first REQUEST message */
+  const rtcd_profile *profile; /* NULL, or deterministic task input (caller-owned) */
 } rtcd_config;
 
 typedef struct {

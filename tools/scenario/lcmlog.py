@@ -53,3 +53,38 @@ def decode_channels(path, types):
             bad += 1
     out[None] = bad
     return out
+
+
+class Follower:
+    """Reads the events appended to a growing log (lcm-logger flushes every 100 ms).
+
+    poll() returns the complete events written since the last call; a partly written
+    event is left for the next call.
+    """
+
+    def __init__(self, path):
+        self.path = path
+        self.offset = 0
+
+    def poll(self):
+        out = []
+        try:
+            f = open(self.path, "rb")
+        except FileNotFoundError:
+            return out
+        with f:
+            f.seek(self.offset)
+            buf = f.read()
+        pos = 0
+        while pos + _HDR.size <= len(buf):
+            sync, _num, ts, clen, dlen = _HDR.unpack_from(buf, pos)
+            if sync != SYNC:
+                raise LogError(f"{self.path}: bad sync word at offset {self.offset + pos}")
+            end = pos + _HDR.size + clen + dlen
+            if end > len(buf):
+                break
+            chan = buf[pos + _HDR.size:pos + _HDR.size + clen].decode("utf-8", "replace")
+            out.append((ts, chan, buf[pos + _HDR.size + clen:end]))
+            pos = end
+        self.offset += pos
+        return out

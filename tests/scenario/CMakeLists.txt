@@ -1,0 +1,30 @@
+# Scenario runner tests (tools/scenario). UDP ports 7850-7899 only.
+add_executable(test_profile test_profile.cpp)
+target_link_libraries(test_profile PRIVATE rtcd GTest::gtest_main)
+add_test(NAME scenario.test_profile COMMAND test_profile)
+
+set(_py /usr/bin/python3)
+set(_runner ${COSMOS_SOURCE_DIR}/tools/scenario/run_scenario.py)
+set(_t ${CMAKE_CURRENT_SOURCE_DIR})
+set(_out ${CMAKE_CURRENT_BINARY_DIR})
+
+add_test(NAME scenario.validation COMMAND ${_py} ${_t}/test_validation.py ${_runner} ${CMAKE_BINARY_DIR})
+set_tests_properties(scenario.validation PROPERTIES TIMEOUT 60)
+
+# Runs of real processes. Each check has its own ports (7851-7869).
+function(scenario_check name check scen port timeout)
+  add_test(NAME scenario.${name} COMMAND ${_py} ${_t}/run_checks.py ${check} ${_runner}
+           ${CMAKE_BINARY_DIR} ${COSMOS_SOURCE_DIR}/scenarios/${scen} ${_out}/${name} ${port})
+  set_tests_properties(scenario.${name} PROPERTIES TIMEOUT ${timeout})
+endfunction()
+scenario_check(ci_level_short pass ci_level_short.json 7851 180)
+scenario_check(determinism determinism ci_level_short.json 7852 300)
+scenario_check(video_smoke video ci_smoke_video.json 7854 300)
+scenario_check(interrupt interrupt level_walk.json 7855 60)
+# The paper's two cases, full length. The current controller FAILS both (level: falls at
+# ~10.5 s after ~3 s near 1 m/s; slope: cannot stand on a 5 deg slope, tilt e-stop at
+# ~1.1 s). They are registered as EXPECTED FAILURES: the test passes only if the runner
+# completes the run and reports failed criteria (exit 1), printing which; it fails if the
+# run breaks, and fails when the case starts passing, so the mark gets removed.
+scenario_check(level_walk_full_xfail xfail level_walk.json 7856 300)
+scenario_check(slope_walk_full_xfail xfail slope_walk.json 7857 300)

@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""ctest checks of the scenario runner (real processes over udpm LCM, lockstep).
+
+usage: run_checks.py CHECK RUNNER BUILD SCENARIO OUTDIR PORT
+  pass         the runner exits 0 (all the scenario's pass criteria hold)
+  xfail        EXPECTED FAILURE: the runner must exit 1 (criteria fail, run itself fine);
+               prints the failed criteria; an unexpected pass fails the test so the mark
+               gets removed
+  determinism  two runs give identical summary.json simulation fields (PORT and PORT+1)
+  video        the run writes run.mp4 with frames (ffprobe) and passes
+  interrupt    SIGINT mid-run: runner exits 2 and no process it started is left
+"""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+check, runner, build, scen, out, port = sys.argv[1:7]
+port = int(port)
+sys.path.insert(0, os.path.dirname(runner))
+import analyze  # noqa: E402
+
+
+def run(out_dir, p, video=False, extra=()):
+    args = [sys.executable, runner, scen, "--out", out_dir, "--build", build, "--port", str(p),
+            "--quiet"] + ([] if video else ["--no-video"]) + list(extra)
+    r = subprocess.run(args, capture_output=True, text=True, timeout=600)
+    sys.stdout.write(r.stdout)
+    sys.stdout.write(r.stderr)
+    return r.returncode
+
+
+def summary(d):
+    with open(os.path.join(d, "summary.json")) as f:
+        return json.load(f)
+
+
+def main():
+    if check == "pass":
+        return 0 if run(out, port) == 0 else 1
+    if check == "xfail":
+        rc = run(out, port, extra=["--no-figures"])
+        if rc == 1:
+            s = summary(out)
+            print("EXPECTED FAILURE (known controller limitation, see docs/results.md): "
+                  + " | ".join(s["failed_criteria"]))
+            return 0
+        print(f"xfail: runner exit {rc}: " + ("the scenario PASSES now: remove the expected-failure "
+                                               "mark in tests/scenario/CMakeLists.txt" if rc == 0 else "the run broke"))
+        return 1
+    if check == "determinism":
+        a, b = os.path.join(out, "a"), os.path.join(out, "b")
+        if run(a, port, extra=["--no-figures"]) == 2 or run(b, port + 1, extra=["--no-figures"]) == 2:
+            return 1
+        sa, sb = summary(a), summary(b)
+        skip = set(analyze.WALL_CLOCK_FIELDS) | {"files"}
+        diff = [k for k in sorted(set(sa) | set(sb)) if k not in skip and sa.get(k) != sb.get(k)]
+        print(f"determinism: {len(sa) - len(skip)} simulation fields compared, differing: {diff or 'none'}")
+        print(f"determinism: steps {sa['steps']}, final x {sa['final_x_m']!r} / {sb['final_x_m']!r}")
+        return 1 if diff else 0
+    if check == "video":
+        if run(out, port, video=True) != 0:
+            return 1
+        mp4 = os.path.join(out, "run.mp4")
+        r = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
+                            "-show_entries", "stream=nb_read_frames", "-of", "csv=p=0", mp4],
+                           capture_output=True, text=True)
+        frames = int(r.stdout.strip() or 0)
+        print(f"video: {mp4}: {frames} frames")
+        return 0 if frames >= 60 else 1
+    if check == "interrupt":
+        p = subprocess.Popen([sys.executable, runner, scen, "--out", out, "--build", build, "--port",
+                              str(port), "--no-video", "--quiet"], stderr=subprocess.PIPE, text=True)
+        time.sleep(3.0)
+        p.send_signal(signal.SIGINT)
+        _o, err = p.communicate(timeout=30)
+        print(err.strip())
+        prefix = f"SCN{p.pid}_"
+        left = []
+        for pid in os.listdir("/proc"):
+            try:
+                with open(f"/proc/{pid}/cmdline", "rb") as f:
+                    if prefix.encode() in f.read():
+                        left.append(pid)
+            except OSError:
+                pass
+        print(f"interrupt: runner exit {p.returncode}, processes left with prefix {prefix}: {left}")
+        return 0 if p.returncode == 2 and not left and "interrupted" in err else 1
+    print(f"unknown check {check}")
+    return 2
+
+
+sys.exit(main())

@@ -1,0 +1,156 @@
+#!/usr/bin/python3
+"""Writes docs/results.md from the latest scenario runs' summary.json files.
+
+usage: tools/scenario/results_md.py --level DIR --slope DIR [--extra NAME=DIR ...] --out FILE
+One row per claim of the paper's Sec. 5.2-5.3 and conclusion, with the value measured here
+and whether this robot reproduces it. Nothing is typed in by hand: every value comes from
+a summary.json; a missing value says "not measured".
+"""
+import argparse
+import json
+import os
+import sys
+
+
+def load(d):
+    p = os.path.join(d, "summary.json")
+    if not os.path.exists(p):
+        return None
+    with open(p) as f:
+        return json.load(f)
+
+
+def g(summ, *path):
+    v = summ
+    for k in path:
+        if not isinstance(v, dict) or k not in v or v[k] is None:
+            return None
+        v = v[k]
+    return v
+
+
+def f3(v, unit=""):
+    if v is None:
+        return "not measured"
+    if isinstance(v, list):
+        return "[" + ", ".join(f"{x:+.3f}" for x in v) + "]" + unit
+    if isinstance(v, bool):
+        return str(v)
+    return f"{v:.3f}{unit}" if isinstance(v, float) else f"{v}{unit}"
+
+
+def verdict(ok):
+    return "not measured" if ok is None else ("reproduced" if ok else "**NOT reproduced**")
+
+
+def reached(summ, v):
+    """Did the run actually walk at v? (max step-averaged speed within 0.1 m/s of v)"""
+    m = g(summ, "max_step_speed_mps")
+    return m is not None and m >= v - 0.1
+
+
+def rows(lv, sl):
+    r = []
+    fell = g(lv, "fell")
+    fast_ok = lv is not None and reached(lv, 1.0)
+    r.append(("5.2.1: Case 1 walks the 20 s profile 0 -> 1 m/s -> 0 without falling",
+              f"fell {f3(fell)}, fall at {f3(g(lv, 'fall_time_s'), ' s')}, {f3(g(lv, 'steps'))} steps, "
+              f"max step-averaged speed {f3(g(lv, 'max_step_speed_mps'), ' m/s')}",
+              verdict(None if fell is None else (not fell and fast_ok))))
+    pe = g(lv, "plateau_speed_error_mps")
+    r.append(("5.2.1, Fig. 8: the CoG speed follows the reference (plateau error <= 0.05 m/s)",
+              f"plateau error {f3(pe, ' m/s')} over {f3(g(lv, 'plateau_steps'))} steps, tracking RMSE "
+              f"{f3(g(lv, 'speed_tracking_rmse_mps'), ' m/s')}",
+              verdict(None if lv is None else (pe is not None and pe <= 0.05 and fast_ok))))
+    zr = g(lv, "com_z_range_m")
+    r.append(("5.2.1, Fig. 8: CoG height stays within (-0.03, 0.02) m of nominal",
+              f"range {f3(zr, ' m')} (walking part, up to a fall)",
+              verdict(None if zr is None else (zr[0] > -0.03 and zr[1] < 0.02 and not fell))))
+    slow = g(lv, "regimes", "slow", "cop_in_stance_foot_fraction")
+    r.append(("5.2.1, Fig. 9: below 0.3 m/s the CoP stays inside the foot",
+              f"CoP inside the stance sole in {f3(slow)} of slow-walking samples",
+              verdict(None if slow is None else slow >= 0.9)))
+    front = g(lv, "regimes", "fast", "cop_front_edge_fraction")
+    r.append(("5.2.1, Fig. 9: at about 1 m/s the CoP rides the front edge of the foot",
+              f"CoP in the front 15 % of the half-sole in {f3(front)} of >= 0.9 m/s samples"
+              + ("" if fast_ok else " (this robot never reached 1 m/s)"),
+              verdict(None if front is None else (front >= 0.5 and fast_ok))))
+    acc = g(lv, "regimes", "accelerating", "cog_ahead_of_toe_fraction")
+    r.append(("5.2.1, Fig. 9: the CoG runs ahead of the stance toe when accelerating",
+              f"CoG ahead of the stance toe in {f3(acc)} of accelerating samples",
+              verdict(None if acc is None else acc > 0.1)))
+    inpl = g(lv, "regimes", "in_place", "body_minus_cog_x_mean_m")
+    r.append(("5.2.1, Fig. 10: walking in place, the body position stays behind the CoG",
+              f"mean torso x - CoG x in place {f3(inpl, ' m')}",
+              verdict(None if inpl is None else inpl < 0)))
+    sfell = g(sl, "fell")
+    spe = g(sl, "plateau_speed_error_mps")
+    r.append(("5.2.2, Fig. 11: 5 deg slope at 0.2 m/s, tracked, no fall",
+              f"fell {f3(sfell)}, plateau error {f3(spe, ' m/s')}, {f3(g(sl, 'steps'))} steps",
+              verdict(None if sfell is None else (not sfell and spe is not None and spe <= 0.05))))
+    res = g(sl, "slope_fit_residual_m")
+    r.append(("5.2.2, Fig. 11: after the start the CoG height rises linearly",
+              f"fit rate {f3(g(sl, 'slope_fit_rate_mps'), ' m/s')} (expected "
+              f"{f3(g(sl, 'slope_expected_rate_mps'), ' m/s')}), RMS residual {f3(res, ' m')}",
+              verdict(None if res is None else (res < 0.01 and not sfell))))
+    d_sl = g(sl, "regimes", "slow", "cop_mean_from_toe_m")
+    d_lv = g(lv, "regimes", "slow", "cop_mean_from_toe_m")
+    r.append(("5.2.2, Fig. 12: on the slope the CoP sits nearer the foot's front edge than on level ground",
+              f"mean CoP distance from the toe: slope {f3(d_sl, ' m')}, level slow walking {f3(d_lv, ' m')}",
+              verdict(None if d_sl is None or d_lv is None else d_sl < d_lv)))
+    per = g(lv, "energy_period_steps")
+    r.append(("5.3, Fig. 15: the simulated energy per step has period two",
+              f"period {f3(per)} steps (mean |lag-1|, |lag-2| differences of step work "
+              f"{f3(g(lv, 'energy_lag1_lag2_mean_abs_diff_j'), ' J')}), "
+              f"energy per step {f3(g(lv, 'energy_per_step_j'), ' J')}",
+              verdict(None if per is None else per == 2)))
+    return r
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--level", required=True)
+    ap.add_argument("--slope", required=True)
+    ap.add_argument("--extra", action="append", default=[], help="NAME=DIR of further runs")
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    lv, sl = load(a.level), load(a.slope)
+    if lv is None and sl is None:
+        print(f"results_md: no summary.json in {a.level} or {a.slope}", file=sys.stderr)
+        sys.exit(2)
+    L = ["# Results: the paper's simulations (Sec. 5.2-5.3) on this robot", "",
+         "GENERATED by `tools/scenario/results_md.py` from the runs' `summary.json` files; do not "
+         "edit. Definitions of every metric are in each `summary.json` under `definitions`.", "",
+         "The controller runs with BOOTSTRAP gaits (`rt_control/gaitlib/cosmos_gaitlib.h`, not "
+         "optimised; speeds 0-0.4 m/s), so the claims about fast walking test the stack as it is "
+         "today, not the paper's optimised gaits.", "",
+         "| claim (paper section) | measured here | verdict |", "|---|---|---|"]
+    for c, m, v in rows(lv, sl):
+        L.append(f"| {c} | {m} | {v} |")
+    L += ["", "## Runs", "", "| run | scenario | mode | sim time (s) | wall (s) | RTF | passed | failed criteria | "
+          "estimator v RMSE (m/s) | tick p99 (us) | CoP in support |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    runs = [("level_walk", a.level, lv), ("slope_walk", a.slope, sl)]
+    for e in a.extra:
+        name, _, d = e.partition("=")
+        runs.append((name, d, load(d)))
+    for name, d, s in runs:
+        if s is None:
+            L.append(f"| {name} | ({d}: no summary.json) | | | | | | | | | |")
+            continue
+        fc = "; ".join(s.get("failed_criteria") or []) or "-"
+        L.append(f"| {name} | `{os.path.relpath(s['scenario'], os.getcwd())}` | {s['mode']} | "
+                 f"{f3(s['sim_time_s'])} | {f3(s['wall_time_s'])} | {f3(s['realtime_factor'])} | "
+                 f"{s['passed']} | {fc} | {f3(s['estimator_velocity_rmse_mps'])} | "
+                 f"{f3(s['controller_tick_p99_us'])} | {f3(s['cop_in_support_fraction'])} |")
+    L += ["", "Reproduce: `tools/scenario/run_scenario.py scenarios/level_walk.json --out out/level_walk` "
+          "and the same for `slope_walk`, then `tools/scenario/results_md.py --level out/level_walk "
+          "--slope out/slope_walk --out docs/results.md`.", ""]
+    tmp = a.out + ".tmp"
+    with open(tmp, "w") as f:
+        f.write("\n".join(L))
+    os.replace(tmp, a.out)
+    print(f"results_md: wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()

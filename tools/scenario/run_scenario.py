@@ -1,0 +1,262 @@
+#!/usr/bin/python3
+"""Runs one scenario: scn_logger (an lcm-logger that does not drop) + sim_bridge + rt_control as separate processes over udpm
+LCM (lockstep by default), then analyses the LCM log into DIR/summary.json and figures.
+
+usage: tools/scenario/run_scenario.py SCENARIO.json --out DIR [--build DIR] [--realtime]
+       [--no-video] [--port N] [--no-figures] [--quiet]
+Exit: 0 pass, 1 a pass criterion failed (each printed), 2 bad input or a run failure.
+"""
+import argparse
+import json
+import math
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import analyze  # noqa: E402
+import lcmlog  # noqa: E402
+import scenario as scen  # noqa: E402
+
+TOP = os.path.dirname(os.path.dirname(HERE))
+DEFAULT_PORTS = range(7870, 7900)  # scenario range 7850-7899; tests pass their own --port
+MCAST = "239.255.76.67"
+
+
+class RunError(Exception):
+    pass
+
+
+def die(msg, code=2):
+    print(f"run_scenario: {msg}", file=sys.stderr)
+    sys.exit(code)
+
+
+def port_is_free(port):
+    """True if nobody holds the UDP port (LCM's sockets use SO_REUSEADDR, so a plain bind
+    without it fails while one is open)."""
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        s.bind(("", port))
+        return True
+    except OSError:
+        return False
+    finally:
+        s.close()
+
+
+def pick_port(requested):
+    if requested:
+        return requested
+    for p in DEFAULT_PORTS:
+        if port_is_free(p):
+            return p
+    raise RunError(f"no free UDP port in {DEFAULT_PORTS.start}-{DEFAULT_PORTS.stop - 1}")
+
+
+def write_atomic(path, text):
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def sim_args(s, a, url, prefix, out):
+    args = [os.path.join(a.build, "sim_bridge", "sim_bridge"), "--model",
+            os.path.join(TOP, "models", "cosmos.xml"), "--lcm-url", url, "--prefix", prefix,
+            "--duration", repr(s["duration_s"]), "--slope", repr(s["slope_deg"]),
+            "--mass-scale", repr(s["mass_scale"]), "--latency-ms", repr(s["latency_ms"]),
+            "--seed", str(s["seed"]), "--gyro-noise", repr(s["imu_noise"]["gyro_std"]),
+            "--accel-noise", repr(s["imu_noise"]["accel_std"]),
+            "--enc-noise", repr(s["imu_noise"]["encoder_std"]),
+            "--summary", os.path.join(out, "sim_summary.json"), "--timeout-ms", "10000"]
+    for p in s["pushes"]:
+        f = p["force_n"]
+        args += ["--push", f"{p['t_s']!r},{f[0]!r},{f[1]!r},{f[2]!r},{p['duration_s']!r}"]
+    if a.realtime:
+        args.append("--realtime")
+    if not a.no_video:
+        args += ["--video", os.path.join(out, "run.mp4")]
+    return args
+
+
+def ctl_args(s, a, url, prefix, profile):
+    return [os.path.join(a.build, "rt_control", "daemon", "rt_control"),
+            "--realtime" if a.realtime else "--lockstep", "--no-mlock", "--mode", "stand",
+            "--walk-at", repr(s["stand_s"]), "--profile", profile, "--lcm-url", url,
+            "--prefix", prefix, "--telemetry-every", "1"]
+
+
+class Procs:
+    """Children in their own process groups; stop() ends each group it started."""
+
+    def __init__(self, out):
+        self.out = out
+        self.p = {}
+
+    def start(self, name, args):
+        err = open(os.path.join(self.out, f"{name}.log"), "w")
+        self.p[name] = subprocess.Popen(args, stdout=err, stderr=subprocess.STDOUT,
+                                        start_new_session=True)
+        err.close()
+
+    def stop(self, name, grace=3.0):
+        pr = self.p.get(name)
+        if pr is None or pr.poll() is not None:
+            return
+        try:
+            os.killpg(pr.pid, signal.SIGINT)
+            pr.wait(grace)
+        except subprocess.TimeoutExpired:
+            os.killpg(pr.pid, signal.SIGKILL)
+            pr.wait()
+        except ProcessLookupError:
+            pass
+
+    def stop_all(self):
+        for name in reversed(list(self.p)):
+            self.stop(name)
+
+
+def progress(follower, prefix, gt_type, state, duration, t_wall0, quiet):
+    """Prints sim time / duration, speed and torso height from the newest ground truth."""
+    last = None
+    for _ts, ch, data in follower.poll():
+        if ch == prefix + "GROUND_TRUTH":
+            last = data
+    if last is None or quiet:
+        return
+    g = gt_type.decode(last)
+    h = g.base_pos[2] - g.base_pos[0] * math.tan(g.slope)
+    wall = time.monotonic() - t_wall0
+    state["t"] = g.sim_time
+    print(f"\r  sim {g.sim_time:6.2f}/{duration:.1f} s  wall {wall:6.1f} s  "
+          f"vx {g.com_vel[0]:+.2f} m/s  torso z {h:.3f} m   ", end="", file=sys.stderr, flush=True)
+
+
+def run_processes(s, a, out, url, prefix):
+    profile = os.path.join(out, "profile.txt")
+    write_atomic(profile, "# t_s v_mps (from the scenario's velocity_profile)\n" +
+                 "".join(f"{t!r} {v!r}\n" for t, v in s["velocity_profile"]))
+    log = os.path.join(out, "run.lcmlog")
+    if os.path.exists(log):
+        os.remove(log)
+    _st, gt_type, _tel = analyze.load_types(a.build)
+    procs = Procs(out)
+    stop = {"sig": None}
+
+    def on_sig(signum, _frame):
+        stop["sig"] = signum
+    old = {sg: signal.signal(sg, on_sig) for sg in (signal.SIGINT, signal.SIGTERM)}
+    t0 = time.monotonic()
+    try:
+        procs.start("logger", [os.path.join(a.build, "tools", "scenario", "scn_logger"),
+                               "--lcm-url", f"{url}&recv_buf_size=4194304", "--channel",
+                               prefix + ".*", log])
+        procs.start("rt_control", ctl_args(s, a, url, prefix, profile))
+        time.sleep(0.8)  # logger subscribed, rt_control primed its receive pool
+        for n in ("logger", "rt_control"):
+            if procs.p[n].poll() is not None:
+                raise RunError(f"{n} exited at start: see {out}/{n}.log")
+        procs.start("sim_bridge", sim_args(s, a, url, prefix, out))
+        follower, state = lcmlog.Follower(log), {}
+        while procs.p["sim_bridge"].poll() is None:
+            if stop["sig"] is not None:
+                raise RunError(f"interrupted by signal {stop['sig']}")
+            if procs.p["rt_control"].poll() is not None:
+                raise RunError(f"rt_control exited during the run: see {out}/rt_control.log")
+            progress(follower, prefix, gt_type, state, s["duration_s"], t0, a.quiet)
+            time.sleep(1.0)
+        wall = time.monotonic() - t0
+        if not a.quiet:
+            print(file=sys.stderr)
+        rc = procs.p["sim_bridge"].returncode
+        time.sleep(0.3)  # the logger's 100 ms flush
+        if rc != 0:
+            raise RunError(f"sim_bridge exit {rc}: see {out}/sim_bridge.log")
+        return wall
+    finally:
+        procs.stop_all()
+        for sg, h in old.items():
+            signal.signal(sg, h)
+
+
+def main():
+    ap = argparse.ArgumentParser(description="Run one Cosmos scenario and analyse it.")
+    ap.add_argument("scenario")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--build", default=os.path.join(os.getcwd(), "build"))
+    ap.add_argument("--realtime", action="store_true", help="real time instead of lockstep")
+    ap.add_argument("--no-video", action="store_true")
+    ap.add_argument("--no-figures", action="store_true")
+    ap.add_argument("--port", type=int, default=0, help="udpm port (default: a free one)")
+    ap.add_argument("--quiet", action="store_true")
+    a = ap.parse_args()
+    try:
+        s = scen.load(a.scenario)
+    except scen.ScenarioError as e:
+        die(str(e))
+    a.build = os.path.abspath(a.build)
+    for b in ("sim_bridge/sim_bridge", "rt_control/daemon/rt_control", "lcm_types/python/cosmos",
+              "tools/scenario/scn_logger"):
+        if not os.path.exists(os.path.join(a.build, b)):
+            die(f"{os.path.join(a.build, b)} missing: build first (cmake --build {a.build})")
+    os.makedirs(a.out, exist_ok=True)
+    out = os.path.abspath(a.out)
+    try:
+        port = pick_port(a.port)
+        url = f"udpm://{MCAST}:{port}?ttl=0"
+        prefix = f"SCN{os.getpid()}_"
+        print(f"run_scenario: {a.scenario} on {url} prefix {prefix} "
+              f"({'real time' if a.realtime else 'lockstep'}, {s['duration_s']} s) -> {out}",
+              file=sys.stderr)
+        wall = run_processes(s, a, out, url, prefix)
+        summ = summarise(s, a, out, prefix, wall)
+    except (RunError, lcmlog.LogError) as e:
+        die(str(e))
+    report(s, summ, out)
+    sys.exit(1 if summ["failed_criteria"] else 0)
+
+
+def summarise(s, a, out, prefix, wall):
+    states, gts, tel, bad = analyze.read_log(os.path.join(out, "run.lcmlog"), prefix, a.build)
+    if not gts:
+        raise RunError("the LCM log holds no ground truth: nothing to analyse")
+    arr = analyze.arrays(states, gts, tel)
+    summ = {"scenario": os.path.abspath(a.scenario), "name": s["name"],
+            "mode": "realtime" if a.realtime else "lockstep"}
+    summ.update(analyze.analyze(s, arr, tel))
+    summ["wall_time_s"] = wall
+    summ["realtime_factor"] = summ["sim_time_s"] / wall if wall > 0 else None
+    summ["log_undecodable_messages"] = bad
+    summ["failed_criteria"] = analyze.check_pass(s, summ)
+    summ["passed"] = not summ["failed_criteria"]
+    summ["files"] = {"lcm_log": "run.lcmlog", "video": None if a.no_video else "run.mp4"}
+    if not a.no_figures:
+        import figures
+        summ["files"]["figures"] = figures.make_all(s, arr, summ, out)
+    write_atomic(os.path.join(out, "summary.json"), json.dumps(summ, indent=1, sort_keys=True) + "\n")
+    return summ
+
+
+def report(s, summ, out):
+    fmt = lambda v: "n/a" if v is None else (f"{v:.3f}" if isinstance(v, float) else str(v))  # noqa: E731
+    print(f"run_scenario: fell {summ['fell']}, steps {summ['steps']}, plateau error "
+          f"{fmt(summ['plateau_speed_error_mps'])} m/s, tracking rmse "
+          f"{fmt(summ['speed_tracking_rmse_mps'])} m/s, CoM z range {summ['com_z_range_m']}, "
+          f"max step speed {fmt(summ['max_step_speed_mps'])} m/s, RTF {fmt(summ['realtime_factor'])}")
+    print(f"run_scenario: outputs in {out}: summary.json, run.lcmlog"
+          + (", run.mp4" if summ["files"]["video"] else "")
+          + (", " + ", ".join(summ["files"].get("figures", [])) if summ["files"].get("figures") else ""))
+    for f in summ["failed_criteria"]:
+        print(f"run_scenario: FAIL {f}")
+    if not summ["failed_criteria"]:
+        print(f"run_scenario: PASS ({len(s['pass'])} criteria)")
+
+
+if __name__ == "__main__":
+    main()
