@@ -112,6 +112,7 @@ def main():
     ap.add_argument("--level", required=True)
     ap.add_argument("--slope", required=True)
     ap.add_argument("--extra", action="append", default=[], help="NAME=DIR of further runs")
+    ap.add_argument("--push", action="append", default=[], help="push_sweep.py result JSON")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     lv, sl = load(a.level), load(a.slope)
@@ -142,6 +143,19 @@ def main():
                  f"{f3(s['sim_time_s'])} | {f3(s['wall_time_s'])} | {f3(s['realtime_factor'])} | "
                  f"{s['passed']} | {fc} | {f3(s['estimator_velocity_rmse_mps'])} | "
                  f"{f3(s['controller_tick_p99_us'])} | {f3(s['cop_in_support_fraction'])} |")
+    if a.push:
+        L += ["", "## Largest push survived (push_sweep.py: bisection, one torso push per run)", "",
+              "| axis | base scenario | push at (s) | duration (s) | largest survived impulse (N s) | bracket (N s) |",
+              "|---|---|---|---|---|---|"]
+        for pth in a.push:
+            if not os.path.exists(pth):
+                L.append(f"| ({pth}: not measured) | | | | | |")
+                continue
+            with open(pth) as fh:
+                r = json.load(fh)
+            L.append(f"| {r['axis']} | `{os.path.relpath(r['base'], os.getcwd())}` | {r['t_s']} | {r['duration_s']} | "
+                     f"{r['largest_survived_impulse_ns']:.2f} | [{r['bracket_impulse_ns'][0]:.2f}, "
+                     f"{r['bracket_impulse_ns'][1]:.2f}] |")
     L += ["", "Reproduce: `tools/scenario/run_scenario.py scenarios/level_walk.json --out out/level_walk` "
           "and the same for `slope_walk`, then `tools/scenario/results_md.py --level out/level_walk "
           "--slope out/slope_walk --out docs/results.md`.", ""]

@@ -1,0 +1,86 @@
+#!/usr/bin/python3
+"""Largest push survived: bisection over the force of one torso push, each trial a full
+scenario run through the runner (lockstep, no video).
+
+usage: tools/scenario/push_sweep.py BASE.json --axis x|y --out DIR [--t 10] [--dur 0.1]
+       [--max-n 400] [--iters 6] [--build DIR]
+Writes DIR/push_<axis>.json: trials and the largest survived impulse (N*s). The base
+scenario must not fall without a push (checked first).
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import scenario as scen  # noqa: E402
+
+
+def trial(base, axis, force, a, tag):
+    s = json.loads(json.dumps(base))
+    f = [0.0, 0.0, 0.0]
+    f[0 if axis == "x" else 1] = force
+    if force:
+        s["pushes"] = [{"t_s": a.t, "force_n": f, "duration_s": a.dur}]
+    s["name"] = f"{base.get('name', 'push')}_{axis}{force:g}"
+    s["pass"] = {"no_fall": True}
+    d = os.path.join(a.out, f"{axis}_{tag}")
+    os.makedirs(d, exist_ok=True)
+    path = os.path.join(d, "scenario.json")
+    with open(path, "w") as fh:
+        json.dump(s, fh, indent=1)
+    r = subprocess.run([sys.executable, os.path.join(HERE, "run_scenario.py"), path, "--out", d,
+                        "--build", a.build, "--no-video", "--no-figures", "--quiet"],
+                       capture_output=True, text=True)
+    if r.returncode == 2:
+        raise SystemExit(f"push_sweep: run broke: {r.stderr.strip().splitlines()[-1]}")
+    with open(os.path.join(d, "summary.json")) as fh:
+        summ = json.load(fh)
+    print(f"push_sweep: {axis} {force:7.1f} N x {a.dur} s = {force * a.dur:6.2f} N*s: "
+          f"{'FELL' if summ['fell'] else 'survived'}", flush=True)
+    return not summ["fell"]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("base")
+    ap.add_argument("--axis", choices=("x", "y"), required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--t", type=float, default=10.0)
+    ap.add_argument("--dur", type=float, default=0.1)
+    ap.add_argument("--max-n", type=float, default=400.0)
+    ap.add_argument("--iters", type=int, default=6)
+    ap.add_argument("--build", default=os.path.join(os.getcwd(), "build"))
+    a = ap.parse_args()
+    try:
+        scen.load(a.base)
+    except scen.ScenarioError as e:
+        raise SystemExit(f"push_sweep: {e}")
+    with open(a.base) as fh:
+        base = json.load(fh)
+    os.makedirs(a.out, exist_ok=True)
+    trials = []
+    if not trial(base, a.axis, 0.0, a, "none"):
+        raise SystemExit("push_sweep: the base scenario falls without a push")
+    lo, hi = 0.0, a.max_n
+    for i in range(a.iters):
+        mid = 0.5 * (lo + hi)
+        ok = trial(base, a.axis, mid, a, f"{i}")
+        trials.append({"force_n": mid, "impulse_ns": mid * a.dur, "survived": ok})
+        lo, hi = (mid, hi) if ok else (lo, mid)
+    res = {"base": os.path.abspath(a.base), "axis": a.axis, "t_s": a.t, "duration_s": a.dur,
+           "trials": trials, "largest_survived_force_n": lo,
+           "largest_survived_impulse_ns": lo * a.dur,
+           "bracket_impulse_ns": [lo * a.dur, hi * a.dur]}
+    path = os.path.join(a.out, f"push_{a.axis}.json")
+    with open(path + ".tmp", "w") as fh:
+        json.dump(res, fh, indent=1)
+    os.replace(path + ".tmp", path)
+    print(f"push_sweep: {a.axis}: largest survived impulse {lo * a.dur:.2f} N*s "
+          f"(bracket [{lo * a.dur:.2f}, {hi * a.dur:.2f}]) -> {path}")
+
+
+if __name__ == "__main__":
+    main()
