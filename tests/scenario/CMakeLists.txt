@@ -28,3 +28,5 @@ scenario_check(interrupt interrupt level_walk.json 7855 60)
 # run breaks, and fails when the case starts passing, so the mark gets removed.
 scenario_check(level_walk_full_xfail xfail level_walk.json 7856 300)
 scenario_check(slope_walk_full_xfail xfail slope_walk.json 7857 300)
+
+add_test(NAME scenario.analysis_definitions COMMAND ${_py} ${_t}/test_analyze.py ${COSMOS_SOURCE_DIR}/tools/scenario)

@@ -35,10 +35,12 @@ DEFINITIONS = {
                                "whole-robot CoP lies in the convex hull of the contacting soles "
                                "(85 x 60 mm rectangles at the sole sites, aligned with x)",
     "steps": "stance-leg switches in the controller telemetry while in walk mode",
+    "energy_period_steps": "1 or 2: lag-2 against lag-1 differences of the step work over "
+                           "steps wholly on flat non-zero reference segments (>= 4 needed)",
     "energy_per_step_j": "mean over steps of the actuators' absolute mechanical work "
                          "sum_j |tau_j qd_j| dt (measured torque x true joint velocity)",
     "estimator_velocity_rmse_mps": "RMS of |telemetry v_est[0:2] - ground-truth torso velocity "
-                                   "[0:2]| over all ticks",
+                                   "[0:2]| over all ticks before a fall",
     "controller_tick_p99_us": "99th percentile of telemetry compute_ns (wall clock)",
     "slope_fit_residual_m": "RMS residual of a straight-line fit of CoM z against time, from "
                             f"{SLOPE_SETTLE_S} s after the speed plateau starts to the end",
@@ -185,9 +187,9 @@ def analyze(s, a, tel):
     out["steps"] = len(steps)
     out["step_times_s"] = [round(b - a_, 4) for a_, b in steps]
     _speed_metrics(s, a, steps, out)
-    _energy(a, steps, out)
+    _energy(s, a, steps, out)
     _cop(a, walking, out)
-    _estimator(a, out)
+    _estimator(a, out["fall_time_s"], out)
     comp = a["tel_compute_ns"]
     out["controller_tick_p99_us"] = float(np.percentile(comp, 99) / 1e3) if len(comp) else None
     out["controller_tick_max_us"] = float(comp.max() / 1e3) if len(comp) else None
@@ -256,16 +258,21 @@ def _speed_metrics(s, a, steps, out):
     out["max_step_speed_mps"] = float(max(r[2] for r in rows)) if rows else None
 
 
-def _energy(a, steps, out):
+def _energy(s, a, steps, out):
     t = a["t"]
     dt = np.diff(t, prepend=t[0])
     power = np.sum(np.abs(a["tau"] * a["qd"]), axis=1)
     work = [float(np.sum((power * dt)[(t >= t0) & (t < t1)])) for t0, t1 in steps]
     out["step_work_j"] = [round(w, 3) for w in work]
     out["energy_per_step_j"] = float(np.mean(work)) if work else None
-    # Period seen in the per-step work: compare lag-1 and lag-2 differences (paper: two).
-    if len(work) >= 6:
-        w = np.array(work[2:])
+    # Period seen in the per-step work over steps wholly on flat non-zero reference
+    # segments (the paper: four cycles at constant speed): compare lag-1 and lag-2
+    # differences; period two if the lag-2 differences are under half the lag-1 ones.
+    segs = _flat_segments(s["velocity_profile"], s["duration_s"])
+    flat = [w for w, (t0, t1) in zip(work, steps) if any(ts <= t0 and t1 <= te for ts, te, _v in segs)]
+    out["energy_period_steps_used"] = len(flat)
+    if len(flat) >= 4:
+        w = np.array(flat)
         d1, d2 = np.mean(np.abs(np.diff(w))), np.mean(np.abs(w[2:] - w[:-2]))
         out["energy_period_steps"] = 2 if d2 < 0.5 * d1 else 1
         out["energy_lag1_lag2_mean_abs_diff_j"] = [float(d1), float(d2)]
@@ -288,13 +295,14 @@ def _cop(a, walking, out):
     out["cop_in_support_fraction"] = float(n_in / n) if n else None
 
 
-def _estimator(a, out):
+def _estimator(a, fall_t, out):
     if not len(a["tel_seq"]):
         out["estimator_velocity_rmse_mps"] = None
         return
     idx = {int(q): i for i, q in enumerate(a["gseq"])}
+    end = math.inf if fall_t is None else fall_t
     e = [np.linalg.norm(np.array(a["tel_vest"][k][:2]) - a["base_linvel"][idx[int(q)], :2])
-         for k, q in enumerate(a["tel_seq"]) if int(q) in idx]
+         for k, q in enumerate(a["tel_seq"]) if int(q) in idx and a["tel_t"][k] < end]
     out["estimator_velocity_rmse_mps"] = float(np.sqrt(np.mean(np.square(e)))) if e else None
 
 
@@ -321,7 +329,8 @@ def check_pass(s, summ):
     fails = []
     p = s["pass"]
     if p.get("no_fall") and summ["fell"]:
-        fails.append(f"no_fall: the robot fell (fall_time_s {summ['fall_time_s']}, estop {summ['estop']})")
+        ft = summ["fall_time_s"]
+        fails.append(f"no_fall: the robot fell (at {'-' if ft is None else f'{ft:.3f}'} s, estop {summ['estop']})")
     if "max_plateau_speed_error_mps" in p:
         e, lim = summ["plateau_speed_error_mps"], p["max_plateau_speed_error_mps"]
         if e is None:
@@ -332,7 +341,8 @@ def check_pass(s, summ):
         lo, hi = p["com_z_band_m"]
         r = summ["com_z_range_m"]
         if r is None or r[0] < lo or r[1] > hi:
-            fails.append(f"com_z_band_m: range {r} not inside ({lo}, {hi})")
+            rs = "none" if r is None else f"[{r[0]:+.3f}, {r[1]:+.3f}]"
+            fails.append(f"com_z_band_m: range {rs} m not inside ({lo}, {hi})")
     if "max_slope_fit_residual_m" in p:
         r, lim = summ.get("slope_fit_residual_m"), p["max_slope_fit_residual_m"]
         if r is None or r > lim:

@@ -67,16 +67,16 @@ def rows(lv, sl):
               f"range {f3(zr, ' m')} (walking part, up to a fall)",
               verdict(None if zr is None else (zr[0] > -0.03 and zr[1] < 0.02 and not fell))))
     slow = g(lv, "regimes", "slow", "cop_in_stance_foot_fraction")
-    r.append(("5.2.1, Fig. 9: below 0.3 m/s the CoP stays inside the foot",
+    r.append(("5.2.1, Fig. 9: below 0.3 m/s the CoP stays inside the foot (here: >= 90 % of samples)",
               f"CoP inside the stance sole in {f3(slow)} of slow-walking samples",
               verdict(None if slow is None else slow >= 0.9)))
     front = g(lv, "regimes", "fast", "cop_front_edge_fraction")
-    r.append(("5.2.1, Fig. 9: at about 1 m/s the CoP rides the front edge of the foot",
+    r.append(("5.2.1, Fig. 9: at about 1 m/s the CoP rides the front edge of the foot (here: >= 50 % of samples)",
               f"CoP in the front 15 % of the half-sole in {f3(front)} of >= 0.9 m/s samples"
               + ("" if fast_ok else " (this robot never reached 1 m/s)"),
               verdict(None if front is None else (front >= 0.5 and fast_ok))))
     acc = g(lv, "regimes", "accelerating", "cog_ahead_of_toe_fraction")
-    r.append(("5.2.1, Fig. 9: the CoG runs ahead of the stance toe when accelerating",
+    r.append(("5.2.1, Fig. 9: the CoG runs ahead of the stance toe when accelerating (here: > 10 % of samples)",
               f"CoG ahead of the stance toe in {f3(acc)} of accelerating samples",
               verdict(None if acc is None else acc > 0.1)))
     inpl = g(lv, "regimes", "in_place", "body_minus_cog_x_mean_m")
@@ -93,10 +93,12 @@ def rows(lv, sl):
               f"fit rate {f3(g(sl, 'slope_fit_rate_mps'), ' m/s')} (expected "
               f"{f3(g(sl, 'slope_expected_rate_mps'), ' m/s')}), RMS residual {f3(res, ' m')}",
               verdict(None if res is None else (res < 0.01 and not sfell))))
-    d_sl = g(sl, "regimes", "slow", "cop_mean_from_toe_m")
+    sl_walked = (g(sl, "steps") or 0) >= 4
+    d_sl = g(sl, "regimes", "slow", "cop_mean_from_toe_m") if sl_walked else None
     d_lv = g(lv, "regimes", "slow", "cop_mean_from_toe_m")
     r.append(("5.2.2, Fig. 12: on the slope the CoP sits nearer the foot's front edge than on level ground",
-              f"mean CoP distance from the toe: slope {f3(d_sl, ' m')}, level slow walking {f3(d_lv, ' m')}",
+              f"mean CoP distance from the toe: slope {f3(d_sl, ' m')}, level slow walking {f3(d_lv, ' m')}"
+              + ("" if sl_walked else f" (the slope run took {f3(g(sl, 'steps'))} steps: no comparison)"),
               verdict(None if d_sl is None or d_lv is None else d_sl < d_lv)))
     per = g(lv, "energy_period_steps")
     r.append(("5.3, Fig. 15: the simulated energy per step has period two",
@@ -105,6 +107,27 @@ def rows(lv, sl):
               f"energy per step {f3(g(lv, 'energy_per_step_j'), ' J')}",
               verdict(None if per is None else per == 2)))
     return r
+
+
+def notes(lv, sl):
+    """Plain statements drawn from the runs (no hand-typed numbers)."""
+    n = []
+    if lv is not None and lv["fell"]:
+        n.append(f"- Case 1: the robot reaches a step-averaged {f3(g(lv, 'max_step_speed_mps'), ' m/s')} "
+                 f"(reference 1 m/s) but falls at {f3(g(lv, 'fall_time_s'), ' s')} of the 20 s profile "
+                 f"(e-stop {lv['estop']}). Steps on the plateau before the fall: "
+                 f"{f3(g(lv, 'plateau_steps'))} counted after the 2 s settling time.")
+    if sl is not None and sl["fell"] and (g(sl, "steps") or 0) == 0:
+        n.append(f"- Case 2: the controller does not stand on the 5 deg slope. It falls at "
+                 f"{f3(g(sl, 'fall_time_s'), ' s')} (tilt e-stop), before its first step. The same "
+                 "happens standing only and on a 2 deg slope (runs `slope5_stand_only`, "
+                 "`slope2_walk` below, if listed). So the slope claims are not measured.")
+    if g(lv, "energy_period_steps") == 1:
+        n.append("- Energy per step: the simulated step work shows no period-two pattern on the 1 m/s "
+                 f"plateau ({f3(g(lv, 'energy_period_steps_used'))} steps before the fall).")
+    n.append("- These are the BOOTSTRAP gaits, not the optimiser's. The paper's claims about the "
+             "optimised gait's CoP/CoG behaviour are about a different gait library.")
+    return n
 
 
 def main():
@@ -128,6 +151,7 @@ def main():
          "| claim (paper section) | measured here | verdict |", "|---|---|---|"]
     for c, m, v in rows(lv, sl):
         L.append(f"| {c} | {m} | {v} |")
+    L += ["", "## Where this robot does not reproduce the paper", ""] + notes(lv, sl)
     L += ["", "## Runs", "", "| run | scenario | mode | sim time (s) | wall (s) | RTF | passed | failed criteria | "
           "estimator v RMSE (m/s) | tick p99 (us) | CoP in support |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     runs = [("level_walk", a.level, lv), ("slope_walk", a.slope, sl)]
@@ -156,9 +180,8 @@ def main():
             L.append(f"| {r['axis']} | `{os.path.relpath(r['base'], os.getcwd())}` | {r['t_s']} | {r['duration_s']} | "
                      f"{r['largest_survived_impulse_ns']:.2f} | [{r['bracket_impulse_ns'][0]:.2f}, "
                      f"{r['bracket_impulse_ns'][1]:.2f}] |")
-    L += ["", "Reproduce: `tools/scenario/run_scenario.py scenarios/level_walk.json --out out/level_walk` "
-          "and the same for `slope_walk`, then `tools/scenario/results_md.py --level out/level_walk "
-          "--slope out/slope_walk --out docs/results.md`.", ""]
+    L += ["", "Reproduce: `tools/scenario/reproduce.sh` (every run above, then this file). Runs with "
+          "video render in the loop, so their wall time and RTF are lower.", ""]
     tmp = a.out + ".tmp"
     with open(tmp, "w") as f:
         f.write("\n".join(L))

@@ -195,6 +195,8 @@ def main():
     ap.add_argument("--no-figures", action="store_true")
     ap.add_argument("--port", type=int, default=0, help="udpm port (default: a free one)")
     ap.add_argument("--quiet", action="store_true")
+    ap.add_argument("--analyze-only", action="store_true",
+                    help="re-analyse DIR/run.lcmlog of an earlier run (wall time kept from its summary)")
     a = ap.parse_args()
     try:
         s = scen.load(a.scenario)
@@ -207,6 +209,15 @@ def main():
             die(f"{os.path.join(a.build, b)} missing: build first (cmake --build {a.build})")
     os.makedirs(a.out, exist_ok=True)
     out = os.path.abspath(a.out)
+    if a.analyze_only:
+        try:
+            prefix, wall = earlier_run(out)
+            a.no_video = not os.path.exists(os.path.join(out, "run.mp4"))
+            summ = summarise(s, a, out, prefix, wall)
+        except (RunError, lcmlog.LogError, OSError, ValueError) as e:
+            die(str(e))
+        report(s, summ, out)
+        sys.exit(1 if summ["failed_criteria"] else 0)
     try:
         port = pick_port(a.port)
         url = f"udpm://{MCAST}:{port}?ttl=0"
@@ -220,6 +231,18 @@ def main():
         die(str(e))
     report(s, summ, out)
     sys.exit(1 if summ["failed_criteria"] else 0)
+
+
+def earlier_run(out):
+    """(channel prefix, wall time) of the run recorded in out/."""
+    for _ts, ch, _d in lcmlog.events(os.path.join(out, "run.lcmlog")):
+        if ch.endswith("GROUND_TRUTH"):
+            prefix = ch[: -len("GROUND_TRUTH")]
+            break
+    else:
+        raise RunError(f"{out}/run.lcmlog holds no ground truth")
+    with open(os.path.join(out, "summary.json")) as f:
+        return prefix, json.load(f)["wall_time_s"]
 
 
 def summarise(s, a, out, prefix, wall):

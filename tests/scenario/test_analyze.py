@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""Unit tests of the analysis definitions on synthetic series (no processes).
+
+usage: test_analyze.py TOOLS_SCENARIO_DIR
+"""
+import sys
+import unittest
+
+import numpy as np
+
+sys.path.insert(0, sys.argv.pop(1))
+import analyze  # noqa: E402
+import scenario as scen  # noqa: E402
+
+
+def scen_with(profile, duration, **kw):
+    raw = {"duration_s": duration, "velocity_profile": profile}
+    raw.update(kw)
+    return scen.validate(raw)
+
+
+class FlatSegmentsTest(unittest.TestCase):
+    def test_finds_flat_nonzero_segments_and_extends_the_last_point_to_the_end(self):
+        segs = analyze._flat_segments([[0, 0], [3, 0], [8, 1], [12, 1], [17, 0], [20, 0]], 20)
+        self.assertEqual(segs, [(8, 12, 1)])
+        segs = analyze._flat_segments([[0, 0], [3, 0], [4, 0.2]], 20)
+        self.assertEqual(segs, [(4, 20, 0.2)])
+        segs = analyze._flat_segments([[0, 0], [4, 0.2], [20, 0.2]], 20)
+        self.assertEqual(segs, [(4, 20, 0.2)])
+
+
+class HullTest(unittest.TestCase):
+    def test_point_inside_two_soles_hull_but_not_outside(self):
+        pts = analyze._sole_corners(0.0, 0.075) + analyze._sole_corners(0.2, -0.075)
+        self.assertTrue(analyze._in_hull(0.1, 0.0, pts))
+        self.assertTrue(analyze._in_hull(0.0, 0.075, pts))
+        self.assertFalse(analyze._in_hull(0.3, 0.0, pts))
+        self.assertFalse(analyze._in_hull(0.0, -0.075, pts))
+        self.assertFalse(analyze._in_hull(0.0, 0.0, [(0, 0), (1, 1)]), "degenerate support")
+
+
+class SpeedMetricsTest(unittest.TestCase):
+    def test_plateau_error_skips_settling_steps_and_uses_step_means(self):
+        s = scen_with([[0, 0], [2, 1], [10, 1]], 10)
+        t = np.arange(0, 10, 0.001)
+        vx = np.where(t < 5, 0.5, 1.1)  # 0.1 m/s too fast once settled
+        a = {"t": t, "com_vel": np.stack([vx, 0 * t, 0 * t], axis=1)}
+        steps = [(x, x + 0.5) for x in np.arange(2.0, 9.5, 0.5)]
+        out = {}
+        analyze._speed_metrics(s, a, steps, out)
+        # Steps start >= 4 s (2 s settle after the plateau starts at 2 s): 4.0-4.5 and
+        # 4.5-5.0 are at 0.5 (error 0.5), the nine from 5.0 to 9.0 at 1.1 (error 0.1).
+        self.assertEqual(out["plateau_steps"], 11)
+        self.assertAlmostEqual(out["plateau_speed_error_mps"], (2 * 0.5 + 9 * 0.1) / 11, places=6)
+        self.assertAlmostEqual(out["max_step_speed_mps"], 1.1, places=6)
+
+    def test_no_plateau_step_gives_none_and_the_criterion_fails(self):
+        s = scen_with([[0, 0], [10, 1]], 10, **{"pass": {"max_plateau_speed_error_mps": 0.05}})
+        t = np.arange(0, 10, 0.001)
+        a = {"t": t, "com_vel": np.zeros((len(t), 3))}
+        out = {}
+        analyze._speed_metrics(s, a, [(1, 1.5)], out)
+        self.assertIsNone(out["plateau_speed_error_mps"])
+        out.update(fell=False, com_z_range_m=[0, 0])
+        self.assertEqual(len(analyze.check_pass(s, out)), 1)
+
+
+class PassCriteriaTest(unittest.TestCase):
+    def test_each_criterion_fails_on_its_own(self):
+        s = scen_with([[0, 1]], 5, **{"pass": {"no_fall": True, "max_plateau_speed_error_mps": 0.05,
+                                              "com_z_band_m": [-0.03, 0.02]}})
+        good = {"fell": False, "fall_time_s": None, "estop": False, "plateau_speed_error_mps": 0.04,
+                "com_z_range_m": [-0.02, 0.01]}
+        self.assertEqual(analyze.check_pass(s, good), [])
+        for k, v in (("fell", True), ("plateau_speed_error_mps", 0.06), ("com_z_range_m", [-0.04, 0.0]),
+                     ("com_z_range_m", [-0.01, 0.03])):
+            bad = dict(good, **{k: v})
+            fails = analyze.check_pass(s, bad)
+            self.assertEqual(len(fails), 1, (k, v, fails))
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
