@@ -25,6 +25,7 @@ import scenario as scen  # noqa: E402
 TOP = os.path.dirname(os.path.dirname(HERE))
 DEFAULT_PORTS = range(7870, 7900)  # scenario range 7850-7899; tests pass their own --port
 MCAST = "239.255.76.67"
+REALTIME_STALE_MS = 50
 
 
 class RunError(Exception):
@@ -85,10 +86,15 @@ def sim_args(s, a, url, prefix, out):
 
 
 def ctl_args(s, a, url, prefix, profile):
-    return [os.path.join(a.build, "rt_control", "daemon", "rt_control"),
+    args = [os.path.join(a.build, "rt_control", "daemon", "rt_control"),
             "--realtime" if a.realtime else "--lockstep", "--no-mlock", "--mode", "stand",
             "--walk-at", repr(s["stand_s"]), "--profile", profile, "--lcm-url", url,
             "--prefix", prefix, "--telemetry-every", "1"]
+    if a.realtime:
+        # Without SCHED_FIFO on this shared machine, STATE gaps of 10-30 ms happen; the
+        # default 5 ms stale limit then latches damping and the robot falls.
+        args += ["--stale-ms", str(REALTIME_STALE_MS)]
+    return args
 
 
 class Procs:
@@ -138,6 +144,66 @@ def progress(follower, prefix, gt_type, state, duration, t_wall0, quiet):
           f"vx {g.com_vel[0]:+.2f} m/s  torso z {h:.3f} m   ", end="", file=sys.stderr, flush=True)
 
 
+class RawLcm:
+    """Minimal LCM UDP multicast endpoint (LCM's short-message wire format: 'LC02' magic,
+    sequence number, channel, NUL, payload), because Debian has no LCM Python binding.
+    Used only in real-time mode, where the controller latches a stale-sensor fault before the
+    simulator's first STATE and needs RESET then STAND (in lockstep no request is sent)."""
+
+    MAGIC = 0x4C433032
+
+    def __init__(self, port):
+        import struct
+        self.struct = struct
+        self.addr = (MCAST, port)
+        self.tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.tx.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 0)
+        self.rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.rx.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        self.rx.bind(("", port))
+        mreq = struct.pack("4s4s", socket.inet_aton(MCAST), socket.inet_aton("0.0.0.0"))
+        self.rx.setsockopt(socket.IPPROTO_IP, socket.IP_ADD_MEMBERSHIP, mreq)
+        self.rx.settimeout(0.01)
+        self.seq = 0
+
+    def publish(self, channel, data):
+        hdr = self.struct.pack(">II", self.MAGIC, self.seq)
+        self.seq += 1
+        self.tx.sendto(hdr + channel.encode() + b"\0" + data, self.addr)
+
+    def saw(self, channel):
+        """True if a message on `channel` arrived within the 10 ms timeout."""
+        try:
+            pkt = self.rx.recv(65536)
+        except socket.timeout:
+            return False
+        return pkt[8:8 + len(channel) + 1] == channel.encode() + b"\0"
+
+    def close(self):
+        self.tx.close()
+        self.rx.close()
+
+
+def realtime_start(port, prefix, build, procs):
+    """Real time only: once the first STATE is out, RESET (clears the latched stale fault)
+    then STAND; the profile switches to WALK at stand_s as in lockstep."""
+    sys.path.insert(0, os.path.join(build, "lcm_types", "python"))
+    from cosmos import control_request_t
+    raw = RawLcm(port)
+    try:
+        t_end = time.monotonic() + 5.0
+        while not raw.saw(prefix + "STATE"):
+            if time.monotonic() > t_end or procs.p["sim_bridge"].poll() is not None:
+                raise RunError("real time: no STATE from sim_bridge within 5 s")
+        for mode in (4, 1, 1, 1):  # MODE_RESET, then MODE_STAND (repeated: UDP may drop)
+            r = control_request_t()
+            r.utime, r.mode, r.v_target, r.y_target = 0, mode, 0.0, 0.0
+            raw.publish(prefix + "REQUEST", r.encode())
+            time.sleep(0.003)
+    finally:
+        raw.close()
+
+
 def run_processes(s, a, out, url, prefix):
     profile = os.path.join(out, "profile.txt")
     write_atomic(profile, "# t_s v_mps (from the scenario's velocity_profile)\n" +
@@ -163,6 +229,8 @@ def run_processes(s, a, out, url, prefix):
             if procs.p[n].poll() is not None:
                 raise RunError(f"{n} exited at start: see {out}/{n}.log")
         procs.start("sim_bridge", sim_args(s, a, url, prefix, out))
+        if a.realtime:
+            realtime_start(int(url.split(":")[2].split("?")[0]), prefix, a.build, procs)
         follower, state = lcmlog.Follower(log), {}
         while procs.p["sim_bridge"].poll() is None:
             if stop["sig"] is not None:
