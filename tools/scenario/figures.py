@@ -107,8 +107,40 @@ def fig12(s, a, summ, out):
     return _save(fig, out, "fig12_slope_cop_in_foot.png")
 
 
+def fig13_15(s, a, summ, out):
+    """Four walking cycles from the start of the fastest flat reference segment (the paper:
+    7.8-9.2 s at 1 m/s), cut at the telemetry's stance switches: CoG vx and z, left knee
+    velocity and torque, total energy. Simulation only: the optimiser's curves are not here."""
+    segs = analyze._flat_segments(s["velocity_profile"], s["duration_s"])
+    st = summ["step_speeds"]
+    if not segs or not st:
+        return None
+    ts, te, v = max(segs, key=lambda x: x[2])
+    starts = [r[0] for r in st if r[0] >= ts]
+    if len(starts) < 5:
+        return None
+    t0, t1 = starts[0], starts[4]
+    t = a["t"]
+    sel = (t >= t0) & (t < t1)
+    fig, ax = plt.subplots(5, 1, figsize=(8, 10), sharex=True)
+    series = [(a["com_vel"][sel, 0], "CoG vx (m/s)"), (a["com_pos"][sel, 2], "CoG z (m)"),
+              (a["qd"][sel, 3], "l_knee qd (rad/s)"), (a["tau"][sel, 3], "l_knee tau (N m)"),
+              (a["energy"][sel], "KE + PE (J)")]
+    for axi, (y, lab) in zip(ax, series):
+        axi.plot(t[sel], y)
+        axi.set_ylabel(lab, fontsize=8)
+        for x in starts[:5]:
+            axi.axvline(x, color="0.7", lw=0.6)
+    ax[-1].set_xlabel("sim time (s)")
+    fig.suptitle(f"Four cycles at {v} m/s reference, {t0:.2f}-{t1:.2f} s (simulation side of Fig. 13-15)")
+    return _save(fig, out, "fig13_15_four_cycles.png")
+
+
 def make_all(s, a, summ, out):
     names = [fig8(s, a, summ, out), fig9(s, a, summ, out), fig10(s, a, summ, out)]
+    f = fig13_15(s, a, summ, out)
+    if f:
+        names.append(f)
     if s["slope_deg"] != 0:
         names += [fig11(s, a, summ, out), fig12(s, a, summ, out)]
     return names
