@@ -238,6 +238,7 @@ void rtcd_tick(rtcd *d, int64_t wake_latency_ns) {
   if (d->have_state) {
     fill_sensors(d);
     const int64_t now_us = d->cfg.lockstep ? d->state.utime : t0 / 1000;
+    if (d->cfg.profile) rtcd_profile_apply(d->cfg.profile, d->state.sim_time, &d->req);
     rtc_step(&d->ctl, &d->req, &d->sens, now_us, &d->out);
   } else {
     /* No sensor packet yet (robot or simulator not up): nothing to control, and not a

@@ -8,7 +8,7 @@
 #define RTC_GAITLIB_GENERATOR "gaitlib_gen bootstrap 0.1.0 (NOT optimised)"
 #define RTC_GAITLIB_OPTIONS_JSON "{\"bootstrap\": true, \"speeds_mps\": [0.000, 0.100, 0.200, 0.300, 0.400], \"step_time_s\": 0.400, \"body_height_m\": 0.550, \"swing_height_m\": 0.050}"
 #define RTC_GAITLIB_IPOPT_VERSION ""
-#define RTC_GAITLIB_CREATED_UTC "2026-12-13T02:38:56Z"
+#define RTC_GAITLIB_CREATED_UTC "2026-12-13T03:03:09Z"
 #define RTC_GAIT_COUNT 5
 
 static const rtc_robot_params rtc_gaitlib_robot = {
