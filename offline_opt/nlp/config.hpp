@@ -1,0 +1,65 @@
+// The JSON configuration of one offline_opt run (see offline_opt/README.md for
+// every key). Parsing never throws: errors come back as one line.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace cosmos::opt {
+
+// Options that a gait entry may override (the formulation's switches).
+struct FormulationOptions {
+  int steps = 4;
+  int nodes_per_step = 9;            // LGL nodes per step (odd: tau = 0 is a node)
+  std::string transcription = "lgl";  // "lgl" or "hermite-simpson"
+  double step_time_min = 0.3, step_time_max = 0.5;  // s (Table I)
+  double clearance_m = 0.1;          // eq. (6), at half step
+  double friction_mu = 0.7;          // eq. (12) and the stance force
+  std::array<double, 2> torso_x_range{-0.25, 0.25};  // eq. (7), torso rel. stance sole, m
+  std::array<double, 2> torso_y_range{-0.2, 0.2};
+  std::array<double, 2> torso_z_range{0.48, 0.585};
+  std::array<double, 2> swing_pitch_range{0.0, 0.3};  // eq. (8), rad, toe-up positive
+  double torso_pitch_max = 0.2;      // eq. (9), rad
+  double torso_roll_yaw_max = 0.2;   // not in the paper, rad
+  double foot_separation_min = 0.1;  // lateral swing-stance sole distance, m (not in paper)
+  double impact_force_max = 300;     // Table I (bounds on the impulse components, N s)
+  double stance_force_max = 1000;    // N
+  bool cop_in_sole = true;           // deviation: CoP inside the sole box
+  bool stability_criterion = true;   // eq. (19)
+  std::string objective = "energy";  // "energy" (eq. 20/27) or "speed_mse" (ablation b)
+  bool periodicity = false;          // ablation c: stride-to-stride periodicity
+};
+
+struct GaitSpec {
+  std::string name;
+  double speed_mps = 0;   // eq. (10) target
+  double slope_deg = 0;   // ground inclination, uphill in +x
+  FormulationOptions f;
+  bool export_gait = true;
+  std::string warm_start = "previous";  // "previous" or "none"
+};
+
+struct Config {
+  std::string path;          // the config file itself
+  std::string text;          // its full text (provenance)
+  std::string model;         // cosmos_opt.xml (16 coordinates), resolved path
+  std::string sim_model;     // cosmos.xml (hash + header robot parameters), resolved path
+  std::string header_out;    // "" = do not write a gait-library header; else path
+  std::string hessian = "limited-memory";
+  int max_iter = 3000;
+  double tol = 1e-6;
+  double max_cpu_time_s = 600;
+  bool timing_statistics = false;
+  int print_level = 0;
+  bool accuracy_check = false;   // forward-integrate each step's torques
+  std::vector<GaitSpec> gaits;
+};
+
+// Parses the file; on failure returns false and sets *err to one line.
+bool load_config(const std::string& path, Config* cfg, std::string* err);
+// Same from a string; relative paths resolve against base_dir.
+bool parse_config(const std::string& text, const std::string& base_dir, Config* cfg,
+                  std::string* err);
+
+}  // namespace cosmos::opt

@@ -1,0 +1,211 @@
+#include "ipopt_adapter.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpIpoptData.hpp>
+#include <IpTNLP.hpp>
+#include <IpoptConfig.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <cstdlib>
+#include <unistd.h>
+
+namespace cosmos::opt {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+const char* status_name(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    default: return "Ipopt_Internal_Error";
+  }
+}
+
+class Tnlp : public Ipopt::TNLP {
+ public:
+  Tnlp(const Problem& p, const SolverOptions& o, const SolveResult* warm, SolveResult* out)
+      : p_(p), o_(o), warm_(warm), out_(out) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = p_.n();
+    m = p_.m();
+    nnz_jac = p_.nnz();
+    nnz_h = 0;
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index, Number* xl, Number* xu, Index, Number* gl, Number* gu) override {
+    p_.var_bounds(xl, xu);
+    p_.con_bounds(gl, gu);
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* zl,
+                          Number* zu, Index m, bool init_l, Number* l) override {
+    if (init_x) p_.initial_guess(x);
+    if (init_z || init_l) {
+      if (!warm_ || warm_->z_l.size() != n || warm_->lambda.size() != m) return false;
+      if (init_z) {
+        Eigen::Map<Eigen::VectorXd>(zl, n) = warm_->z_l;
+        Eigen::Map<Eigen::VectorXd>(zu, n) = warm_->z_u;
+      }
+      if (init_l) Eigen::Map<Eigen::VectorXd>(l, m) = warm_->lambda;
+    }
+    return true;
+  }
+
+  bool get_scaling_parameters(Number& obj_scaling, bool& use_x, Index n, Number* xs,
+                              bool& use_g, Index m, Number* gs) override {
+    obj_scaling = 1.0;
+    use_x = use_g = true;
+    p_.var_scale(xs);
+    for (Index i = 0; i < n; ++i) xs[i] = 1.0 / xs[i];
+    p_.con_scale(gs);
+    for (Index i = 0; i < m; ++i) gs[i] = 1.0 / gs[i];
+    return true;
+  }
+
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    f = p_.cost(x);
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Index, const Number* x, bool, Number* g) override {
+    p_.cost_gradient(x, g);
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
+    p_.constraints(x, g);
+    return true;
+  }
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* r, Index* c,
+                  Number* v) override {
+    if (!v) {
+      p_.jac_pattern(r, c);
+    } else {
+      p_.jac_values(x, v);
+    }
+    return true;
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr,
+                             Number inf_du, Number mu, Number, Number, Number, Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    out_->iterations = iter;
+    if (o_.progress && (iter % 10 == 0))
+      std::fprintf(stderr, "%s iter %4d  obj %12.5e  inf_pr %9.2e  inf_du %9.2e  mu %8.1e\n",
+                   o_.progress_label.c_str(), iter, obj, inf_pr, inf_du, mu);
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* zl,
+                         const Number* zu, Index m, const Number*, const Number* l,
+                         Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    out_->x = Eigen::Map<const Eigen::VectorXd>(x, n);
+    out_->z_l = Eigen::Map<const Eigen::VectorXd>(zl, n);
+    out_->z_u = Eigen::Map<const Eigen::VectorXd>(zu, n);
+    out_->lambda = Eigen::Map<const Eigen::VectorXd>(l, m);
+    out_->objective = obj;
+  }
+
+ private:
+  const Problem& p_;
+  const SolverOptions& o_;
+  const SolveResult* warm_;
+  SolveResult* out_;
+};
+
+}  // namespace
+
+std::string ipopt_version() {
+#ifdef IPOPT_VERSION
+  return IPOPT_VERSION;
+#else
+  return "unknown";
+#endif
+}
+
+SolveResult solve(const Problem& p, const SolverOptions& o, const SolveResult* warm) {
+  SolveResult res;
+  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new Tnlp(p, o, warm, &res);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  auto& opt = *app->Options();
+  opt.SetIntegerValue("print_level", o.print_level);
+  opt.SetStringValue("hessian_approximation", o.hessian);
+  opt.SetIntegerValue("limited_memory_max_history", o.lbfgs_memory);
+  opt.SetIntegerValue("max_iter", o.max_iter);
+  opt.SetNumericValue("tol", o.tol);
+  opt.SetNumericValue("constr_viol_tol", o.constr_viol_tol);
+  opt.SetNumericValue("max_cpu_time", o.max_cpu_time);
+  opt.SetStringValue("nlp_scaling_method", "user-scaling");
+  opt.SetStringValue("mu_strategy", "adaptive");
+  opt.SetStringValue("linear_solver", "mumps");
+  opt.SetStringValue("sb", "yes");
+  if (o.timing_statistics) opt.SetStringValue("print_timing_statistics", "yes");
+  std::string dt_file;
+  if (!o.derivative_test.empty()) {
+    opt.SetStringValue("derivative_test", o.derivative_test);
+    opt.SetNumericValue("derivative_test_tol", o.derivative_test_tol);
+    opt.SetNumericValue("point_perturbation_radius", 0.0);
+    dt_file = "/tmp/cosmos_dt_" + std::to_string(::getpid()) + ".txt";
+    opt.SetStringValue("output_file", dt_file);
+    opt.SetIntegerValue("file_print_level", 5);
+    opt.SetIntegerValue("max_iter", 0);
+  }
+  if (o.warm_start && warm) {
+    opt.SetStringValue("warm_start_init_point", "yes");
+    opt.SetNumericValue("warm_start_bound_push", 1e-9);
+    opt.SetNumericValue("warm_start_bound_frac", 1e-9);
+    opt.SetNumericValue("warm_start_slack_bound_push", 1e-9);
+    opt.SetNumericValue("warm_start_slack_bound_frac", 1e-9);
+    opt.SetNumericValue("warm_start_mult_bound_push", 1e-9);
+    opt.SetNumericValue("mu_init", 1e-6);
+  }
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    res.status = "Invalid_Option";
+    return res;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+  res.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.status = status_name(st);
+  res.success = (st == Ipopt::Solve_Succeeded);
+  if (res.x.size() == p.n()) res.max_violation = p.max_violation(res.x.data(), &res.worst_set);
+  if (!dt_file.empty()) {
+    std::ifstream in(dt_file);
+    std::string line;
+    res.derivative_test_errors = -1;  // -1: the checker's verdict line was not found
+    while (std::getline(in, line)) {
+      if (line.find("No errors detected by derivative checker") != std::string::npos)
+        res.derivative_test_errors = 0;
+      const auto k = line.find("Derivative checker detected");
+      if (k != std::string::npos)
+        res.derivative_test_errors = std::atoi(line.c_str() + k + 28);
+    }
+    std::remove(dt_file.c_str());
+  }
+  return res;
+}
+
+}  // namespace cosmos::opt

@@ -1,0 +1,51 @@
+// What a solved GaitProblem means physically: per-step energies, speeds, and the
+// node trajectories written to DIR/<gait>.json for the plots and the export.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "gait_problem.hpp"
+#include "ipopt_adapter.hpp"
+
+namespace cosmos::opt {
+
+struct StepSummary {
+  double step_time_s = 0;
+  double ke_start = 0, ke_end_minus = 0, ke_end_plus = 0;  // J, ½ q̇ᵀ D q̇
+  double dE_k_swing = 0, dE_k_impact = 0;                 // J, eq. (19) terms
+  double motor_work = 0, dE_p = 0;                        // J, eq. (17) terms
+  double torso_speed = 0;                                  // m/s, mean over the step
+};
+
+struct NodeSample {
+  double t = 0;          // s from the gait start
+  int step = 0;
+  Eigen::Matrix<double, 16, 1> q, qd;
+  Eigen::Matrix<double, 10, 1> u;
+  Eigen::Matrix<double, 6, 1> lambda;
+  Eigen::Vector3d com, vcom;
+  Eigen::Vector3d lsole, rsole, lsole_v, rsole_v;
+  double lsole_pitch = 0, rsole_pitch = 0;  // rad, rotation about +y
+  double energy = 0;                         // J, objective's total energy
+  double ke = 0;
+};
+
+struct GaitSolution {
+  std::vector<StepSummary> steps;
+  std::vector<NodeSample> nodes;  // all steps, node by node (shared boundary nodes twice)
+  double total_time_s = 0;
+  double achieved_speed_mps = 0;  // mean CoG speed (x) over the whole motion
+};
+
+GaitSolution analyse(const GaitProblem& gp, const Eigen::VectorXd& x);
+
+// Evaluates the LGL interpolant of step s at phase ph in [0, 1] for the 16-vector
+// variable block starting at offset `var` (q or qd) of the step.
+Eigen::Matrix<double, 16, 1> interpolate(const GaitProblem& gp, const Eigen::VectorXd& x,
+                                         int var, double ph);
+Eigen::Matrix<double, 10, 1> interpolate_u(const GaitProblem& gp, const Eigen::VectorXd& x,
+                                           int s, double ph);
+
+}  // namespace cosmos::opt
