@@ -126,8 +126,10 @@ void parse_all(const json& j, const std::string& base, Config* c) {
   c->model = resolve(c->model, base);
   if (!fs::exists(c->model)) throw Bad{"model file not found: " + c->model};
   c->sim_model = (fs::path(c->model).parent_path() / "cosmos.xml").string();
-  get(j, "sim_model", &c->sim_model, "config");
-  c->sim_model = resolve(c->sim_model, base);
+  if (j.contains("sim_model")) {
+    get(j, "sim_model", &c->sim_model, "config");
+    c->sim_model = resolve(c->sim_model, base);
+  }
   if (!fs::exists(c->sim_model)) throw Bad{"sim_model file not found: " + c->sim_model};
   get(j, "header_out", &c->header_out, "config");
   if (!c->header_out.empty()) c->header_out = resolve(c->header_out, base);

@@ -108,7 +108,7 @@ class Tnlp : public Ipopt::TNLP {
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr,
-                             Number inf_du, Number mu, Number, Number, Number, Index,
+                             Number inf_du, Number mu, Number, Number, Number, Number, Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     out_->iterations = iter;
     if (o_.progress && (iter % 10 == 0))

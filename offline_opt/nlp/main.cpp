@@ -1,0 +1,75 @@
+// offline_opt CONFIG.json --out DIR
+// Solves the gaits of CONFIG (the paper's multi-step whole-body NLP on Ipopt) and
+// writes DIR/report.json plus one trajectory JSON per gait. Exit codes: 0 all gaits
+// converged; 1 a gait did not converge (named on stderr); 2 bad input.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "run.hpp"
+
+namespace {
+
+int usage(const char* why) {
+  std::fprintf(stderr, "offline_opt: %s\nusage: offline_opt CONFIG.json --out DIR\n", why);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace cosmos::opt;
+  std::string cfg_path, out_dir;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--out") && i + 1 < argc) {
+      out_dir = argv[++i];
+    } else if (argv[i][0] == '-') {
+      return usage((std::string("unknown option ") + argv[i]).c_str());
+    } else if (cfg_path.empty()) {
+      cfg_path = argv[i];
+    } else {
+      return usage("more than one config file given");
+    }
+  }
+  if (cfg_path.empty() || out_dir.empty()) return usage("CONFIG.json and --out DIR are required");
+  Config cfg;
+  std::string err;
+  if (!load_config(cfg_path, &cfg, &err)) {
+    std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
+    return 2;
+  }
+  cosmos::dyn::RobotModel model;
+  RobotExtras ex;
+  if (!load_robot(cfg.model, &model, &ex, &err)) {
+    std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
+    return 2;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "offline_opt: cannot create %s: %s\n", out_dir.c_str(), ec.message().c_str());
+    return 2;
+  }
+  const std::vector<GaitOutcome> out = run_all(cfg, model, ex);
+  for (const auto& o : out) {
+    err = write_file_atomic(out_dir + "/" + o.spec.name + ".json", trajectory_json(o));
+    if (!err.empty()) break;
+  }
+  if (err.empty()) err = write_file_atomic(out_dir + "/report.json", report_json(cfg, out));
+  if (!err.empty()) {
+    std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
+    return 2;
+  }
+  int failed = 0;
+  for (const auto& o : out)
+    if (!o.converged) {
+      std::fprintf(stderr, "offline_opt: gait '%s' did not converge (%s, max violation %.2e in %s)\n",
+                   o.spec.name.c_str(), o.result.status.c_str(), o.result.max_violation,
+                   o.result.worst_set.c_str());
+      ++failed;
+    }
+  std::fprintf(stderr, "offline_opt: %zu gaits, %d failed; report %s/report.json\n", out.size(),
+               failed, out_dir.c_str());
+  return failed ? 1 : 0;
+}

@@ -1,0 +1,146 @@
+#include "run.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+namespace cosmos::opt {
+
+std::string write_file_atomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) return "cannot write " + tmp;
+    f << content;
+    f.flush();
+    if (!f) return "write failed: " + tmp;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return "cannot rename " + tmp + " to " + path + ": " + ec.message();
+  return "";
+}
+
+std::vector<GaitOutcome> run_all(const Config& cfg, const dyn::RobotModel& m,
+                                 const RobotExtras& ex) {
+  std::vector<GaitOutcome> out;
+  const GaitOutcome* prev = nullptr;
+  for (size_t i = 0; i < cfg.gaits.size(); ++i) {
+    GaitOutcome o;
+    o.spec = cfg.gaits[i];
+    GaitProblem gp(m, ex, o.spec);
+    SolverOptions so;
+    so.hessian = cfg.hessian;
+    so.max_iter = cfg.max_iter;
+    so.tol = cfg.tol;
+    so.print_level = cfg.print_level;
+    so.timing_statistics = cfg.timing_statistics;
+    so.max_cpu_time = cfg.max_cpu_time_s;
+    char label[128];
+    std::snprintf(label, sizeof label, "[%zu/%zu %s]", i + 1, cfg.gaits.size(), o.spec.name.c_str());
+    so.progress_label = label;
+    const bool same_shape = prev && prev->converged && prev->result.x.size() == gp.nlp().n() &&
+                            prev->result.lambda.size() == gp.nlp().m();
+    if (o.spec.warm_start == "previous" && same_shape) {
+      gp.nlp().set_initial_guess(prev->result.x);
+      so.warm_start = true;
+      o.warm = true;
+    }
+    std::fprintf(stderr, "%s n=%d m=%d nnz=%d %s start\n", label, gp.nlp().n(), gp.nlp().m(),
+                 gp.nlp().nnz(), o.warm ? "warm" : "cold");
+    o.result = solve(gp.nlp(), so, o.warm ? &prev->result : nullptr);
+    o.converged = o.result.success && o.result.max_violation <= kMaxViolation;
+    if (o.result.x.size() == gp.nlp().n()) o.solution = analyse(gp, o.result.x);
+    std::fprintf(stderr, "%s %s: %s, %d iterations, %.2f s, max violation %.2e (%s), speed %.3f m/s\n",
+                 label, o.converged ? "converged" : "NOT CONVERGED", o.result.status.c_str(),
+                 o.result.iterations, o.result.solve_time_s, o.result.max_violation,
+                 o.result.worst_set.c_str(), o.solution.achieved_speed_mps);
+    out.push_back(std::move(o));
+    prev = &out.back();
+  }
+  return out;
+}
+
+std::string report_json(const Config& cfg, const std::vector<GaitOutcome>& out) {
+  nlohmann::json j;
+  j["generator"] = "offline_opt 0.1.0";
+  j["ipopt_version"] = ipopt_version();
+  j["config"] = cfg.path;
+  j["hessian_approximation"] = cfg.hessian;
+  j["gaits"] = nlohmann::json::array();
+  for (const auto& o : out) {
+    nlohmann::json g;
+    g["name"] = o.spec.name;
+    g["status"] = o.result.status;
+    g["converged"] = o.converged;
+    g["warm_started"] = o.warm;
+    g["iterations"] = o.result.iterations;
+    g["solve_time_s"] = o.result.solve_time_s;
+    g["max_constraint_violation"] = o.result.max_violation;
+    g["most_violated_constraint"] = o.result.worst_set;
+    g["objective"] = o.result.objective;
+    g["target_speed_mps"] = o.spec.speed_mps;
+    g["achieved_speed_mps"] = o.solution.achieved_speed_mps;
+    g["slope_deg"] = o.spec.slope_deg;
+    g["objective_kind"] = o.spec.f.objective;
+    g["stability_criterion"] = o.spec.f.stability_criterion;
+    g["periodicity"] = o.spec.f.periodicity;
+    g["nodes_per_step"] = o.spec.f.nodes_per_step;
+    g["transcription"] = o.spec.f.transcription;
+    auto arr = [&](auto get) {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& s : o.solution.steps) a.push_back(get(s));
+      return a;
+    };
+    g["energy_change_per_step_j"] = arr([](const StepSummary& s) { return s.dE_k_swing + s.dE_k_impact; });
+    g["delta_ek_swing_j"] = arr([](const StepSummary& s) { return s.dE_k_swing; });
+    g["delta_ek_impact_j"] = arr([](const StepSummary& s) { return s.dE_k_impact; });
+    g["motor_work_j"] = arr([](const StepSummary& s) { return s.motor_work; });
+    g["delta_ep_j"] = arr([](const StepSummary& s) { return s.dE_p; });
+    g["step_times_s"] = arr([](const StepSummary& s) { return s.step_time_s; });
+    g["torso_speed_per_step_mps"] = arr([](const StepSummary& s) { return s.torso_speed; });
+    j["gaits"].push_back(g);
+  }
+  return j.dump(2) + "\n";
+}
+
+std::string trajectory_json(const GaitOutcome& o) {
+  nlohmann::json j;
+  j["name"] = o.spec.name;
+  j["converged"] = o.converged;
+  auto vec = [](const auto& v) {
+    std::vector<double> r(v.data(), v.data() + v.size());
+    return r;
+  };
+  nlohmann::json nodes = nlohmann::json::array();
+  for (const auto& n : o.solution.nodes) {
+    nlohmann::json a;
+    a["t"] = n.t;
+    a["step"] = n.step;
+    a["q"] = vec(n.q);
+    a["qd"] = vec(n.qd);
+    a["u"] = vec(n.u);
+    a["lambda"] = vec(n.lambda);
+    a["com"] = vec(n.com);
+    a["vcom"] = vec(n.vcom);
+    a["lsole"] = vec(n.lsole);
+    a["rsole"] = vec(n.rsole);
+    a["lsole_v"] = vec(n.lsole_v);
+    a["rsole_v"] = vec(n.rsole_v);
+    a["energy"] = n.energy;
+    a["ke"] = n.ke;
+    nodes.push_back(a);
+  }
+  j["nodes"] = nodes;
+  nlohmann::json steps = nlohmann::json::array();
+  for (const auto& s : o.solution.steps)
+    steps.push_back({{"step_time_s", s.step_time_s}, {"ke_start", s.ke_start},
+                     {"ke_end_minus", s.ke_end_minus}, {"ke_end_plus", s.ke_end_plus}});
+  j["steps"] = steps;
+  return j.dump() + "\n";
+}
+
+}  // namespace cosmos::opt
