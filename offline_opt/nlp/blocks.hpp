@@ -70,7 +70,7 @@ class BlockSet : public ConstraintSet {
     }
   }
 
- private:
+ protected:
   struct Block {
     Cols cols;
     F f;

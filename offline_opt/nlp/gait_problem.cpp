@@ -202,6 +202,47 @@ auto com_vx_fn(const dyn::RobotModel* m) {
   };
 }
 
+// The dynamics blocks with a cheaper exact Jacobian: eq. (2) is linear in qdd, u and
+// lam (columns: D(q), -B, -J^T), so dual numbers are needed only along q and qd.
+template <class F>
+class DynamicsSet : public BlockSet<64, 16, F> {
+ public:
+  DynamicsSet(std::string name, const dyn::RobotModel* m, dyn::SiteId st)
+      : BlockSet<64, 16, F>(std::move(name)), m_(m), st_(st) {}
+  void jacobian(const double* x, double* vals) const override {
+    double in[64], out[16], Jqv[16 * 32];
+    for (const auto& b : this->blocks_) {
+      for (int i = 0; i < 64; ++i) in[i] = x[b.cols[i]];
+      auto partial = [&](const auto* xs, auto* y) {
+        using S = std::decay_t<decltype(*xs)>;
+        S full[64];
+        for (int i = 0; i < 32; ++i) full[i] = xs[i];
+        for (int i = 32; i < 64; ++i) full[i] = S(in[i]);
+        b.f(static_cast<const S*>(full), y);
+      };
+      dyn::value_and_jacobian<32, 16>(partial, in, out, Jqv);
+      const dyn::VecN<double> q = load16(static_cast<const double*>(in));
+      dyn::MatN<double> M;
+      dyn::mass_matrix(*m_, q, M);
+      dyn::Mat6N<double> J;
+      dyn::site_jacobian6(*m_, q, st_, J);
+      for (int r = 0; r < 16; ++r) {
+        double* row = vals + 64 * r;
+        for (int c = 0; c < 32; ++c) row[c] = Jqv[32 * r + c];
+        for (int c = 0; c < 16; ++c) row[32 + c] = M(r, c);
+        for (int j = 0; j < kU; ++j)
+          row[48 + j] = (r == dyn::kLegOffset + j) ? -m_->gear[r] : 0.0;
+        for (int c = 0; c < 6; ++c) row[58 + c] = -J(c, r);
+      }
+      vals += 64 * 16;
+    }
+  }
+
+ private:
+  const dyn::RobotModel* m_;
+  dyn::SiteId st_;
+};
+
 // ---- LGL collocation defects: sum_i D_ki y_i - (ts/2) dy_k = 0, 16 rows per node ----
 class LglDefectSet : public ConstraintSet {
  public:
@@ -255,12 +296,12 @@ class NodeQuadratureCost : public CostTerm {
       : CostTerm(std::move(name)), f_(f), gp_(gp), w_(weight), rel_(relative), target_(target) {}
 
   double value(const double* x) const override {
-    double ref = target_, e, J[2 * kN];
-    if (rel_) node(x, 0, 0, &ref, J);
+    double ref = target_, e;
+    if (rel_) node(x, 0, 0, &ref, nullptr);
     double sum = 0;
     for (int s = 0; s < gp_->steps(); ++s)
       for (int k = 0; k < gp_->nodes(); ++k) {
-        node(x, s, k, &e, J);
+        node(x, s, k, &e, nullptr);
         sum += 0.5 * x[gp_->step(s).ts] * gp_->lgl().w(k) * (e - ref) * (e - ref);
       }
     return w_ * sum;
@@ -291,7 +332,10 @@ class NodeQuadratureCost : public CostTerm {
     double in[2 * kN];
     const StepIndex& si = gp_->step(s);
     for (int i = 0; i < kN; ++i) in[i] = x[si.q + kN * k + i], in[kN + i] = x[si.qd + kN * k + i];
-    dyn::value_and_jacobian<2 * kN, 1>(f_, in, e, J);
+    if (J)
+      dyn::value_and_jacobian<2 * kN, 1>(f_, in, e, J);
+    else
+      f_(static_cast<const double*>(in), e);
   }
   F f_;
   const GaitProblem* gp_;
@@ -422,8 +466,9 @@ void GaitProblem::add_transcription() {
                                                      si.qd, 0.5));
     p_.add_constraint(std::make_unique<LglDefectSet>(names::kDefectVel + p, lgl_.D, si.ts,
                                                      si.qd, si.qdd, 2.0));
-    auto dset = make_block_set<64, 16>(names::kDynamics + p,
-                                       dynamics_fn(&m_, sole(si.left_stance)));
+    using DynF = decltype(dynamics_fn(&m_, dyn::kLSole));
+    auto dset = std::make_unique<DynamicsSet<DynF>>(names::kDynamics + p, &m_,
+                                                    sole(si.left_stance));
     for (int k = 0; k < N_; ++k)
       dset->add_eq(cols_of<64>({{si.q + kN * k, kN}, {si.qd + kN * k, kN},
                                 {si.qdd + kN * k, kN}, {si.u + kU * k, kU},

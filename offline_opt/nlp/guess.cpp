@@ -60,13 +60,16 @@ void GaitProblem::initial_guess() {
       const double ph = 0.5 * (lgl_.tau(k) + 1.0);  // phase in [0, 1]
       V16 q = V16::Zero();
       q(dyn::kBaseX) = xs - 0.5 * L + L * ph;
+      q(dyn::kBaseY) = st_[0].left_stance ? -hip_y : hip_y;
       q(dyn::kBaseZ) = zb + ground_z(q(dyn::kBaseX));
       dyn::Kinematics<double> kk;
       dyn::forward_kinematics(m_, q, kk);
       const double side_st = si.left_stance ? 1 : -1;
       const double xsw = xs - L + 2 * L * 0.5 * (1 - std::cos(M_PI * ph));
-      const Eigen::Vector3d pst(xs, side_st * hip_y, ground_z(xs));
-      const Eigen::Vector3d psw(xsw, -side_st * hip_y,
+      // The first stance sole is pinned at the origin: shift everything sideways.
+      const double y0 = st_[0].left_stance ? -hip_y : hip_y;
+      const Eigen::Vector3d pst(xs, y0 + side_st * hip_y, ground_z(xs));
+      const Eigen::Vector3d psw(xsw, y0 - side_st * hip_y,
                                 ground_z(xsw) + h * 4 * ph * (1 - ph) / std::cos(a));
       const int hst = si.left_stance ? dyn::kLHipPitch : dyn::kRHipPitch;
       const int hsw = si.left_stance ? dyn::kRHipPitch : dyn::kLHipPitch;

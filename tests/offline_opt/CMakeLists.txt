@@ -1,0 +1,30 @@
+# offline_opt NLP tests: LGL, config errors, NLP/Ipopt scaffold, exact derivatives
+# (Ipopt's derivative checker), a reduced-size gait solve, and the CLI's bad input.
+if(NOT TARGET cosmos_opt_nlp)
+  return()
+endif()
+add_executable(test_offline_opt
+  test_lgl.cpp test_config.cpp test_nlp_ipopt.cpp test_gait_derivatives.cpp)
+target_link_libraries(test_offline_opt PRIVATE cosmos_opt_nlp GTest::gtest_main)
+target_compile_definitions(test_offline_opt PRIVATE
+  COSMOS_SRC="${COSMOS_SOURCE_DIR}" COSMOS_OPT_MODEL="${COSMOS_MODEL_DIR}/cosmos_opt.xml")
+include(GoogleTest)
+gtest_discover_tests(test_offline_opt DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The command line: bad input gives one line on stderr and exit code 2.
+set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs)
+foreach(case unknown_key inverted_bounds speed_out_of_range missing_model negative_step_time even_nodes)
+  add_test(NAME offline_opt_cli_rejects_${case}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt> -DCFG=${_bad}/${case}.json
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit2.cmake)
+endforeach()
+add_test(NAME offline_opt_cli_rejects_missing_file
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt> -DCFG=${_bad}/no_such_file.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_nofile -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit2.cmake)
+
+# A reduced-size solve through the real program: one step in place, 5 nodes.
+add_test(NAME offline_opt_cli_solves_small_step
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt>
+          -DCFG=${CMAKE_CURRENT_SOURCE_DIR}/small_step.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
+set_tests_properties(offline_opt_cli_solves_small_step PROPERTIES TIMEOUT 600)

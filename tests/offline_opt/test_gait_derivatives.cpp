@@ -1,0 +1,125 @@
+// Exact first derivatives of the gait NLP (dual numbers from cosmos_dyn): every
+// constraint set's Jacobian against central differences, named per set, and Ipopt's
+// own derivative checker, on tiny instances at a perturbed initial guess.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "gait_problem.hpp"
+#include "ipopt_adapter.hpp"
+
+using namespace cosmos::opt;
+
+namespace {
+
+struct Robot {
+  cosmos::dyn::RobotModel m;
+  RobotExtras ex;
+  Robot() {
+    std::string err;
+    if (!load_robot(COSMOS_OPT_MODEL, &m, &ex, &err)) throw std::runtime_error(err);
+  }
+};
+const Robot& robot() {
+  static Robot r;
+  return r;
+}
+
+GaitSpec tiny(int steps, const std::string& objective, bool periodic, double slope) {
+  GaitSpec g;
+  g.name = "tiny";
+  g.speed_mps = 0.4;
+  g.slope_deg = slope;
+  g.f.steps = steps;
+  g.f.nodes_per_step = 3;
+  g.f.objective = objective;
+  g.f.periodicity = periodic;
+  return g;
+}
+
+Eigen::VectorXd perturbed_guess(const Problem& p, unsigned seed) {
+  Eigen::VectorXd x(p.n());
+  p.initial_guess(x.data());
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> d(-1, 1);
+  Eigen::VectorXd s(p.n());
+  p.var_scale(s.data());
+  for (int i = 0; i < p.n(); ++i) x(i) += 0.02 * s(i) * d(rng);
+  return x;
+}
+
+// Largest |J - J_fd| / (1 + |J|) per set, for entries of the fixed pattern.
+void expect_jacobian_matches_fd(const Problem& p, const Eigen::VectorXd& x0) {
+  std::vector<int> rows(p.nnz()), cols(p.nnz());
+  p.jac_pattern(rows.data(), cols.data());
+  std::vector<double> vals(p.nnz());
+  p.jac_values(x0.data(), vals.data());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(p.m(), p.n());
+  for (int i = 0; i < p.nnz(); ++i) J(rows[i], cols[i]) += vals[i];
+  Eigen::MatrixXd Jfd(p.m(), p.n());
+  Eigen::VectorXd gp(p.m()), gm(p.m()), x = x0;
+  for (int c = 0; c < p.n(); ++c) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x0(c)));
+    x(c) = x0(c) + h;
+    p.constraints(x.data(), gp.data());
+    x(c) = x0(c) - h;
+    p.constraints(x.data(), gm.data());
+    x(c) = x0(c);
+    Jfd.col(c) = (gp - gm) / (2 * h);
+  }
+  for (size_t s = 0; s < p.constraint_sets().size(); ++s) {
+    const auto& set = *p.constraint_sets()[s];
+    const int r0 = p.row_offset(s);
+    const Eigen::MatrixXd a = J.middleRows(r0, set.rows()), b = Jfd.middleRows(r0, set.rows());
+    const double err = ((a - b).array().abs() / (1.0 + a.array().abs())).maxCoeff();
+    EXPECT_LT(err, 1e-5) << "constraint set " << set.name();
+  }
+  // Objective gradient.
+  Eigen::VectorXd g(p.n());
+  p.cost_gradient(x0.data(), g.data());
+  for (int c = 0; c < p.n(); ++c) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x0(c)));
+    x(c) = x0(c) + h;
+    const double fp = p.cost(x.data());
+    x(c) = x0(c) - h;
+    const double fm = p.cost(x.data());
+    x(c) = x0(c);
+    EXPECT_NEAR(g(c), (fp - fm) / (2 * h), 1e-5 * (1 + std::abs(g(c)))) << "gradient column " << c;
+  }
+}
+
+}  // namespace
+
+TEST(GaitDerivativesTest, JacobianOfEverySetMatchesCentralDifferencesEnergyObjective) {
+  GaitProblem gp(robot().m, robot().ex, tiny(2, "energy", false, 0.0));
+  expect_jacobian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 1));
+}
+
+TEST(GaitDerivativesTest, JacobianMatchesOnSlopeWithSpeedObjectiveAndPeriodicity) {
+  GaitProblem gp(robot().m, robot().ex, tiny(3, "speed_mse", true, 5.0));
+  expect_jacobian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 2));
+}
+
+TEST(GaitDerivativesTest, IpoptDerivativeCheckerFindsNoErrors) {
+  GaitProblem gp(robot().m, robot().ex, tiny(2, "energy", false, 0.0));
+  gp.nlp().set_initial_guess(perturbed_guess(gp.nlp(), 3));
+  SolverOptions o;
+  o.progress = false;
+  o.derivative_test = "first-order";
+  o.derivative_test_tol = 1e-4;
+  EXPECT_EQ(solve(gp.nlp(), o).derivative_test_errors, 0);
+}
+
+TEST(GaitDerivativesTest, InitialGuessSatisfiesDefectsAndDynamicsExactly) {
+  GaitProblem gp(robot().m, robot().ex, tiny(2, "energy", false, 0.0));
+  const Problem& p = gp.nlp();
+  Eigen::VectorXd x(p.n()), g(p.m());
+  p.initial_guess(x.data());
+  p.constraints(x.data(), g.data());
+  for (size_t s = 0; s < p.constraint_sets().size(); ++s) {
+    const auto& set = *p.constraint_sets()[s];
+    if (set.name().rfind("defect_", 0) == 0 || set.name().rfind("dynamics", 0) == 0 ||
+        set.name().rfind("stance_pinned", 0) == 0)
+      EXPECT_LT(g.segment(p.row_offset(s), set.rows()).cwiseAbs().maxCoeff(), 1e-8) << set.name();
+  }
+}
