@@ -16,3 +16,11 @@ set_source_files_properties(ipopt_adapter.cpp PROPERTIES COMPILE_OPTIONS -Wno-un
 
 add_executable(offline_opt main.cpp run.cpp)
 target_link_libraries(offline_opt PRIVATE cosmos_opt_nlp)
+# Header export needs the writer from tools/gaitlib_gen (implemented on the ctl branch).
+if(TARGET cosmos_gaitlib_writer)
+  target_sources(offline_opt PRIVATE export.cpp)
+  target_link_libraries(offline_opt PRIVATE cosmos_gaitlib_writer)
+  target_compile_definitions(offline_opt PRIVATE COSMOS_HAVE_GAITLIB_WRITER=1)
+else()
+  message(STATUS "offline_opt: no cosmos_gaitlib_writer target: header export disabled")
+endif()

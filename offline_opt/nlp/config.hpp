@@ -48,7 +48,7 @@ struct Config {
   std::string header_out;    // "" = do not write a gait-library header; else path
   std::string hessian = "limited-memory";
   int max_iter = 3000;
-  double tol = 1e-6;
+  double tol = 1e-4;              // Ipopt tol (scaled optimality); feasibility: constr_viol_tol
   double max_cpu_time_s = 600;
   bool timing_statistics = false;
   int print_level = 0;

@@ -8,6 +8,9 @@
 #include <string>
 
 #include "run.hpp"
+#ifdef COSMOS_HAVE_GAITLIB_WRITER
+#include "export.hpp"
+#endif
 
 namespace {
 
@@ -71,5 +74,24 @@ int main(int argc, char** argv) {
     }
   std::fprintf(stderr, "offline_opt: %zu gaits, %d failed; report %s/report.json\n", out.size(),
                failed, out_dir.c_str());
-  return failed ? 1 : 0;
+  if (failed) {
+    if (!cfg.header_out.empty())
+      std::fprintf(stderr, "offline_opt: header %s NOT written (previous one left intact)\n",
+                   cfg.header_out.c_str());
+    return 1;
+  }
+  if (!cfg.header_out.empty()) {
+#ifdef COSMOS_HAVE_GAITLIB_WRITER
+    err = export_header(cfg, model, ex, out);
+    if (!err.empty()) {
+      std::fprintf(stderr, "offline_opt: header export failed: %s\n", err.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "offline_opt: wrote %s\n", cfg.header_out.c_str());
+#else
+    std::fprintf(stderr, "offline_opt: header export not built (no tools/gaitlib_gen writer)\n");
+    return 1;
+#endif
+  }
+  return 0;
 }
