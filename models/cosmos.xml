@@ -3,7 +3,10 @@
      Floating base (free joint) + 10 hinges. docs/robot.md records every number. -->
 <mujoco model="cosmos">
   <include file="cosmos_common.xml"/>
-  <option timestep="0.0005" gravity="0 0 -9.81" integrator="Euler"/>
+  <!-- Elliptic friction cones with impratio 10 make friction stiff: with the default
+       pyramidal cone a foot held on the 5 deg slope creeps ~11 mm in 3 s, with these 0.4 mm. -->
+  <option timestep="0.0005" gravity="0 0 -9.81" integrator="Euler" cone="elliptic"
+          impratio="10"/>
   <visual>
     <global offwidth="1280" offheight="720"/>
     <quality shadowsize="2048"/>
@@ -22,7 +25,7 @@
           friction="0.7 0.005 0.0001" condim="3"/>
     <body name="torso" pos="0 0 0.56605">
       <freejoint name="root"/>
-      <camera name="track" mode="trackcom" pos="0.4 -2.2 0.3" xyaxes="1 0 0 0 0.15 1"/>
+      <camera name="track" mode="trackcom" pos="0 -2.0 0.3" xyaxes="1 0 0 0 0.2 1"/>
       <include file="cosmos_body.xml"/>
     </body>
   </worldbody>
