@@ -92,8 +92,9 @@ void check_form(const FormulationOptions& f, const std::string& w) {
     throw Bad{w + ".nodes_per_step must be in 3..41"};
   if (f.nodes_per_step % 2 == 0)
     throw Bad{w + ".nodes_per_step must be odd (tau = 0 must be a node for eq. 6)"};
-  if (f.transcription != "lgl" && f.transcription != "hermite-simpson")
-    throw Bad{w + ".transcription must be \"lgl\" or \"hermite-simpson\""};
+  if (f.transcription == "hermite-simpson")
+    throw Bad{w + ".transcription \"hermite-simpson\" is not implemented yet (use \"lgl\")"};
+  if (f.transcription != "lgl") throw Bad{w + ".transcription must be \"lgl\""};
   if (!(f.step_time_min > 0)) throw Bad{w + ".step_time_range must be positive"};
   if (f.step_time_max > 5) throw Bad{w + ".step_time_range above 5 s is not a walking step"};
   if (!(f.clearance_m >= 0 && f.clearance_m < 0.5)) throw Bad{w + ".clearance_m must be in [0, 0.5)"};
@@ -118,7 +119,7 @@ std::string resolve(const std::string& p, const std::string& base) {
 
 void parse_all(const json& j, const std::string& base, Config* c) {
   only_keys(j, {"model", "sim_model", "header_out", "hessian", "max_iter", "tol",
-                "max_cpu_time_s", "timing_statistics", "print_level", "accuracy_check",
+                "max_cpu_time_s", "timing_statistics", "lbfgs_memory", "mu_strategy", "print_level", "accuracy_check",
                 "formulation", "gaits"},
             "config");
   if (!j.contains("model")) throw Bad{"config: missing key 'model'"};
@@ -140,6 +141,11 @@ void parse_all(const json& j, const std::string& base, Config* c) {
   if (c->max_iter < 0) throw Bad{"config.max_iter must be >= 0"};
   get(j, "tol", &c->tol, "config");
   if (!(c->tol > 0)) throw Bad{"config.tol must be positive"};
+  get(j, "lbfgs_memory", &c->lbfgs_memory, "config");
+  if (c->lbfgs_memory < 1 || c->lbfgs_memory > 200) throw Bad{"config.lbfgs_memory must be in 1..200"};
+  get(j, "mu_strategy", &c->mu_strategy, "config");
+  if (c->mu_strategy != "adaptive" && c->mu_strategy != "monotone")
+    throw Bad{"config.mu_strategy must be \"adaptive\" or \"monotone\""};
   get(j, "max_cpu_time_s", &c->max_cpu_time_s, "config");
   if (!(c->max_cpu_time_s > 0)) throw Bad{"config.max_cpu_time_s must be positive"};
   get(j, "timing_statistics", &c->timing_statistics, "config");

@@ -48,6 +48,8 @@ struct Config {
   std::string header_out;    // "" = do not write a gait-library header; else path
   std::string hessian = "limited-memory";
   int max_iter = 3000;
+  int lbfgs_memory = 6;                 // limited_memory_max_history
+  std::string mu_strategy = "adaptive"; // or "monotone"
   double tol = 1e-4;              // Ipopt tol (scaled optimality); feasibility: constr_viol_tol
   double max_cpu_time_s = 600;
   bool timing_statistics = false;

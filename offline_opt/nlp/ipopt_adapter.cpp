@@ -158,7 +158,7 @@ SolveResult solve(const Problem& p, const SolverOptions& o, const SolveResult* w
   opt.SetNumericValue("constr_viol_tol", o.constr_viol_tol);
   opt.SetNumericValue("max_cpu_time", o.max_cpu_time);
   opt.SetStringValue("nlp_scaling_method", "user-scaling");
-  opt.SetStringValue("mu_strategy", "adaptive");
+  opt.SetStringValue("mu_strategy", o.mu_strategy);
   opt.SetStringValue("linear_solver", "mumps");
   opt.SetStringValue("sb", "yes");
   if (o.timing_statistics) opt.SetStringValue("print_timing_statistics", "yes");

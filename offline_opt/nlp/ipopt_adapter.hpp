@@ -24,6 +24,7 @@ struct SolverOptions {
   bool warm_start = false;           // use the multipliers below
   double max_cpu_time = 1e6;         // s
   int lbfgs_memory = 6;
+  std::string mu_strategy = "adaptive";
 };
 
 struct SolveResult {

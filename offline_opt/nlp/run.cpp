@@ -39,6 +39,8 @@ std::vector<GaitOutcome> run_all(const Config& cfg, const dyn::RobotModel& m,
     so.print_level = cfg.print_level;
     so.timing_statistics = cfg.timing_statistics;
     so.max_cpu_time = cfg.max_cpu_time_s;
+    so.lbfgs_memory = cfg.lbfgs_memory;
+    so.mu_strategy = cfg.mu_strategy;
     char label[128];
     std::snprintf(label, sizeof label, "[%zu/%zu %s]", i + 1, cfg.gaits.size(), o.spec.name.c_str());
     so.progress_label = label;
@@ -53,7 +55,10 @@ std::vector<GaitOutcome> run_all(const Config& cfg, const dyn::RobotModel& m,
                  gp.nlp().nnz(), o.warm ? "warm" : "cold");
     o.result = solve(gp.nlp(), so, o.warm ? &prev->result : nullptr);
     o.converged = o.result.success && o.result.max_violation <= kMaxViolation;
-    if (o.result.x.size() == gp.nlp().n()) o.solution = analyse(gp, o.result.x);
+    if (o.result.x.size() == gp.nlp().n()) {
+      o.solution = analyse(gp, o.result.x);
+      if (cfg.accuracy_check) o.accuracy = integrate_check(gp, o.result.x);
+    }
     std::fprintf(stderr, "%s %s: %s, %d iterations, %.2f s, max violation %.2e (%s), speed %.3f m/s\n",
                  label, o.converged ? "converged" : "NOT CONVERGED", o.result.status.c_str(),
                  o.result.iterations, o.result.solve_time_s, o.result.max_violation,
@@ -102,6 +107,12 @@ std::string report_json(const Config& cfg, const std::vector<GaitOutcome>& out) 
     g["delta_ep_j"] = arr([](const StepSummary& s) { return s.dE_p; });
     g["step_times_s"] = arr([](const StepSummary& s) { return s.step_time_s; });
     g["torso_speed_per_step_mps"] = arr([](const StepSummary& s) { return s.torso_speed; });
+    if (!o.accuracy.empty()) {
+      nlohmann::json qa = nlohmann::json::array(), va = nlohmann::json::array();
+      for (const auto& a : o.accuracy) qa.push_back(a.q_err), va.push_back(a.qd_err);
+      g["integration_q_error_per_step"] = qa;
+      g["integration_qd_error_per_step"] = va;
+    }
     j["gaits"].push_back(g);
   }
   return j.dump(2) + "\n";

@@ -19,6 +19,7 @@ struct GaitOutcome {
   GaitSolution solution;
   bool converged = false;  // Solve_Succeeded and unscaled violation <= 1e-6
   bool warm = false;
+  std::vector<StepAccuracy> accuracy;  // only with config accuracy_check
 };
 
 // Solves all gaits; progress on stderr. Returns the outcomes in config order.

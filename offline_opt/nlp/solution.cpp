@@ -1,5 +1,6 @@
 #include "solution.hpp"
 
+#include <cosmos/dyn/impact.hpp>
 #include <cosmos/dyn/rbd.hpp>
 
 namespace cosmos::opt {
@@ -86,6 +87,46 @@ GaitSolution analyse(const GaitProblem& gp, const Eigen::VectorXd& x) {
   }
   out.total_time_s = t0;
   out.achieved_speed_mps = (out.nodes.back().com.x() - out.nodes.front().com.x()) / t0;
+  return out;
+}
+
+std::vector<StepAccuracy> integrate_check(const GaitProblem& gp, const Eigen::VectorXd& x,
+                                          double dt) {
+  const dyn::RobotModel& m = gp.model();
+  std::vector<StepAccuracy> out;
+  for (int s = 0; s < gp.steps(); ++s) {
+    const StepIndex& si = gp.step(s);
+    const double ts = x(si.ts);
+    const dyn::SiteId st = si.left_stance ? dyn::kLSole : dyn::kRSole;
+    auto f = [&](double t, const V16& q, const V16& qd, V16* qdd) {
+      const Eigen::Matrix<double, 10, 1> u = interpolate_u(gp, x, s, std::clamp(t / ts, 0.0, 1.0));
+      V16 tau = V16::Zero();
+      for (int j = 0; j < 10; ++j) tau(dyn::kLegOffset + j) = m.gear[dyn::kLegOffset + j] * u(j);
+      Eigen::Matrix<double, 6, 1> lam;
+      dyn::forward_dynamics_pinned(m, q, qd, tau, st, *qdd, lam);
+    };
+    V16 q = x.segment(si.q, kN), v = x.segment(si.qd, kN);
+    const int n = std::max(1, static_cast<int>(std::ceil(ts / dt)));
+    const double h = ts / n;
+    for (int i = 0; i < n; ++i) {
+      const double t = i * h;
+      V16 a1, a2, a3, a4;
+      f(t, q, v, &a1);
+      const V16 q2 = q + 0.5 * h * v, v2 = v + 0.5 * h * a1;
+      f(t + 0.5 * h, q2, v2, &a2);
+      const V16 q3 = q + 0.5 * h * v2, v3 = v + 0.5 * h * a2;
+      f(t + 0.5 * h, q3, v3, &a3);
+      const V16 q4 = q + h * v3, v4 = v + h * a3;
+      f(t + h, q4, v4, &a4);
+      q += h / 6 * (v + 2 * v2 + 2 * v3 + v4);
+      v += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+    }
+    const int e = gp.nodes() - 1;
+    StepAccuracy a;
+    a.q_err = (q - x.segment(si.q + kN * e, kN)).cwiseAbs().maxCoeff();
+    a.qd_err = (v - x.segment(si.qd + kN * e, kN)).cwiseAbs().maxCoeff();
+    out.push_back(a);
+  }
   return out;
 }
 

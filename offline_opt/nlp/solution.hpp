@@ -41,6 +41,16 @@ struct GaitSolution {
 
 GaitSolution analyse(const GaitProblem& gp, const Eigen::VectorXd& x);
 
+// Transcription accuracy (issue: "forward-integrate the optimised torques"): for each
+// step, RK4 with step dt through the pinned-foot forward dynamics of cosmos_dyn, from the
+// step's first node, torques = the transcription's interpolant. Returns per step the
+// inf-norm error of q (rad or m) and of qd at the step end against the last node.
+struct StepAccuracy {
+  double q_err = 0, qd_err = 0;
+};
+std::vector<StepAccuracy> integrate_check(const GaitProblem& gp, const Eigen::VectorXd& x,
+                                          double dt = 2e-4);
+
 // Evaluates the LGL interpolant of step s at phase ph in [0, 1] for the 16-vector
 // variable block starting at offset `var` (q or qd) of the step.
 Eigen::Matrix<double, 16, 1> interpolate(const GaitProblem& gp, const Eigen::VectorXd& x,

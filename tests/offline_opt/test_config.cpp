@@ -61,6 +61,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"("gaits": [{"speed_mps": 0.5}, {"speed_mps": 0.5}])", "not unique"},
         BadCase{R"("formulation": {"nodes_per_step": 8}, "gaits": [{"speed_mps": 0}])", "odd"},
         BadCase{R"("formulation": {"objective": "fun"}, "gaits": [{"speed_mps": 0}])", "objective"},
+        BadCase{R"("formulation": {"transcription": "hermite-simpson"}, "gaits": [{"speed_mps": 0}])",
+                "not implemented"},
         BadCase{R"("hessian": "magic", "gaits": [{"speed_mps": 0}])", "hessian"},
         BadCase{R"("gaits": [{"speed_mps": 0}], )", "not valid JSON"}));
 
