@@ -146,6 +146,7 @@ std::string trajectory_json(const GaitOutcome& o) {
     nodes.push_back(a);
   }
   j["nodes"] = nodes;
+  j["x"] = vec(o.result.x);  // the full solution vector (for re-analysis and warm starts)
   nlohmann::json steps = nlohmann::json::array();
   for (const auto& s : o.solution.steps)
     steps.push_back({{"step_time_s", s.step_time_s}, {"ke_start", s.ke_start},

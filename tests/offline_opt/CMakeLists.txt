@@ -22,9 +22,13 @@ add_test(NAME offline_opt_cli_rejects_missing_file
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt> -DCFG=${_bad}/no_such_file.json
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_nofile -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit2.cmake)
 
-# A reduced-size solve through the real program: one step in place, 5 nodes.
+# A reduced-size solve through the real program: one step in place, 5 nodes, exported
+# through the gait-library writer into the build tree.
+configure_file(small_step.json.in ${CMAKE_CURRENT_BINARY_DIR}/small_step.json @ONLY)
+file(REMOVE ${CMAKE_CURRENT_BINARY_DIR}/small_gaitlib.h)
 add_test(NAME offline_opt_cli_solves_small_step
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt>
-          -DCFG=${CMAKE_CURRENT_SOURCE_DIR}/small_step.json
+          -DCFG=${CMAKE_CURRENT_BINARY_DIR}/small_step.json
+          -DHEADER=${CMAKE_CURRENT_BINARY_DIR}/small_gaitlib.h
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
 set_tests_properties(offline_opt_cli_solves_small_step PROPERTIES TIMEOUT 600)
