@@ -163,7 +163,7 @@ void parse_all(const json& j, const std::string& base, Config* c) {
     const json& g = j["gaits"][i];
     const std::string w = "config.gaits[" + std::to_string(i) + "]";
     std::set<std::string> keys = kFormKeys;
-    keys.insert({"name", "speed_mps", "slope_deg", "export", "warm_start"});
+    keys.insert({"name", "speed_mps", "slope_deg", "export", "warm_start", "warm_start_from"});
     only_keys(g, keys, w);
     GaitSpec s;
     s.f = base_f;
@@ -183,6 +183,12 @@ void parse_all(const json& j, const std::string& base, Config* c) {
       throw Bad{w + ".name '" + s.name + "' is empty or not unique"};
     get(g, "export", &s.export_gait, w);
     get(g, "warm_start", &s.warm_start, w);
+    get(g, "warm_start_from", &s.warm_start_from, w);
+    if (!s.warm_start_from.empty()) {
+      s.warm_start_from = resolve(s.warm_start_from, base);
+      if (!fs::exists(s.warm_start_from))
+        throw Bad{w + ".warm_start_from: file not found: " + s.warm_start_from};
+    }
     if (s.warm_start != "previous" && s.warm_start != "none")
       throw Bad{w + ".warm_start must be \"previous\" or \"none\""};
     c->gaits.push_back(s);

@@ -38,6 +38,7 @@ struct GaitSpec {
   FormulationOptions f;
   bool export_gait = true;
   std::string warm_start = "previous";  // "previous" or "none"
+  std::string warm_start_from;          // trajectory JSON of an earlier run ("x"), primal only
 };
 
 struct Config {

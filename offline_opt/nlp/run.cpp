@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -50,11 +51,38 @@ std::vector<GaitOutcome> run_all(const Config& cfg, const dyn::RobotModel& m,
       gp.nlp().set_initial_guess(prev->result.x);
       so.warm_start = true;
       o.warm = true;
+    } else if (!o.spec.warm_start_from.empty()) {
+      // Primal start from an earlier run's solution (no multipliers in the file).
+      std::ifstream f(o.spec.warm_start_from);
+      const nlohmann::json j = nlohmann::json::parse(f, nullptr, false);
+      if (!j.is_discarded() && j.contains("x") && j["x"].size() == size_t(gp.nlp().n())) {
+        const std::vector<double> xv = j["x"].get<std::vector<double>>();
+        gp.nlp().set_initial_guess(Eigen::Map<const Eigen::VectorXd>(xv.data(), xv.size()));
+        o.warm = true;
+      } else {
+        std::fprintf(stderr, "%s warm_start_from %s unusable (no x of size %d): cold start\n",
+                     label, o.spec.warm_start_from.c_str(), gp.nlp().n());
+      }
     }
     std::fprintf(stderr, "%s n=%d m=%d nnz=%d %s start\n", label, gp.nlp().n(), gp.nlp().m(),
                  gp.nlp().nnz(), o.warm ? "warm" : "cold");
     o.result = solve(gp.nlp(), so, o.warm ? &prev->result : nullptr);
     o.converged = o.result.success && o.result.max_violation <= kMaxViolation;
+    // Ipopt 3.11 tests constr_viol_tol on the user-scaled rows: if the unscaled check
+    // fails, polish from the solution (primal + dual) with a 100x tighter tolerance.
+    for (int pass = 0; pass < 2 && o.result.success && !o.converged; ++pass) {
+      SolverOptions po = so;
+      po.constr_viol_tol = so.constr_viol_tol * std::pow(0.01, pass + 1);
+      po.warm_start = true;
+      gp.nlp().set_initial_guess(o.result.x);
+      const SolveResult first = o.result;
+      o.result = solve(gp.nlp(), po, &first);
+      o.result.iterations += first.iterations;
+      o.result.solve_time_s += first.solve_time_s;
+      o.converged = o.result.success && o.result.max_violation <= kMaxViolation;
+      std::fprintf(stderr, "%s polish pass %d: %s, violation %.2e\n", label, pass + 1,
+                   o.result.status.c_str(), o.result.max_violation);
+    }
     if (o.result.x.size() == gp.nlp().n()) {
       o.solution = analyse(gp, o.result.x);
       if (cfg.accuracy_check) o.accuracy = integrate_check(gp, o.result.x);

@@ -3,9 +3,10 @@
 
 usage: /usr/bin/python3 offline_opt/scripts/ablation_numbers.py ABLDIR
 For each gait: the energy change per step (eq. 19 terms summed), the spread of those
-changes across steps, the stride-to-stride difference of the step-start state (all
-coordinates but x: |x_{s+2}(0) - x_s(0)|_inf, positions and velocities), and the
-energy at each step start (a creeping value shows as a positive trend, J/step).
+changes over steps 1..3 (step 0 starts from a free initial state), the stride-to-stride
+difference of the step-start state for steps 1 -> 3 (all coordinates but x:
+|x_3(0) - x_1(0)|_inf, positions and velocities), and the energy at each step start (a
+creeping value shows as a positive trend, J/step).
 """
 import json
 import os
@@ -18,7 +19,7 @@ def main(argv):
         return 2
     d = argv[1]
     rep = json.load(open(os.path.join(d, "report.json")))
-    print("| gait | converged | dE per step (J) | spread (J) | stride diff q | stride diff qd | E at step starts (J) | trend (J/step) |")
+    print("| gait | converged | dE per step (J) | spread steps 1-3 (J) | stride diff q, 1->3 (rad, m) | stride diff qd, 1->3 | E at step starts (J) | trend (J/step) |")
     print("|---|---|---|---|---|---|---|---|")
     for g in rep["gaits"]:
         tr = json.load(open(os.path.join(d, g["name"] + ".json")))
@@ -27,15 +28,15 @@ def main(argv):
             starts.setdefault(n["step"], n)
         st = [starts[s] for s in sorted(starts)]
         dq = max((max(abs(a - b) for a, b in zip(st[s + 2]["q"][1:], st[s]["q"][1:]))
-                  for s in range(len(st) - 2)), default=float("nan"))
+                  for s in range(1, len(st) - 2)), default=float("nan"))
         dv = max((max(abs(a - b) for a, b in zip(st[s + 2]["qd"], st[s]["qd"]))
-                  for s in range(len(st) - 2)), default=float("nan"))
+                  for s in range(1, len(st) - 2)), default=float("nan"))
         e = [n["energy"] for n in st]
         trend = (e[-1] - e[0]) / (len(e) - 1) if len(e) > 1 else float("nan")
         de = g["energy_change_per_step_j"]
         print("| %s | %s | %s | %.3f | %.4f | %.4f | %s | %+.3f |" % (
             g["name"], g["converged"], ", ".join("%.2f" % v for v in de),
-            max(de) - min(de), dq, dv, ", ".join("%.2f" % v for v in e), trend))
+            max(de[1:]) - min(de[1:]), dq, dv, ", ".join("%.2f" % v for v in e), trend))
     return 0
 
 
