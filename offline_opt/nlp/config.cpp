@@ -119,7 +119,7 @@ std::string resolve(const std::string& p, const std::string& base) {
 
 void parse_all(const json& j, const std::string& base, Config* c) {
   only_keys(j, {"model", "sim_model", "header_out", "hessian", "max_iter", "tol",
-                "max_cpu_time_s", "timing_statistics", "lbfgs_memory", "mu_strategy", "print_level", "accuracy_check",
+                "max_cpu_time_s", "timing_statistics", "lbfgs_memory", "mu_strategy", "print_level", "accuracy_check", "evaluate_only",
                 "formulation", "gaits"},
             "config");
   if (!j.contains("model")) throw Bad{"config: missing key 'model'"};
@@ -151,6 +151,7 @@ void parse_all(const json& j, const std::string& base, Config* c) {
   get(j, "timing_statistics", &c->timing_statistics, "config");
   get(j, "print_level", &c->print_level, "config");
   get(j, "accuracy_check", &c->accuracy_check, "config");
+  get(j, "evaluate_only", &c->evaluate_only, "config");
   FormulationOptions base_f;
   if (j.contains("formulation")) {
     only_keys(j["formulation"], kFormKeys, "config.formulation");

@@ -56,6 +56,7 @@ struct Config {
   bool timing_statistics = false;
   int print_level = 0;
   bool accuracy_check = false;   // forward-integrate each step's torques
+  bool evaluate_only = false;    // no solve: analyse each gait's warm_start_from solution
   std::vector<GaitSpec> gaits;
 };
 

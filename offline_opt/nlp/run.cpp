@@ -66,7 +66,15 @@ std::vector<GaitOutcome> run_all(const Config& cfg, const dyn::RobotModel& m,
     }
     std::fprintf(stderr, "%s n=%d m=%d nnz=%d %s start\n", label, gp.nlp().n(), gp.nlp().m(),
                  gp.nlp().nnz(), o.warm ? "warm" : "cold");
-    o.result = solve(gp.nlp(), so, o.warm ? &prev->result : nullptr);
+    if (cfg.evaluate_only) {
+      // Analysis of a stored solution: no Ipopt, never counted as converged.
+      o.result.status = o.warm ? "evaluate_only" : "evaluate_only_without_solution";
+      o.result.x.resize(gp.nlp().n());
+      gp.nlp().initial_guess(o.result.x.data());
+      o.result.max_violation = gp.nlp().max_violation(o.result.x.data(), &o.result.worst_set);
+    } else {
+      o.result = solve(gp.nlp(), so, (o.warm && so.warm_start) ? &prev->result : nullptr);
+    }
     o.converged = o.result.success && o.result.max_violation <= kMaxViolation;
     // Ipopt 3.11 tests constr_viol_tol on the user-scaled rows: if the unscaled check
     // fails, polish from the solution (primal + dual) with a 100x tighter tolerance.
