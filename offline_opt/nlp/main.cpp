@@ -54,12 +54,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "offline_opt: cannot create %s: %s\n", out_dir.c_str(), ec.message().c_str());
     return 2;
   }
-  const std::vector<GaitOutcome> out = run_all(cfg, model, ex);
-  for (const auto& o : out) {
-    err = write_file_atomic(out_dir + "/" + o.spec.name + ".json", trajectory_json(o));
-    if (!err.empty()) break;
-  }
-  if (err.empty()) err = write_file_atomic(out_dir + "/report.json", report_json(cfg, out));
+  // Outputs are rewritten after every gait, so an interrupted sweep keeps its results.
+  auto write_outputs = [&](const std::vector<GaitOutcome>& so_far) {
+    if (!err.empty()) return;
+    err = write_file_atomic(out_dir + "/" + so_far.back().spec.name + ".json",
+                            trajectory_json(so_far.back()));
+    if (err.empty()) err = write_file_atomic(out_dir + "/report.json", report_json(cfg, so_far));
+  };
+  const std::vector<GaitOutcome> out = run_all(cfg, model, ex, write_outputs);
   if (!err.empty()) {
     std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
     return 2;

@@ -25,8 +25,9 @@ std::string write_file_atomic(const std::string& path, const std::string& conten
   return "";
 }
 
-std::vector<GaitOutcome> run_all(const Config& cfg, const dyn::RobotModel& m,
-                                 const RobotExtras& ex) {
+std::vector<GaitOutcome> run_all(
+    const Config& cfg, const dyn::RobotModel& m, const RobotExtras& ex,
+    const std::function<void(const std::vector<GaitOutcome>&)>& after_each) {
   std::vector<GaitOutcome> out;
   const GaitOutcome* prev = nullptr;
   for (size_t i = 0; i < cfg.gaits.size(); ++i) {
@@ -101,6 +102,7 @@ std::vector<GaitOutcome> run_all(const Config& cfg, const dyn::RobotModel& m,
                  o.result.worst_set.c_str(), o.solution.achieved_speed_mps);
     out.push_back(std::move(o));
     prev = &out.back();
+    if (after_each) after_each(out);
   }
   return out;
 }

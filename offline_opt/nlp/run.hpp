@@ -3,6 +3,7 @@
 // DIR/<gait>.json written atomically.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,11 @@ struct GaitOutcome {
 };
 
 // Solves all gaits; progress on stderr. Returns the outcomes in config order.
-std::vector<GaitOutcome> run_all(const Config& cfg, const dyn::RobotModel& m,
-                                 const RobotExtras& ex);
+// after_each (may be empty) sees the outcomes so far after every gait, so a long sweep
+// can write its report incrementally.
+std::vector<GaitOutcome> run_all(
+    const Config& cfg, const dyn::RobotModel& m, const RobotExtras& ex,
+    const std::function<void(const std::vector<GaitOutcome>&)>& after_each = {});
 
 // Writes content to path via a temporary file and rename. "" or a one-line error.
 std::string write_file_atomic(const std::string& path, const std::string& content);

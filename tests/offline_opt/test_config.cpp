@@ -63,6 +63,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"("formulation": {"objective": "fun"}, "gaits": [{"speed_mps": 0}])", "objective"},
         BadCase{R"("formulation": {"transcription": "hermite-simpson"}, "gaits": [{"speed_mps": 0}])",
                 "not implemented"},
+        BadCase{R"("gaits": [{"speed_mps": 0, "warm_start_from": "/no/such.json"}])", "file not found"},
+        BadCase{R"("mu_strategy": "fast", "gaits": [{"speed_mps": 0}])", "mu_strategy"},
         BadCase{R"("hessian": "magic", "gaits": [{"speed_mps": 0}])", "hessian"},
         BadCase{R"("gaits": [{"speed_mps": 0}], )", "not valid JSON"}));
 
