@@ -78,6 +78,31 @@ static void on_gt(const lcm_recv_buf_t *rb, const char *ch, void *u) {
   d->rx_gt++;
 }
 
+/* LCM's UDP receiver takes a buffer per datagram from a free list and mallocs a new one
+ * when the list is empty, so the first burst of N pending datagrams allocates N buffers.
+ * Grow that pool at init with a burst to ourselves, so the loop only reuses buffers. */
+static void on_prime(const lcm_recv_buf_t *rb, const char *ch, void *u) { ++*(int *)u; }
+
+static int prime_receive_pool(rtcd *d, char *err, int errlen) {
+  char ch[80];
+  snprintf(ch, sizeof ch, "%sRTCD_PRIME", d->cfg.prefix);
+  static int got;
+  got = 0;
+  lcm_subscription_t *s = lcm_subscribe(d->lcm, ch, on_prime, &got);
+  if (!s) {
+    snprintf(err, (size_t)errlen, "LCM subscribe failed");
+    return -1;
+  }
+  lcm_subscription_set_queue_capacity(s, RTCD_PRIME_BURST);
+  for (int i = 0; i < RTCD_PRIME_BURST; ++i) lcm_publish(d->lcm, ch, d->tel_buf, sizeof d->tel_buf / 2);
+  const struct timespec pause = {0, 100000000L}; /* let the receiver queue all of them */
+  nanosleep(&pause, NULL);
+  const int64_t until = rtcd_now_ns() + 500000000LL;
+  while (got < RTCD_PRIME_BURST && rtcd_now_ns() < until) lcm_handle_timeout(d->lcm, 20);
+  lcm_unsubscribe(d->lcm, s);
+  return 0;
+}
+
 int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   memset(d, 0, sizeof *d);
   d->cfg = *cfg;
@@ -90,6 +115,11 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
     return -1;
   }
   d->req.mode = cfg->initial_mode;
+  d->req.v_target = cfg->initial_v;
+  if (rtcd_velest_init(&d->est) != 0) {
+    snprintf(err, (size_t)errlen, "estimator init failed");
+    return -1;
+  }
   snprintf(d->ch_state, sizeof d->ch_state, "%sSTATE", cfg->prefix);
   snprintf(d->ch_cmd, sizeof d->ch_cmd, "%sCMD", cfg->prefix);
   snprintf(d->ch_req, sizeof d->ch_req, "%sREQUEST", cfg->prefix);
@@ -114,7 +144,7 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   }
   d->last_seq = -1;
   d->ticked_seq = -1;
-  return 0;
+  return prime_receive_pool(d, err, errlen);
 }
 
 void rtcd_destroy(rtcd *d) {
@@ -128,6 +158,7 @@ int rtcd_poll(rtcd *d, int timeout_ms) {
     ++n;
     r = lcm_handle_timeout(d->lcm, 0);
   }
+  if (r < 0 && errno == EINTR) return n; /* a signal (SIGINT, SIGTERM) woke the wait */
   return r < 0 ? -1 : n;
 }
 
@@ -136,7 +167,9 @@ int rtcd_poll(rtcd *d, int timeout_ms) {
 static void fill_sensors(rtcd *d) {
   const cosmos_robot_state_t *m = &d->state;
   rtc_sensors *s = &d->sens;
-  s->t_us = d->state_rx_us;
+  /* Real time: the age is wall time since arrival. Lockstep: the simulator waits for us,
+   * so the sample is as old as its simulated time says (the core sees zero age). */
+  s->t_us = d->cfg.lockstep ? m->utime : d->state_rx_us;
   memcpy(s->q, m->q, sizeof s->q);
   memcpy(s->qd, m->qd, sizeof s->qd);
   memcpy(s->tau, m->tau, sizeof s->tau);
@@ -145,10 +178,18 @@ static void fill_sensors(rtcd *d) {
   memcpy(s->imu_accel, m->imu_accel, sizeof s->imu_accel);
   memcpy(s->ankle_force, m->ankle_force, sizeof s->ankle_force);
   memcpy(s->ankle_torque, m->ankle_torque, sizeof s->ankle_torque);
-  if (d->cfg.velocity_source == RTCD_VEL_GROUND_TRUTH)
+  if (d->cfg.velocity_source == RTCD_VEL_GROUND_TRUTH) {
     memcpy(s->v_world, d->gt.base_linvel, sizeof s->v_world);
-  else
+  } else if (d->cfg.velocity_source == RTCD_VEL_ESTIMATOR && d->new_state) {
+    /* Once per new packet, timed by the packet's own clock (arrival jitter is not dt).
+     * A non-finite input gives NaN, which the controller turns into a safe fault. */
+    const int64_t age_ref = s->t_us;
+    s->t_us = m->utime;
+    rtcd_velest_step(&d->est, s, s->v_world);
+    s->t_us = age_ref;
+  } else if (d->cfg.velocity_source == RTCD_VEL_ZERO) {
     s->v_world[0] = s->v_world[1] = s->v_world[2] = 0;
+  }
 }
 
 static void publish_cmd(rtcd *d) {
@@ -196,10 +237,13 @@ void rtcd_tick(rtcd *d, int64_t wake_latency_ns) {
   const int64_t t0 = rtcd_now_ns();
   if (d->have_state) {
     fill_sensors(d);
+    const int64_t now_us = d->cfg.lockstep ? d->state.utime : t0 / 1000;
+    rtc_step(&d->ctl, &d->req, &d->sens, now_us, &d->out);
   } else {
-    d->sens.t_us = -1000000000LL; /* no data yet: stale, so the core damps */
+    /* No sensor packet yet (robot or simulator not up): nothing to control, and not a
+     * fault to latch; nothing is sent either (no seq to answer). */
+    d->out.mode = RTC_MODE_IDLE;
   }
-  rtc_step(&d->ctl, &d->req, &d->sens, t0 / 1000, &d->out);
   if (d->req.mode == RTC_MODE_RESET) d->req.mode = RTC_MODE_IDLE; /* reset is one-shot */
   const int64_t t1 = rtcd_now_ns();
   d->last_compute_ns = (int32_t)(t1 - t0);
@@ -242,6 +286,8 @@ int rtcd_run_realtime(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks) {
     while (r == EINTR && !*stop);
     const int64_t deadline = (int64_t)next.tv_sec * 1000000000LL + next.tv_nsec;
     const int64_t lat = rtcd_now_ns() - deadline;
+    if (d->latency_samples && d->latency.n < d->latency_cap)
+      d->latency_samples[d->latency.n] = (int32_t)lat;
     rtcd_hist_add(&d->latency, lat);
     if (rtcd_poll(d, 0) < 0) return -1;
     rtcd_tick(d, lat);

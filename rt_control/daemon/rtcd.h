@@ -14,9 +14,11 @@
 #include "cosmos_robot_state_t.h"
 #include "cosmos_sim_ground_truth_t.h"
 #include "rtc/rtc.h"
+#include "rtcd_velest.h"
 
-enum { RTCD_VEL_ZERO = 0, RTCD_VEL_GROUND_TRUTH = 1 };
+enum { RTCD_VEL_ZERO = 0, RTCD_VEL_GROUND_TRUTH = 1, RTCD_VEL_ESTIMATOR = 2 };
 #define RTCD_HIST_BINS 16
+#define RTCD_PRIME_BURST 64 /* datagrams sent to ourselves at init (see rtcd.c) */
 
 typedef struct {
   const char *lcm_url;
@@ -27,6 +29,7 @@ typedef struct {
   int telemetry_every;     /* publish telemetry every N ticks */
   int64_t stale_us;        /* sensor age that means damping */
   int initial_mode;        /* request until the first REQUEST message */
+  double initial_v;        /* its v_target, m/s */
 } rtcd_config;
 
 typedef struct {
@@ -40,6 +43,7 @@ typedef struct {
   lcm_t *lcm;
   char ch_state[64], ch_cmd[64], ch_req[64], ch_tel[64], ch_gt[64];
   rtc_controller ctl;
+  rtcd_velest est;                 /* InEKF velocity (RTCD_VEL_ESTIMATOR) */
   rtc_request req;
   rtc_sensors sens;
   rtc_output out;
@@ -52,6 +56,8 @@ typedef struct {
   int32_t last_compute_ns, last_latency_ns;
   rtcd_hist compute, latency;
   unsigned char cmd_buf[1024], tel_buf[2048];
+  int32_t *latency_samples; /* optional caller-owned array for exact percentiles (bench) */
+  int64_t latency_cap;      /* its length */
 } rtcd;
 
 /* Monotonic clock, ns. */

@@ -60,10 +60,13 @@ RunResult run_with_pd_hold(int port, const char* tag, std::vector<std::string> s
   std::vector<std::string> s = {SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre,
                                 "--summary", sum, "--quiet"};
   s.insert(s.end(), sim_args.begin(), sim_args.end());
-  Proc sim(s, "/dev/null", tmp_path(std::string(tag) + ".err"));
+  const std::string err = tmp_path(std::string(tag) + ".err");
+  Proc sim(s, "/dev/null", err);
   r.rc = sim.wait(120);
+  if (r.rc != 0) r.summary = slurp(err);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // last datagrams
-  r.summary = slurp(sum);
+  r.summary += slurp(sum);
+  std::remove(err.c_str());
   r.states = unique_by_seq(rec.messages(pre + "STATE"), state_seq);
   r.truths = unique_by_seq(rec.messages(pre + "GROUND_TRUTH"), gt_seq);
   std::remove(sum.c_str());
@@ -91,6 +94,7 @@ TEST(SimBridgeRun, StandsFiveSecondsUnderPdHoldWithinTwoCentimetres) {
   EXPECT_LT(json_number(r.summary, "max_torso_z") - z0, 0.02);
   // The same from the ground truth received over UDP (which may drop a few datagrams when
   // the machine is busy: a lockstep commander gets resends, a listener does not).
+  std::printf("[info] ground truth messages heard: %zu of 5001\n", r.truths.size());
   ASSERT_GT(r.truths.size(), 4500u) << "ground truth stream lost too many messages";
   double worst = 0;
   for (const auto& m : r.truths) worst = std::max(worst, std::fabs(gt(m).base_pos[2] - z0));
@@ -165,20 +169,29 @@ TEST(SimBridgeRun, LockstepRunsGiveByteIdenticalStateStreams) {
 TEST(SimBridgeRun, SlopeOptionPutsFeetOnTheTiltedPlane) {
   const double slope = 5.0 * M_PI / 180.0;
   RunResult r = run_with_pd_hold(7713, "slope", {"--duration", "1", "--slope", "5"},
-                           {"--slope", "5"});
+                                 {"--slope", "5"});
   ASSERT_EQ(r.rc, 0) << r.summary;
-  ASSERT_EQ(r.truths.size(), 1001u);
-  const cosmos_sim_ground_truth_t g0 = gt(r.truths.front()), g1 = gt(r.truths.back());
-  EXPECT_NEAR(g0.slope, slope, 1e-12);
-  for (int f = 0; f < 2; ++f) {
-    // Sole centre on the plane z = x tan(slope), at the start and after 1 s.
-    EXPECT_NEAR(g0.foot_pos[f][2], g0.foot_pos[f][0] * std::tan(slope), 1e-3);
-    EXPECT_NEAR(g1.foot_pos[f][2], g1.foot_pos[f][0] * std::tan(slope), 2e-3);
-    EXPECT_TRUE(g1.foot_contact[f]);
-    // Each foot carries about half the weight.
-    EXPECT_GT(g1.foot_force[f][2], 100.0);
+  // A passive listener may miss a few datagrams on a busy machine: check every one heard.
+  std::printf("[info] ground truth messages heard: %zu of 1001\n", r.truths.size());
+  ASSERT_GT(r.truths.size(), 900u);
+  const cosmos_sim_ground_truth_t first = gt(r.truths.front()), last = gt(r.truths.back());
+  EXPECT_LT(first.seq, 20);
+  EXPECT_GT(last.seq, 980);
+  for (const auto& m : r.truths) {
+    const cosmos_sim_ground_truth_t g = gt(m);
+    EXPECT_NEAR(g.slope, slope, 1e-12);
+    for (int f = 0; f < 2; ++f) {
+      // Sole centre on the plane z = x tan(slope), flat and loaded, all the time.
+      EXPECT_NEAR(g.foot_pos[f][2], g.foot_pos[f][0] * std::tan(slope), 2e-3) << g.seq;
+      if (g.seq > 20) {
+        EXPECT_TRUE(g.foot_contact[f]) << g.seq;
+        EXPECT_GT(g.foot_force[f][2], 100.0) << g.seq;  // about half the weight each
+      }
+    }
+    EXPECT_NEAR(g.base_pos[2], first.base_pos[2], 0.02) << g.seq;
   }
-  EXPECT_NEAR(g1.base_pos[2], g0.base_pos[2], 0.02);
+  // Torso upright: the pose stood on the slope by pitching the ankles only.
+  EXPECT_NEAR(first.base_quat[0], 1.0, 1e-9);
 }
 
 TEST(SimBridgeRun, RealtimeFallsBackToDampingWithoutCommands) {

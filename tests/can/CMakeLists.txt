@@ -1,0 +1,59 @@
+# Host tests of the CAN layer (no kernel CAN needed), the fuzz target and the
+# VM hardware-in-loop test (label vm).
+add_executable(test_can test_mitcan.cc test_rtc_can.cc)
+target_link_libraries(test_can PRIVATE rtc_can GTest::gtest_main)
+add_test(NAME can_host COMMAND test_can)
+set_tests_properties(can_host PROPERTIES LABELS "can" TIMEOUT 120)
+
+# The VM hardware-in-loop test: driver + emulator + candump on real vcan in a
+# qemu VM. Programs are static so the initramfs needs no shared libraries.
+add_executable(can_vmtest vm/can_vmtest.c)
+target_link_libraries(can_vmtest PRIVATE rtc_can)
+target_link_options(can_vmtest PRIVATE -static)
+target_compile_options(can_vmtest PRIVATE -Wall -Wextra)
+
+add_test(NAME can_vm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vm/run_vm_test.sh
+          --cache ${CMAKE_BINARY_DIR}/can_vm_cache
+          --emu $<TARGET_FILE:mit_motor_emu> --vmtest $<TARGET_FILE:can_vmtest>)
+# RUN_SERIAL: TCG is CPU-bound and the 1 kHz cases need the two cores.
+set_tests_properties(can_vm PROPERTIES LABELS "vm;can" SKIP_RETURN_CODE 77
+                     TIMEOUT 900 RUN_SERIAL TRUE)
+
+# libFuzzer target for the reply parser, error-frame decoder and receive path,
+# built with clang-14 (the project compiler is gcc) and run for a bounded time.
+find_program(CLANG14 clang-14)
+set(_fuzz_src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_can_parser.c
+    ${COSMOS_SOURCE_DIR}/rt_control/can/src/mitcan.c
+    ${COSMOS_SOURCE_DIR}/rt_control/can/src/rtc_can.c)
+if(CLANG14)
+  set(_fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_can_parser)
+  add_custom_command(OUTPUT ${_fuzz_bin}
+    COMMAND ${CLANG14} -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined
+            -fno-sanitize-recover=all
+            -I${COSMOS_SOURCE_DIR}/rt_control/can/include ${_fuzz_src} -lm -o ${_fuzz_bin}
+    DEPENDS ${_fuzz_src} ${COSMOS_SOURCE_DIR}/rt_control/can/include/mitcan.h
+            ${COSMOS_SOURCE_DIR}/rt_control/can/include/rtc_can.h
+    COMMENT "Building the CAN parser fuzzer with clang-14")
+  add_custom_target(fuzz_can_parser_bin ALL DEPENDS ${_fuzz_bin})
+  add_test(NAME can_fuzz
+    COMMAND ${_fuzz_bin} -max_total_time=20 -rss_limit_mb=1024 -print_final_stats=1
+            ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+  set_tests_properties(can_fuzz PROPERTIES LABELS "can;fuzz" TIMEOUT 120)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+else()
+  add_test(NAME can_fuzz COMMAND sh -c "echo 'can_fuzz: clang-14 not found: install clang-14 libfuzzer-14-dev libclang-rt-14-dev (scripts/setup.sh)'; exit 1")
+  set_tests_properties(can_fuzz PROPERTIES LABELS "can;fuzz")
+endif()
+
+# The codec must also build for the Cortex-M7 firmware (docs/CONVENTIONS.md).
+find_program(ARM_GCC arm-none-eabi-gcc)
+if(ARM_GCC)
+  add_test(NAME can_codec_cortex_m7
+    COMMAND ${ARM_GCC} -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -std=c11
+            -Wall -Wextra -Wpedantic -Werror -O2
+            -I${COSMOS_SOURCE_DIR}/rt_control/can/include
+            -c ${COSMOS_SOURCE_DIR}/rt_control/can/src/mitcan.c
+            -o ${CMAKE_CURRENT_BINARY_DIR}/mitcan_cortex_m7.o)
+  set_tests_properties(can_codec_cortex_m7 PROPERTIES LABELS "can")
+endif()
