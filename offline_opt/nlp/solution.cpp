@@ -1,0 +1,133 @@
+#include "solution.hpp"
+
+#include <cosmos/dyn/impact.hpp>
+#include <cosmos/dyn/rbd.hpp>
+
+namespace cosmos::opt {
+namespace {
+
+constexpr int kN = dyn::kNv;
+using V16 = Eigen::Matrix<double, kN, 1>;
+
+// Lagrange basis of the LGL nodes at tau.
+Eigen::VectorXd lagrange(const Eigen::VectorXd& nodes, double tau) {
+  const int n = static_cast<int>(nodes.size());
+  Eigen::VectorXd l = Eigen::VectorXd::Ones(n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (j != i) l(i) *= (tau - nodes(j)) / (nodes(i) - nodes(j));
+  return l;
+}
+
+double pitch_of(const Eigen::Matrix3d& R) { return std::atan2(-R(2, 0), R(0, 0)); }
+
+}  // namespace
+
+V16 interpolate(const GaitProblem& gp, const Eigen::VectorXd& x, int var, double ph) {
+  const Eigen::VectorXd l = lagrange(gp.lgl().tau, 2 * ph - 1);
+  V16 r = V16::Zero();
+  for (int i = 0; i < gp.nodes(); ++i) r += l(i) * x.segment(var + kN * i, kN);
+  return r;
+}
+
+Eigen::Matrix<double, 10, 1> interpolate_u(const GaitProblem& gp, const Eigen::VectorXd& x,
+                                           int s, double ph) {
+  const Eigen::VectorXd l = lagrange(gp.lgl().tau, 2 * ph - 1);
+  Eigen::Matrix<double, 10, 1> r = Eigen::Matrix<double, 10, 1>::Zero();
+  for (int i = 0; i < gp.nodes(); ++i) r += l(i) * x.segment(gp.step(s).u + 10 * i, 10);
+  return r;
+}
+
+GaitSolution analyse(const GaitProblem& gp, const Eigen::VectorXd& x) {
+  const dyn::RobotModel& m = gp.model();
+  GaitSolution out;
+  const int N = gp.nodes();
+  double t0 = 0;
+  for (int s = 0; s < gp.steps(); ++s) {
+    const StepIndex& si = gp.step(s);
+    const double ts = x(si.ts);
+    StepSummary ss;
+    ss.step_time_s = ts;
+    for (int k = 0; k < N; ++k) {
+      NodeSample n;
+      n.step = s;
+      n.t = t0 + 0.5 * ts * (gp.lgl().tau(k) + 1);
+      n.q = x.segment(si.q + kN * k, kN);
+      n.qd = x.segment(si.qd + kN * k, kN);
+      n.u = x.segment(si.u + 10 * k, 10);
+      n.lambda = x.segment(si.lam + 6 * k, 6);
+      n.com = dyn::com_position(m, n.q);
+      n.vcom = dyn::com_velocity(m, n.q, n.qd);
+      n.lsole = dyn::site_position(m, n.q, dyn::kLSole);
+      n.rsole = dyn::site_position(m, n.q, dyn::kRSole);
+      Eigen::Vector3d ang;
+      dyn::site_velocity(m, n.q, n.qd, dyn::kLSole, n.lsole_v, ang);
+      dyn::site_velocity(m, n.q, n.qd, dyn::kRSole, n.rsole_v, ang);
+      n.lsole_pitch = pitch_of(dyn::site_rotation(m, n.q, dyn::kLSole));
+      n.rsole_pitch = pitch_of(dyn::site_rotation(m, n.q, dyn::kRSole));
+      n.energy = gp.energy(n.q, n.qd);
+      n.ke = dyn::kinetic_energy(m, n.q, n.qd);
+      // eq. (17): motor work by LGL quadrature, B u . qd
+      ss.motor_work += 0.5 * ts * gp.lgl().w(k) *
+                       n.u.dot(n.qd.segment(dyn::kLegOffset, 10));
+      out.nodes.push_back(n);
+    }
+    const NodeSample& a = out.nodes[out.nodes.size() - N];
+    const NodeSample& b = out.nodes.back();
+    const V16 qp = x.segment(si.qd_plus, kN);
+    ss.ke_start = a.ke;
+    ss.ke_end_minus = b.ke;
+    ss.ke_end_plus = dyn::kinetic_energy(m, b.q, qp);
+    ss.dE_k_swing = ss.ke_end_minus - ss.ke_start;
+    ss.dE_k_impact = ss.ke_end_plus - ss.ke_end_minus;
+    ss.dE_p = dyn::potential_energy(m, b.q) - dyn::potential_energy(m, a.q);
+    ss.torso_speed = (b.q(dyn::kBaseX) - a.q(dyn::kBaseX)) / ts;
+    out.steps.push_back(ss);
+    t0 += ts;
+  }
+  out.total_time_s = t0;
+  out.achieved_speed_mps = (out.nodes.back().com.x() - out.nodes.front().com.x()) / t0;
+  return out;
+}
+
+std::vector<StepAccuracy> integrate_check(const GaitProblem& gp, const Eigen::VectorXd& x,
+                                          double dt) {
+  const dyn::RobotModel& m = gp.model();
+  std::vector<StepAccuracy> out;
+  for (int s = 0; s < gp.steps(); ++s) {
+    const StepIndex& si = gp.step(s);
+    const double ts = x(si.ts);
+    const dyn::SiteId st = si.left_stance ? dyn::kLSole : dyn::kRSole;
+    auto f = [&](double t, const V16& q, const V16& qd, V16* qdd) {
+      const Eigen::Matrix<double, 10, 1> u = interpolate_u(gp, x, s, std::clamp(t / ts, 0.0, 1.0));
+      V16 tau = V16::Zero();
+      for (int j = 0; j < 10; ++j) tau(dyn::kLegOffset + j) = m.gear[dyn::kLegOffset + j] * u(j);
+      Eigen::Matrix<double, 6, 1> lam;
+      dyn::forward_dynamics_pinned(m, q, qd, tau, st, *qdd, lam);
+    };
+    V16 q = x.segment(si.q, kN), v = x.segment(si.qd, kN);
+    const int n = std::max(1, static_cast<int>(std::ceil(ts / dt)));
+    const double h = ts / n;
+    for (int i = 0; i < n; ++i) {
+      const double t = i * h;
+      V16 a1, a2, a3, a4;
+      f(t, q, v, &a1);
+      const V16 q2 = q + 0.5 * h * v, v2 = v + 0.5 * h * a1;
+      f(t + 0.5 * h, q2, v2, &a2);
+      const V16 q3 = q + 0.5 * h * v2, v3 = v + 0.5 * h * a2;
+      f(t + 0.5 * h, q3, v3, &a3);
+      const V16 q4 = q + h * v3, v4 = v + h * a3;
+      f(t + h, q4, v4, &a4);
+      q += h / 6 * (v + 2 * v2 + 2 * v3 + v4);
+      v += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+    }
+    const int e = gp.nodes() - 1;
+    StepAccuracy a;
+    a.q_err = (q - x.segment(si.q + kN * e, kN)).cwiseAbs().maxCoeff();
+    a.qd_err = (v - x.segment(si.qd + kN * e, kN)).cwiseAbs().maxCoeff();
+    out.push_back(a);
+  }
+  return out;
+}
+
+}  // namespace cosmos::opt
