@@ -3,13 +3,17 @@
 #include <cosmos/dyn/rbd.hpp>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
+#include <utility>
 
 namespace cosmos::opt {
 namespace {
 
 constexpr int kN = dyn::kNv;
+constexpr double kMirrorTolM = 0.05;  // left/right step mismatch above which we warn, m
 using V16 = Eigen::Matrix<double, kN, 1>;
 
 double pitch_of(const Eigen::Matrix3d& R) { return std::atan2(-R(2, 0), R(0, 0)); }
@@ -22,6 +26,34 @@ int exported_step(const GaitProblem& gp) {
                                       std::abs(best - (gp.steps() - 1) / 2.0))
       best = s;
   return best;
+}
+
+// Sagittal CoM and swing-sole x relative to step s's stance sole at phase ph, m.
+std::pair<double, double> com_swing_x(const GaitProblem& gp, const Eigen::VectorXd& x, int s,
+                                      double ph) {
+  const dyn::RobotModel& m = gp.model();
+  const StepIndex& si = gp.step(s);
+  const dyn::SiteId st = si.left_stance ? dyn::kLSole : dyn::kRSole;
+  const dyn::SiteId sw = si.left_stance ? dyn::kRSole : dyn::kLSole;
+  const double x0 = dyn::site_position(m, V16(x.segment(si.q, kN)), st).x();
+  const V16 q = interpolate(gp, x, si.q, ph);
+  return {dyn::com_position(m, q).x() - x0, dyn::site_position(m, q, sw).x() - x0};
+}
+
+// The controller replays the exported left-stance step mirrored for right stance, which is
+// only right if the solution's right-stance steps look the same in the sagittal plane.
+// The stored slow level gaits (0-0.4 m/s) are not: their feet stay staggered (right sole
+// 0.2-0.4 m ahead of the left), so the CoM sits ~0.17 m ahead of the left sole but ~0.15 m
+// behind the right one. Returns the largest |difference| (m) between the exported step and
+// the right-stance step before it, over CoM x and swing-sole x at 11 phases (0 if none).
+double mirror_asymmetry_m(const GaitProblem& gp, const Eigen::VectorXd& x, int s) {
+  if (s < 1) return 0;
+  double worst = 0;
+  for (int i = 0; i <= 10; ++i) {
+    const auto a = com_swing_x(gp, x, s, i / 10.0), b = com_swing_x(gp, x, s - 1, i / 10.0);
+    worst = std::max({worst, std::abs(a.first - b.first), std::abs(a.second - b.second)});
+  }
+  return worst;
 }
 
 std::string utc_now() {
@@ -38,6 +70,13 @@ cosmos::GaitData gait_data(const GaitProblem& gp, const GaitOutcome& o, int samp
   const Eigen::VectorXd& x = o.result.x;
   const int s = exported_step(gp);
   const StepIndex& si = gp.step(s);
+  const double asym = mirror_asymmetry_m(gp, x, s);
+  if (asym > kMirrorTolM)
+    std::fprintf(stderr,
+                 "offline_opt: warning: gait '%s': exported step %d differs from right-stance "
+                 "step %d by %.3f m (CoM / swing-sole x): not mirror-symmetric, the controller "
+                 "cannot replay it for both legs\n",
+                 o.spec.name.c_str(), s, s - 1, asym);
   cosmos::GaitData g;
   g.name = o.spec.name;
   g.target_speed_mps = o.spec.speed_mps;
