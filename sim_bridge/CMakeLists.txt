@@ -19,12 +19,12 @@ target_link_libraries(sim_lcm_quiet PUBLIC cosmos_lcm)
 
 add_library(sim_bridge_core STATIC
   src/options.cpp src/cmd_check.cpp src/world.cpp src/summary.cpp src/renderer.cpp
-  src/bridge.cpp)
+  src/bridge.cpp src/can_motors.cpp)
 target_include_directories(sim_bridge_core PUBLIC src)
 target_compile_definitions(sim_bridge_core PRIVATE
   COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}")
 target_compile_options(sim_bridge_core PRIVATE -Wall -Wextra)
-target_link_libraries(sim_bridge_core PUBLIC mujoco::mujoco cosmos_lcm_c cosmos_lcm sim_lcm_quiet
+target_link_libraries(sim_bridge_core PUBLIC mujoco::mujoco cosmos_lcm_c cosmos_lcm sim_lcm_quiet rtc_can
   OpenGL::EGL OpenGL::OpenGL)
 
 add_executable(sim_bridge src/main.cpp)

@@ -32,6 +32,11 @@ static const char *USAGE =
     "  --telemetry-every N     telemetry every N ticks (default 1)\n"
     "  --max-ticks N           exit after N ticks\n"
     "  --timeout-ms MS         lockstep: exit 3 if no STATE for MS (default 0: wait)\n"
+    "  --motors lcm|can        motor backend: LCM CMD/STATE (the simulator, default) or\n"
+    "                          MIT-mode CAN motors (joint q/qd/tau from their replies;\n"
+    "                          IMU and ankle F/T still from STATE)\n"
+    "  --can-if LIST           CAN interfaces, e.g. can0,can1,can2,can3: motor ids 1..10 =\n"
+    "                          joints in CONVENTIONS order, spread evenly (<= 3 per bus)\n"
     "  --lcm-url URL           (default udpm://239.255.76.67:7667?ttl=0)\n"
     "  --prefix P              channel prefix (default COSMOS_)\n";
 
@@ -41,6 +46,7 @@ typedef struct {
   long long max_ticks;
   const char *profile_path;
   double walk_at_s;
+  const char *can_if;
 } options;
 
 static int parse_mode(const char *s) {
@@ -97,6 +103,9 @@ static int parse(int argc, char **argv, options *o) {
     else if (v && !strcmp(a, "--v-target") && parse_double(v, -2.0, 2.0, &o->c.initial_v)) ++i;
     else if (v && !strcmp(a, "--profile")) o->profile_path = v, ++i;
     else if (v && !strcmp(a, "--walk-at") && parse_seconds(v, &o->walk_at_s) == 0) ++i;
+    else if (v && !strcmp(a, "--motors") && rtcd_motors_parse_backend(v) >= 0)
+      o->c.motor_backend = rtcd_motors_parse_backend(v), ++i;
+    else if (v && !strcmp(a, "--can-if")) o->can_if = v, ++i;
     else if (v && !strcmp(a, "--lcm-url")) o->c.lcm_url = v, ++i;
     else if (v && !strcmp(a, "--prefix")) o->c.prefix = v, ++i;
     else {
@@ -142,6 +151,17 @@ static void summary(const rtcd *d, int rc) {
   fprintf(stderr, "rt_control: compute p50 %lld us p99 %lld us max %.1f us (bin upper edges)\n",
           (long long)rtcd_hist_percentile(&d->compute, 0.5) / 1000,
           (long long)rtcd_hist_percentile(&d->compute, 0.99) / 1000, d->compute.max_ns / 1e3);
+  if (d->mot.backend == RTCD_MOTORS_CAN) {
+    fprintf(stderr, "rt_control: CAN motors: faults 0x%x, zero-torque ticks %lld, outstanding %llu\n",
+            d->mot.faults, (long long)d->mot.zero_ticks,
+            (unsigned long long)rtc_can_outstanding(&d->mot.drv));
+    for (int b = 0; b < d->mot.drv.cfg.n_buses; ++b)
+      fprintf(stderr, "rt_control: %s: tx %llu rx %llu replies %llu err frames %llu drops %u\n",
+              d->mot.drv.cfg.bus[b].ifname, (unsigned long long)d->mot.drv.bus[b].st.tx,
+              (unsigned long long)d->mot.drv.bus[b].st.rx,
+              (unsigned long long)d->mot.drv.bus[b].st.rx_reply,
+              (unsigned long long)d->mot.drv.bus[b].st.err_frames, d->mot.drv.bus[b].st.kernel_drops);
+  }
   if (d->latency.n)
     fprintf(stderr, "rt_control: wake-up latency p50 %lld us p99 %lld us max %.1f us\n",
             (long long)rtcd_hist_percentile(&d->latency, 0.5) / 1000,
@@ -150,8 +170,8 @@ static void summary(const rtcd *d, int rc) {
 
 int main(int argc, char **argv) {
   options o = {{"udpm://239.255.76.67:7667?ttl=0", "COSMOS_", 0, 1000000, RTCD_VEL_ESTIMATOR, 1, 5000,
-                RTC_MODE_IDLE, 0.0, NULL},
-               0, -1, 1, 0, 0, NULL, -1.0};
+                RTC_MODE_IDLE, 0.0, NULL, RTCD_MOTORS_LCM, NULL, NULL, NULL},
+               0, -1, 1, 0, 0, NULL, -1.0, NULL};
   int p = parse(argc, argv, &o);
   if (p > 0) fputs(USAGE, stdout);
   if (p) return p > 0 ? 0 : 1;
@@ -169,6 +189,21 @@ int main(int argc, char **argv) {
     return 1;
   }
   if (o.profile_path || o.walk_at_s >= 0) o.c.profile = &profile;
+  static rtc_can_cfg can_cfg;
+  if (o.c.motor_backend == RTCD_MOTORS_CAN) {
+    if (!o.can_if) {
+      fprintf(stderr, "rt_control: --motors can needs --can-if LIST\n");
+      return 1;
+    }
+    if (rtcd_motors_table(o.can_if, 1e9 / (double)o.c.period_ns, &can_cfg, err, sizeof err) != 0) {
+      fprintf(stderr, "rt_control: %s\n", err);
+      return 1;
+    }
+    o.c.can = &can_cfg;
+  } else if (o.can_if) {
+    fprintf(stderr, "rt_control: --can-if needs --motors can\n");
+    return 1;
+  }
   if (rtcd_init(&d, &o.c, err, sizeof err) != 0) {
     fprintf(stderr, "rt_control: %s\n", err);
     return 2;

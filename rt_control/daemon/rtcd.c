@@ -144,10 +144,16 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   }
   d->last_seq = -1;
   d->ticked_seq = -1;
-  return prime_receive_pool(d, err, errlen);
+  if (prime_receive_pool(d, err, errlen) != 0) return -1;
+  /* Lockstep: the motors' peer (sim_bridge) answers after stepping, so wait for it. */
+  snprintf(d->ch_mot, sizeof d->ch_mot, "%sMOTOR_STATUS", cfg->prefix);
+  return rtcd_motors_init(&d->mot, cfg->motor_backend, cfg->can,
+                          cfg->can_ops ? cfg->can_ops : &rtc_can_socketcan_ops, cfg->can_ctx,
+                          cfg->lockstep ? 500 : 0, err, errlen);
 }
 
 void rtcd_destroy(rtcd *d) {
+  rtcd_motors_close(&d->mot);
   if (d->lcm) lcm_destroy(d->lcm);
   d->lcm = NULL;
 }
@@ -173,6 +179,7 @@ static void fill_sensors(rtcd *d) {
   memcpy(s->q, m->q, sizeof s->q);
   memcpy(s->qd, m->qd, sizeof s->qd);
   memcpy(s->tau, m->tau, sizeof s->tau);
+  rtcd_motors_read(&d->mot, s); /* CAN: joint q, qd, tau from the motors' replies */
   memcpy(s->imu_quat, m->imu_quat, sizeof s->imu_quat);
   memcpy(s->imu_gyro, m->imu_gyro, sizeof s->imu_gyro);
   memcpy(s->imu_accel, m->imu_accel, sizeof s->imu_accel);
@@ -193,6 +200,7 @@ static void fill_sensors(rtcd *d) {
 }
 
 static void publish_cmd(rtcd *d) {
+  if (d->mot.backend != RTCD_MOTORS_LCM) return; /* CAN: the motors got it */
   cosmos_joint_cmd_t c;
   c.utime = d->state.utime;
   c.seq = d->state.seq;
@@ -233,19 +241,35 @@ static void publish_telemetry(rtcd *d) {
   if (n > 0) lcm_publish(d->lcm, d->ch_tel, d->tel_buf, (unsigned)n);
 }
 
+static void publish_motor_status(rtcd *d) {
+  if (d->mot.backend != RTCD_MOTORS_CAN) return;
+  cosmos_motor_status_t st;
+  rtcd_motors_status(&d->mot, d->state.utime, &st);
+  int n = cosmos_motor_status_t_encode(d->mot_buf, 0, (int)sizeof d->mot_buf, &st);
+  if (n > 0) lcm_publish(d->lcm, d->ch_mot, d->mot_buf, (unsigned)n);
+}
+
 void rtcd_tick(rtcd *d, int64_t wake_latency_ns) {
   const int64_t t0 = rtcd_now_ns();
+  int motors_ready = 0;
   if (d->have_state) {
     fill_sensors(d);
+    motors_ready = rtcd_motors_ready(&d->mot);
     const int64_t now_us = d->cfg.lockstep ? d->state.utime : t0 / 1000;
     if (d->cfg.profile) rtcd_profile_apply(d->cfg.profile, d->state.sim_time, &d->req);
-    rtc_step(&d->ctl, &d->req, &d->sens, now_us, &d->out);
+    /* CAN: until every motor has answered once its q is unknown, so no control. */
+    if (motors_ready) rtc_step(&d->ctl, &d->req, &d->sens, now_us, &d->out);
+    else d->out.mode = RTC_MODE_IDLE;
+    rtcd_motors_write(&d->mot, &d->out, motors_ready); /* CAN: send; fault -> zero torque */
   } else {
     /* No sensor packet yet (robot or simulator not up): nothing to control, and not a
      * fault to latch; nothing is sent either (no seq to answer). */
     d->out.mode = RTC_MODE_IDLE;
   }
-  if (d->req.mode == RTC_MODE_RESET) d->req.mode = RTC_MODE_IDLE; /* reset is one-shot */
+  if (d->req.mode == RTC_MODE_RESET) { /* reset is one-shot; it also clears CAN faults */
+    d->req.mode = RTC_MODE_IDLE;
+    if (d->mot.backend == RTCD_MOTORS_CAN) rtc_can_reset_faults(&d->mot.drv);
+  }
   const int64_t t1 = rtcd_now_ns();
   d->last_compute_ns = (int32_t)(t1 - t0);
   d->last_latency_ns = (int32_t)wake_latency_ns;
@@ -254,7 +278,10 @@ void rtcd_tick(rtcd *d, int64_t wake_latency_ns) {
   d->ticked_seq = d->state.seq;
   d->new_state = 0;
   if (d->have_state) publish_cmd(d);
-  if (d->cfg.telemetry_every > 0 && d->ticks % d->cfg.telemetry_every == 0) publish_telemetry(d);
+  if (d->cfg.telemetry_every > 0 && d->ticks % d->cfg.telemetry_every == 0) {
+    publish_telemetry(d);
+    publish_motor_status(d);
+  }
 }
 
 void rtcd_send_damping(rtcd *d, int n) {

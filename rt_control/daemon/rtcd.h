@@ -14,6 +14,7 @@
 #include "cosmos_robot_state_t.h"
 #include "cosmos_sim_ground_truth_t.h"
 #include "rtc/rtc.h"
+#include "rtcd_motors.h"
 #include "rtcd_profile.h"
 #include "rtcd_velest.h"
 
@@ -32,6 +33,10 @@ typedef struct {
   int initial_mode;        /* request until the first REQUEST message */
   double initial_v;        /* its v_target, m/s */
   const rtcd_profile *profile; /* NULL, or deterministic task input (caller-owned) */
+  int motor_backend;           /* RTCD_MOTORS_LCM (0, default) or RTCD_MOTORS_CAN */
+  const rtc_can_cfg *can;      /* CAN: the motor table (rtcd_motors_table) */
+  const rtc_can_ops *can_ops;  /* CAN: NULL = rtc_can_socketcan_ops (tests: a fake bus) */
+  void *can_ctx;               /* passed to can_ops */
 } rtcd_config;
 
 typedef struct {
@@ -43,7 +48,8 @@ typedef struct {
 typedef struct {
   rtcd_config cfg;
   lcm_t *lcm;
-  char ch_state[64], ch_cmd[64], ch_req[64], ch_tel[64], ch_gt[64];
+  char ch_state[64], ch_cmd[64], ch_req[64], ch_tel[64], ch_gt[64], ch_mot[64];
+  rtcd_motors mot;                 /* motor backend (LCM: CMD; CAN: rtc_can) */
   rtc_controller ctl;
   rtcd_velest est;                 /* InEKF velocity (RTCD_VEL_ESTIMATOR) */
   rtc_request req;
@@ -57,7 +63,7 @@ typedef struct {
   int64_t ticks, deadline_misses, rx_dropped, rx_state, rx_req, rx_gt, rx_repeats;
   int32_t last_compute_ns, last_latency_ns;
   rtcd_hist compute, latency;
-  unsigned char cmd_buf[1024], tel_buf[2048];
+  unsigned char cmd_buf[1024], tel_buf[2048], mot_buf[1024];
   int32_t *latency_samples; /* optional caller-owned array for exact percentiles (bench) */
   int64_t latency_cap;      /* its length */
 } rtcd;

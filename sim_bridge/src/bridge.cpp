@@ -1,5 +1,6 @@
 #include "bridge.hpp"
 
+#include <poll.h>
 #include <signal.h>
 #include <time.h>
 #include <unistd.h>
@@ -92,9 +93,15 @@ std::string Bridge::setup() {
   ch_cmd_ = opt_.prefix + "CMD";
   ch_gt_ = opt_.prefix + "GROUND_TRUTH";
   ch_status_ = opt_.prefix + "SIM_STATUS";
-  lcm_subscription_t* sub = lcm_subscribe(lcm_, ch_cmd_.c_str(), &Bridge::on_cmd, this);
-  if (!sub) return "cannot subscribe to " + ch_cmd_;
-  lcm_subscription_set_queue_capacity(sub, 1000);
+  if (opt_.motors == "can") {  // commands come as CAN frames; no CMD subscription
+    can_.reset(new CanMotors());
+    err = can_->open(opt_.can_if, &rtc_can_socketcan_ops, nullptr);
+    if (!err.empty()) return "CAN motors: " + err;
+  } else {
+    lcm_subscription_t* sub = lcm_subscribe(lcm_, ch_cmd_.c_str(), &Bridge::on_cmd, this);
+    if (!sub) return "cannot subscribe to " + ch_cmd_;
+    lcm_subscription_set_queue_capacity(sub, 1000);
+  }
   ring_.resize(static_cast<size_t>(opt_.latency_periods) + 1);
   for (Queued& q : ring_) {
     safe_cmd(opt_.safe_kd, 0, &q.cmd);
@@ -200,6 +207,20 @@ void Bridge::step_period(const cosmos_joint_cmd_t& chosen, bool chosen_safe) {
   maybe_render();
 }
 
+bool Bridge::wait_can(int timeout_ms) {
+  pollfd fds[RTC_CAN_MAX_BUSES];
+  const std::vector<int>& f = can_->fds();
+  const nfds_t n = static_cast<nfds_t>(f.size());
+  for (nfds_t b = 0; b < n; ++b) fds[b] = {f[b], POLLIN, 0};
+  poll(fds, n, timeout_ms);
+  if (!can_->drain()) return false;
+  if (!can_->all_received()) return false;
+  can_->command(seq_, &answer_);
+  answer_safe_ = false;
+  ++sum_.c.cmds_ok;
+  return true;
+}
+
 Bridge::Wait Bridge::wait_for_answer() {
   const double deadline = mono_now() + 1e-3 * opt_.timeout_ms;
   double next_resend = mono_now() + kResendS;
@@ -214,6 +235,10 @@ Bridge::Wait Bridge::wait_for_answer() {
       next_resend = now + kResendS;
     }
     const double wait = std::min(deadline, next_resend) - now;
+    if (can_) {
+      answered_ = wait_can(1 + static_cast<int>(wait * 1e3));
+      continue;
+    }
     if (lcm_handle_timeout(lcm_, 1 + static_cast<int>(wait * 1e3)) < 0)
       return g_stop ? Wait::kStopped : Wait::kLcmError;
   }
@@ -226,6 +251,7 @@ int Bridge::run_lockstep() {
     if (opt_.duration > 0 && world_->time() >= opt_.duration - 1e-9) break;
     answered_ = false;
     publish_state();
+    if (can_) can_->reply_and_next_period(g_state);  // the joints' answer to the last frames
     publish_truth();  // before the wait: measured faster than after the answer
     const double t0 = mono_now();
     const Wait w = wait_for_answer();
@@ -243,6 +269,7 @@ int Bridge::run_lockstep() {
     step_period(answer_safe_ ? safe : answer_, answer_safe_);
   }
   publish_state();
+  if (can_) can_->reply_and_next_period(g_state);
   publish_truth();
   return finish(kExitOk, "");
 }
@@ -293,6 +320,12 @@ int Bridge::finish(int code, const std::string& error) {
     }
   }
   if (code != kExitOk) std::fprintf(stderr, "sim_bridge: %s\n", sum_.result.c_str());
+  if (can_) {
+    const CanMotors::Counters& k = can_->counters();
+    std::fprintf(stderr, "sim_bridge: CAN motors: rx %lld commands %lld special %lld ignored %lld "
+                 "replies %lld send failures %lld\n", k.rx, k.commands, k.specials, k.ignored,
+                 k.replies, k.send_fail);
+  }
   if (!opt_.quiet) std::printf("%s\n", summary_line(sum_).c_str());
   if (!opt_.summary.empty()) {
     std::string err = write_summary_json(opt_.summary, sum_);

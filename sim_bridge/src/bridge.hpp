@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "can_motors.hpp"
 #include "cmd_check.hpp"
 #include "options.hpp"
 #include "renderer.hpp"
@@ -31,6 +32,7 @@ class Bridge {
   enum class Wait { kAnswered, kTimeout, kStopped, kLcmError };
   // Lockstep: handles LCM until the pending seq is settled, resending the state meanwhile.
   Wait wait_for_answer();
+  bool wait_can(int timeout_ms);  // CAN: true once every motor has sent its frame
   void step_period(const cosmos_joint_cmd_t& chosen, bool chosen_safe);
   void publish_state();
   void publish_truth();
@@ -42,6 +44,7 @@ class Bridge {
   Options opt_;
   std::unique_ptr<World> world_;
   std::unique_ptr<Renderer> video_;
+  std::unique_ptr<CanMotors> can_;  // --motors can: the joints answer on CAN
   lcm_t* lcm_ = nullptr;
   std::string ch_state_, ch_cmd_, ch_gt_, ch_status_;
   int substeps_ = 2;

@@ -63,7 +63,10 @@ const char* usage() {
          "  --gt-every N          ground truth every N periods (default 1; 0 = never)\n"
          "  --safe-kd KD          damping gain of the safe command (default 2)\n"
          "  --summary FILE        write the exit summary as JSON (atomically)\n"
-         "  --quiet               no summary line on stdout\n";
+         "  --quiet               no summary line on stdout\n"
+         "  --motors lcm|can      joint commands from LCM CMD (default) or as MIT-mode CAN\n"
+         "                        motors ids 1..10 (lockstep only; STATE still carries IMU, F/T)\n"
+         "  --can-if LIST         CAN interfaces to answer on, e.g. vcan0,vcan1,vcan2,vcan3\n";
 }
 
 std::string parse_options(int argc, char** argv, Options* o) {
@@ -97,10 +100,15 @@ std::string parse_options(int argc, char** argv, Options* o) {
     else if (!std::strcmp(a, "--video-size")) ok = to_size(v, &o->video_w, &o->video_h);
     else if (!std::strcmp(a, "--gt-every")) ok = to_int(v, &o->gt_every) && o->gt_every >= 0;
     else if (!std::strcmp(a, "--safe-kd")) ok = to_double(v, &o->safe_kd) && o->safe_kd >= 0;
+    else if (!std::strcmp(a, "--motors")) { o->motors = v; ok = o->motors == "lcm" || o->motors == "can"; }
+    else if (!std::strcmp(a, "--can-if")) o->can_if = v;
     else if (!std::strcmp(a, "--push")) { Push p; ok = to_push(v, &p); if (ok) o->pushes.push_back(p); }
     else return std::string("unknown option: ") + a;
     if (!ok) return bad(a, v);
   }
+  if (o->motors == "can" && (o->can_if.empty() || o->realtime))
+    return "--motors can needs --can-if LIST and lockstep (no --realtime)";
+  if (o->motors != "can" && !o->can_if.empty()) return "--can-if needs --motors can";
   o->latency_periods = static_cast<int>(std::lround(o->latency_ms * 1e-3 * o->rate_hz));
   return "";
 }

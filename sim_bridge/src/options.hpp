@@ -36,6 +36,8 @@ struct Options {
   int gt_every = 1;                   // ground truth every N periods (0: never)
   double safe_kd = 2.0;               // N m s/rad, damping of the safe command
   bool quiet = false;
+  std::string motors = "lcm";         // lcm: CMD over LCM; can: joints answer as CAN motors
+  std::string can_if;                 // can: "can0,can1,..."
 };
 
 // Fills *o from argv. Returns "" on success, "--help" if help was asked, or an error.

@@ -46,3 +46,9 @@ target_compile_definitions(test_gaitlib_writer PRIVATE COSMOS_MODEL_DIR="${COSMO
   COSMOS_SOURCE_DIR="${COSMOS_SOURCE_DIR}" CMAKE_BIN="${CMAKE_COMMAND}")
 target_link_libraries(test_gaitlib_writer PRIVATE cosmos_bootstrap_gaits rtc_gaitlib GTest::gtest_main)
 add_test(NAME rt_control.test_gaitlib_writer COMMAND test_gaitlib_writer)
+
+# The daemon's motor backend (LCM or CAN) against the CAN driver's fake bus.
+add_executable(test_daemon_can test_daemon_can.cpp)
+target_include_directories(test_daemon_can PRIVATE ${COSMOS_SOURCE_DIR}/tests/can)
+target_link_libraries(test_daemon_can PRIVATE rtcd GTest::gtest_main)
+add_test(NAME rt_control.test_daemon_can COMMAND test_daemon_can)

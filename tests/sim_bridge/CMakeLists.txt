@@ -6,6 +6,10 @@ add_executable(test_sim_world test_world.cpp)
 target_compile_definitions(test_sim_world PRIVATE COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}")
 target_link_libraries(test_sim_world PRIVATE sim_bridge_core GTest::gtest_main)
 
+add_executable(test_sim_can_motors test_can_motors.cpp)
+target_include_directories(test_sim_can_motors PRIVATE ${COSMOS_SOURCE_DIR}/tests/can)
+target_link_libraries(test_sim_can_motors PRIVATE sim_bridge_core GTest::gtest_main)
+
 set(_exes
   SIM_BRIDGE_EXE="$<TARGET_FILE:sim_bridge>"
   PD_HOLD_EXE="$<TARGET_FILE:pd_hold>"
@@ -21,6 +25,7 @@ endforeach()
 include(GoogleTest)
 gtest_discover_tests(test_sim_cmd_check TEST_PREFIX "sim_bridge.")
 gtest_discover_tests(test_sim_world TEST_PREFIX "sim_bridge.")
+gtest_discover_tests(test_sim_can_motors TEST_PREFIX "sim_bridge.")
 gtest_discover_tests(test_bridge_run TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 300)
 gtest_discover_tests(test_bridge_bad_input TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 120)
 gtest_discover_tests(test_bridge_video TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 300)
