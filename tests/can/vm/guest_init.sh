@@ -71,5 +71,36 @@ run_case malformed "" "" -- --seconds 1 $PACE \
   -- /bin/sh /inject_malformed.sh
 run_case busoff "" "--expect-safe" -- --seconds 1 $PACE \
   --inject-at 0.3 -- /usr/bin/cansend vcan1 20000040#0000000000000000
+# 5. The MuJoCo robot with sim_bridge as the CAN motors, controlled by rt_control over
+# vcan in lockstep (LCM carries STATE: IMU, ankle F/T; joints go over CAN): stand, then
+# step in place from half time. TCG runs floats ~12x slower, so it is short.
+if [ -n "$SIM_BRIDGE" ]; then
+  ip link set lo up; ip link set lo multicast on
+  ip route add 224.0.0.0/4 dev lo || echo "VMTEST INFO route add failed"
+  URL="udpm://239.255.76.67:7801?ttl=0"
+  IFS4=vcan0,vcan1,vcan2,vcan3
+  half=$(awk "BEGIN{print $ROBOT_SECONDS/2}")
+  candump -L -r 8388608 vcan0,001:7FF vcan1,004:7FF > /tmp/dump_robot.log & d=$!
+  $RT_CONTROL --lockstep --motors can --can-if $IFS4 --mode stand --walk-at $half \
+    --lcm-url $URL --prefix VM_ --timeout-ms 60000 --telemetry-every 100 > /tmp/rtc.log 2>&1 & c=$!
+  sleep 1
+  t0=$(date +%s)
+  $SIM_BRIDGE --model /models/cosmos.xml --motors can --can-if $IFS4 --duration $ROBOT_SECONDS \
+    --lcm-url $URL --prefix VM_ --timeout-ms 60000 --gt-every 0 > /tmp/sim.log 2>&1; src=$?
+  t1=$(date +%s)
+  sleep 1; kill $c; wait $c; crc=$?
+  kill $d; wait $d
+  sed 's/^/VMTEST INFO /' /tmp/sim.log /tmp/rtc.log
+  zmin=$(sed -n 's/.*min_torso_z=\([0-9.]*\) m result=ok.*/\1/p' /tmp/sim.log)
+  frames=$(wc -l < /tmp/dump_robot.log)
+  echo "VMTEST INFO robot: ${ROBOT_SECONDS} s sim in $((t1 - t0)) s wall, min torso z ${zmin:-?} m, $frames frames of motors 1 and 4 captured"
+  if [ $src -eq 0 ] && [ -n "$zmin" ] && awk "BEGIN{exit !($zmin > 0.45)}" &&
+     grep -q "CAN motors: faults 0x0" /tmp/rtc.log && grep -q "faults 0x0, mode 2" /tmp/rtc.log &&
+     [ "$frames" -gt $((ROBOT_SECONDS * 1000)) ]; then
+    echo "VMTEST PASS robot"
+  else
+    echo "VMTEST FAIL robot (sim_bridge exit $src, rt_control exit $crc)"
+  fi
+fi
 echo "VMTEST DONE"
 poweroff -f

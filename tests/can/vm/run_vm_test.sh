@@ -14,6 +14,7 @@
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cache="" emu="" vmtest="" stream_seconds=5 timeout_s=840 lockstep_ms=500
+simb="" rtc="" models="" robot_seconds=4 # case 5 (the MuJoCo robot over vcan) when given
 while [ $# -gt 0 ]; do
   case "$1" in
     --cache) cache="$2"; shift 2 ;;
@@ -22,6 +23,10 @@ while [ $# -gt 0 ]; do
     --stream-seconds) stream_seconds="$2"; shift 2 ;;
     --lockstep-ms) lockstep_ms="$2"; shift 2 ;;
     --timeout) timeout_s="$2"; shift 2 ;;
+    --sim-bridge) simb="$2"; shift 2 ;;
+    --rt-control) rtc="$2"; shift 2 ;;
+    --models) models="$2"; shift 2 ;;
+    --robot-seconds) robot_seconds="$2"; shift 2 ;;
     *) echo "run_vm_test: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -121,7 +126,8 @@ build_initrd() {
   local inputs key
   inputs=("$emu" "$vmtest" "$here/guest_init.sh" "$here/inject_malformed.sh" "$0"
           /bin/busybox /usr/bin/candump /usr/bin/cansend "$kdir"/modules/*.ko)
-  key="$( (sha256sum "${inputs[@]}" | cut -c1-64; echo "$stream_seconds $lockstep_ms") | sha256sum | cut -c1-16)"
+  [ -n "$simb" ] && inputs+=("$simb" "$rtc" "$models"/*.xml)
+  key="$( (sha256sum "${inputs[@]}" | cut -c1-64; echo "$stream_seconds $lockstep_ms $robot_seconds") | sha256sum | cut -c1-16)"
   initrd="$cache/initrd-$key.cpio.gz"
   [ -f "$initrd" ] && { say "reusing cached $(basename "$initrd")"; return; }
   local root="$cache/initrd-root.tmp"
@@ -132,6 +138,11 @@ build_initrd() {
   copy_with_libs "$root" /usr/bin/candump /usr/bin/cansend
   cp "$here/guest_init.sh" "$root/init"; cp "$here/inject_malformed.sh" "$root/inject_malformed.sh"
   printf 'STREAM_SECONDS=%s\nLOCKSTEP_MS=%s\n' "$stream_seconds" "$lockstep_ms" >"$root/vmtest.conf"
+  if [ -n "$simb" ]; then # case 5: dynamic programs, so their shared libraries too
+    copy_with_libs "$root" "$simb" "$rtc"
+    mkdir -p "$root/models"; cp "$models"/*.xml "$root/models/"
+    printf 'SIM_BRIDGE=%s\nRT_CONTROL=%s\nROBOT_SECONDS=%s\n' "$simb" "$rtc" "$robot_seconds" >>"$root/vmtest.conf"
+  fi
   chmod +x "$root/init"
   rm -f "$cache"/initrd-*.cpio.gz
   (cd "$root" && find . | cpio -o -H newc --quiet | gzip -1) >"$initrd.tmp" || fail "cpio failed"
@@ -171,5 +182,6 @@ failed=$(tr -d '\r' <"$log" | grep -c '^VMTEST FAIL ')
 grep -q 'VMTEST DONE' "$log" || fail "the VM did not finish its cases (qemu exit $rc); console log: $log"
 say "VM run took ${elapsed}s"
 echo "can_vm: $pass passed, $failed failed"
-[ "$failed" -eq 0 ] && [ "$pass" -eq 8 ] || fail "expected 8 PASS lines and no FAIL"
+want=8; [ -n "$simb" ] && want=9
+[ "$failed" -eq 0 ] && [ "$pass" -eq $want ] || fail "expected $want PASS lines and no FAIL"
 exit 0
