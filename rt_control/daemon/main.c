@@ -148,6 +148,8 @@ static void summary(const rtcd *d, int rc) {
           rc, (long long)d->ticks, (long long)d->deadline_misses, (long long)d->rx_state,
           (long long)d->rx_repeats, (long long)d->rx_req, (long long)d->rx_gt,
           (long long)d->rx_dropped, d->ctl.faults, d->ctl.mode);
+  fprintf(stderr, "rt_control: steps taken (stance switches in walk mode) %lld\n",
+          (long long)d->stance_switches);
   fprintf(stderr, "rt_control: compute p50 %lld us p99 %lld us max %.1f us (bin upper edges)\n",
           (long long)rtcd_hist_percentile(&d->compute, 0.5) / 1000,
           (long long)rtcd_hist_percentile(&d->compute, 0.99) / 1000, d->compute.max_ns / 1e3);

@@ -61,6 +61,7 @@ typedef struct {
   int64_t last_seq, ticked_seq;    /* newest STATE seq; the seq last answered */
   int have_state, new_state;
   int64_t ticks, deadline_misses, rx_dropped, rx_state, rx_req, rx_gt, rx_repeats;
+  int64_t stance_switches;         /* walk-mode changes of out.stance (steps taken) */
   int32_t last_compute_ns, last_latency_ns;
   rtcd_hist compute, latency;
   unsigned char cmd_buf[1024], tel_buf[2048], mot_buf[1024];

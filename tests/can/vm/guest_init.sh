@@ -93,10 +93,11 @@ if [ -n "$SIM_BRIDGE" ]; then
   sed 's/^/VMTEST INFO /' /tmp/sim.log /tmp/rtc.log
   zmin=$(sed -n 's/.*min_torso_z=\([0-9.]*\) m result=ok.*/\1/p' /tmp/sim.log)
   frames=$(wc -l < /tmp/dump_robot.log)
-  echo "VMTEST INFO robot: ${ROBOT_SECONDS} s sim in $((t1 - t0)) s wall, min torso z ${zmin:-?} m, $frames frames of motors 1 and 4 captured"
+  steps=$(sed -n 's/.*stance switches in walk mode) \([0-9]*\).*/\1/p' /tmp/rtc.log)
+  echo "VMTEST INFO robot: ${ROBOT_SECONDS} s sim in $((t1 - t0)) s wall, min torso z ${zmin:-?} m, ${steps:-?} steps in place, $frames frames of motors 1 and 4 captured"
   if [ $src -eq 0 ] && [ -n "$zmin" ] && awk "BEGIN{exit !($zmin > 0.45)}" &&
      grep -q "CAN motors: faults 0x0" /tmp/rtc.log && grep -q "faults 0x0, mode 2" /tmp/rtc.log &&
-     [ "$frames" -gt $((ROBOT_SECONDS * 1000)) ]; then
+     [ "${steps:-0}" -ge 2 ] && [ "$frames" -gt $((ROBOT_SECONDS * 1000)) ]; then
     echo "VMTEST PASS robot"
   else
     echo "VMTEST FAIL robot (sim_bridge exit $src, rt_control exit $crc)"
