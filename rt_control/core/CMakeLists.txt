@@ -14,7 +14,7 @@ set(RTC_CORE_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/src/gaitlib.c ${CMAKE_CURRENT_SOURCE_DIR}/src/gaitgen.c
     ${CMAKE_CURRENT_SOURCE_DIR}/src/estimate.c ${CMAKE_CURRENT_SOURCE_DIR}/src/ik_targets.c
     ${CMAKE_CURRENT_SOURCE_DIR}/src/walk.c ${CMAKE_CURRENT_SOURCE_DIR}/src/torques.c
-    ${CMAKE_CURRENT_SOURCE_DIR}/src/rtc.c CACHE INTERNAL "")
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/rtc.c ${CMAKE_CURRENT_SOURCE_DIR}/src/slope.c CACHE INTERNAL "")
 set(RTC_KIN_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/kin.c CACHE INTERNAL "")
 add_library(rtc_core STATIC ${RTC_CORE_SOURCES})
 target_include_directories(rtc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -1,5 +1,5 @@
 # rt_control tests: C code tested from C++ gtest; MuJoCo is linked by tests only.
-add_library(rtc_mj_harness STATIC mj_harness.cpp)
+add_library(rtc_mj_harness STATIC mj_harness.cpp mj_slope.cpp)
 target_link_libraries(rtc_mj_harness PUBLIC rtc_core rtcd mujoco::mujoco)
 
 add_executable(rtc_sim_loop rtc_sim_loop_main.cpp)
@@ -52,3 +52,6 @@ add_executable(test_daemon_can test_daemon_can.cpp)
 target_include_directories(test_daemon_can PRIVATE ${COSMOS_SOURCE_DIR}/tests/can)
 target_link_libraries(test_daemon_can PRIVATE rtcd GTest::gtest_main)
 add_test(NAME rt_control.test_daemon_can COMMAND test_daemon_can)
+
+# Slope handling (slope.c): stand, step and walk on a tilted floor, in-process.
+rtc_gtest(test_slope)

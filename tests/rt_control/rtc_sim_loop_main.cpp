@@ -1,6 +1,7 @@
 // rtc_sim_loop: runs the in-process closed loop (MuJoCo + rtc_core) and prints the
 // stats per phase. For tuning: --set name=value overrides a gain (names: see table).
-//   rtc_sim_loop [--stand 10] [--step 10] [--walk 0] [--v 0.2] [--csv log.csv] [--set k=v]...
+//   rtc_sim_loop [--stand 10] [--step 10] [--walk 0] [--v 0.2] [--slope DEG] [--csv log.csv]
+//                [--set k=v]...
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "mj_harness.hpp"
+#include "mj_slope.hpp"
 
 namespace {
 struct Named {
@@ -62,6 +64,7 @@ int main(int argc, char** argv) {
   bool use_est = false, shadow = false;
   double push[3] = {0, 0, 0};  // N for 0.1 s, 5 s into stepping in place
   double mass_scale = 1.0;     // the simulated robot's masses vs the controller's model
+  double slope_deg = 0;        // floor tilt about y, + = uphill along +x (as sim_bridge --slope)
   rtc_params p;
   rtc_params_default(&p);
   for (int i = 1; i < argc; ++i) {
@@ -74,6 +77,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--estimator")) use_est = true;
     else if (!std::strcmp(argv[i], "--push-x") && has) push[0] = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--mass-scale") && has) mass_scale = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--slope") && has) slope_deg = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--push-y") && has) push[1] = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--estimator-shadow")) shadow = true;
     else if (!std::strcmp(argv[i], "--set") && has && set_param(&p, argv[i + 1])) ++i;
@@ -91,6 +95,10 @@ int main(int argc, char** argv) {
   for (int b = 0; b < h.model()->nbody; ++b) {
     h.model()->body_mass[b] *= mass_scale;
     for (int k = 0; k < 3; ++k) h.model()->body_inertia[3 * b + k] *= mass_scale;
+  }
+  if (slope_deg != 0 && !rtc_test::tilt_floor(h.model(), h.data(), slope_deg * M_PI / 180)) {
+    std::fprintf(stderr, "rtc_sim_loop: cannot tilt the floor\n");
+    return 1;
   }
   h.use_estimator = use_est;
   h.shadow_estimator = shadow;

@@ -44,6 +44,8 @@ DEFINITIONS = {
     "controller_tick_p99_us": "99th percentile of telemetry compute_ns (wall clock)",
     "slope_fit_residual_m": "RMS residual of a straight-line fit of CoM z against time, from "
                             f"{SLOPE_SETTLE_S} s after the speed plateau starts to the end",
+    "slope_rate_error_frac": "|fitted CoM climb rate - plateau speed x tan(slope)| / the latter: "
+                             "the CoM rises as fast as walking up the floor implies",
 }
 WALL_CLOCK_FIELDS = ("wall_time_s", "realtime_factor", "controller_tick_p99_us",
                      "controller_tick_max_us", "deadline_misses")
@@ -322,6 +324,8 @@ def _slope_fit(s, a, out):
     out["slope_fit_window_s"] = [float(tt[0]), float(tt[-1])]
     v = segs[0][2] if segs else 0.0
     out["slope_expected_rate_mps"] = float(v * math.tan(math.radians(s["slope_deg"])))
+    e = out["slope_expected_rate_mps"]
+    out["slope_rate_error_frac"] = float(abs(k - e) / abs(e)) if e != 0 else None
 
 
 def check_pass(s, summ):
@@ -347,4 +351,10 @@ def check_pass(s, summ):
         r, lim = summ.get("slope_fit_residual_m"), p["max_slope_fit_residual_m"]
         if r is None or r > lim:
             fails.append(f"max_slope_fit_residual_m: {r} > {lim}")
+    if "max_slope_rate_error_frac" in p:
+        r, lim = summ.get("slope_rate_error_frac"), p["max_slope_rate_error_frac"]
+        if r is None or r > lim:
+            fails.append(f"max_slope_rate_error_frac: {r} > {lim} (fitted climb "
+                         f"{summ.get('slope_fit_rate_mps')} m/s, expected "
+                         f"{summ.get('slope_expected_rate_mps')} m/s)")
     return fails

@@ -24,6 +24,7 @@ PASS_KEYS = {
     "max_plateau_speed_error_mps": float,
     "com_z_band_m": list,
     "max_slope_fit_residual_m": float,
+    "max_slope_rate_error_frac": float,
 }
 NOISE_KEYS = ("gyro_std", "accel_std", "encoder_std")
 

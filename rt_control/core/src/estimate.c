@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include "estimate.h"
+#include "slope.h"
 
 static void torso_attitude(rtc_controller *c, const rtc_sensors *s) {
   const rtc_robot_params *rp = rtc_robot();
@@ -53,4 +54,5 @@ void rtc_estimate(rtc_controller *c, const rtc_sensors *s) {
     c->fz[l] = -s->ankle_force[l][2]; /* force on the foot from the shank: -z is load */
     c->contact[l] = c->fz[l] > c->p.fz_touchdown;
   }
+  rtc_slope_update(c, s);
 }

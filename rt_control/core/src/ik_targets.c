@@ -3,16 +3,17 @@
 #include <math.h>
 
 #include "control.h"
+#include "slope.h"
 
 void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const double v[3],
                      int world_placed, double q[5], double qd[5]) {
-  double s[3], sv[3], fp = 0;
+  double s[3], sv[3], fp = rtc_slope_foot_pitch(c); /* soles parallel to the ground */
   if (world_placed) {
     double R[9];
     for (int i = 0; i < 9; ++i) R[i] = c->tree.R[0][i];
     rtc_mat_tvec(R, p, s);
     rtc_mat_tvec(R, v, sv);
-    fp = -c->rpy[1]; /* sole flat in the world */
+    fp -= c->rpy[1]; /* sole pitch set in the world, not the torso */
   } else {
     for (int i = 0; i < 3; ++i) s[i] = p[i], sv[i] = v[i];
   }
@@ -43,8 +44,9 @@ void rtc_stand_targets(rtc_controller *c, double shift, rtc_targets *t) {
   const double zero[3] = {0, 0, 0};
   for (int l = 0; l < 2; ++l) {
     /* CoM over the sole centres (offset measured at the upright stand pose). */
-    const double p[3] = {c->com_stand_x - c->p.stand_com_x, c->leg.hip_y[l] - shift,
-                         -c->p.stand_height};
+    double p[3] = {c->com_stand_x - c->p.stand_com_x, c->leg.hip_y[l] - shift,
+                   -c->p.stand_height};
+    rtc_slope_shear(c, p);
     double q5[5], qd5[5];
     rtc_leg_targets(c, l, p, zero, 0, q5, qd5);
     copy_leg(l, q5, qd5, t);

@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "control.h"
+#include "slope.h"
 
 static double smooth01(double x) {
   x = x < 0 ? 0 : (x > 1 ? 1 : x);
@@ -48,6 +49,8 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
   psw[0] = c->com[0] + g->swing_x - g->com_x + dx;
   psw[1] = swing_y(c, req, st);
   psw[2] = g->swing_z - g->body_z;
+  rtc_slope_shear(c, pst);
+  rtc_slope_shear(c, psw);
 }
 
 /* At a stance switch, remember how far each foot is from its nominal start, and fade

@@ -7,6 +7,7 @@
 
 #include "rtc/faults.h"
 #include "rtc/kin.h"
+#include "rtc/slope.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -129,6 +130,7 @@ typedef struct {
   double foot[2][3];      /* sole positions relative to the torso origin, heading frame */
   double com[3];          /* CoM relative to the torso origin, heading frame */
   int contact[2];
+  rtc_slope slope;         /* measured ground slope (slope.c) */
 } rtc_controller;
 
 /* Returns 0, or -1 if p is NULL or invalid. */

@@ -1,0 +1,23 @@
+/* Ground slope under the robot, estimated from the loaded foot (the sole lies flat on the
+ * ground): the sole's pitch in the heading frame, i.e. the IMU attitude composed with the
+ * leg's forward kinematics. No task input: the controller measures the slope itself. */
+#ifndef RTC_SLOPE_H
+#define RTC_SLOPE_H
+
+#define RTC_SLOPE_TC 0.5        /* low-pass time constant of the estimate, s */
+#define RTC_SLOPE_MAX 0.35      /* estimates are clamped to +-this, rad (20 deg) */
+#define RTC_SLOPE_MIN_LOAD 0.35 /* a foot's pitch counts once it carries this share of m g */
+/* ... and only while its centre of pressure (from the ankle F/T) is this close to the
+ * sole centre, m: a foot that tips about an edge, or rocks on the soft contact under a
+ * large ankle torque, is not flat, and following it would feed back on itself. */
+#define RTC_SLOPE_COP_BAND 0.012
+
+typedef struct {
+  double est;  /* ground pitch along the heading x axis, rad, + = uphill ahead */
+  double tan;  /* tan(est) */
+  int valid;   /* 0 before the first tick, whose mean sole pitch is taken as is: the robot
+                  starts with its soles on the ground */
+  double cop_x[2]; /* centre of pressure ahead of the sole centre [left, right], m */
+} rtc_slope;
+
+#endif

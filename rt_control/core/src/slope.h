@@ -1,0 +1,18 @@
+/* Slope handling (private to rtc_core): the estimate and the hooks into the targets. */
+#ifndef RTC_SLOPE_PRIV_H
+#define RTC_SLOPE_PRIV_H
+#include "rtc/rtc.h"
+
+/* Sole pitch along the heading x (rad, + = toe up) of a foot, from the heading-frame FK
+ * in c->tree (measured roll and pitch, measured joints). */
+double rtc_sole_pitch(const rtc_controller *c, int leg);
+/* Updates c->slope from the feet that are loaded and flat (CoP near the sole centre);
+ * call after the kinematics and c->fz of a tick. */
+void rtc_slope_update(rtc_controller *c, const rtc_sensors *s);
+/* Shears a foot target (heading frame, relative to the torso origin, m) onto the slope:
+ * a foot x ahead of the torso sits x * tan(slope) higher, so the level gait's heights
+ * above the ground are kept along the slope. */
+void rtc_slope_shear(const rtc_controller *c, double p[3]);
+/* Sole pitch target in the heading frame, rad: the soles parallel to the ground. */
+double rtc_slope_foot_pitch(const rtc_controller *c);
+#endif

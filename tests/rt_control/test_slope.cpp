@@ -1,0 +1,123 @@
+// Slope handling (rt_control/core/src/slope.c), closed in-process: MuJoCo with the floor
+// tilted as sim_bridge --slope tilts it (gravity vertical), rtc_core at 1 kHz. The
+// controller gets no slope input: it measures the slope from its loaded feet.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "mj_harness.hpp"
+#include "mj_slope.hpp"
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+std::unique_ptr<rtc_test::Harness> on_slope(double slope_deg, bool estimator) {
+  rtc_params p;
+  rtc_params_default(&p);
+  std::unique_ptr<rtc_test::Harness> h(new rtc_test::Harness);
+  EXPECT_EQ(h->init(COSMOS_MODEL_DIR "/cosmos.xml", p), "");
+  EXPECT_TRUE(rtc_test::tilt_floor(h->model(), h->data(), slope_deg * kDeg));
+  h->use_estimator = estimator;
+  return h;
+}
+
+// Torso origin above the tilted floor, measured vertically, m.
+double torso_height(const rtc_test::Harness& h, double slope_deg) {
+  const mjData* d = const_cast<rtc_test::Harness&>(h).data();
+  return d->qpos[2] - d->qpos[0] * std::tan(slope_deg * kDeg);
+}
+
+void expect_upright(const rtc_test::Stats& s, const char* what) {
+  EXPECT_FALSE(s.fell) << what;
+  EXPECT_EQ(s.faults, 0u) << what;
+  EXPECT_LT(std::max(-s.roll_min, s.roll_max), 0.15) << what;
+  EXPECT_LT(std::max(-s.pitch_min, s.pitch_max), 0.15) << what;
+}
+
+// One sensor packet of the robot standing upright with both soles loaded, the ankles
+// pitched by -sole_pitch (toe up for a positive pitch) and the CoP `cop` m ahead of the
+// sole centres.
+rtc_sensors standing(double sole_pitch, double cop) {
+  const rtc_robot_params* rp = rtc_robot();
+  rtc_sensors s{};
+  s.imu_quat[0] = 1;
+  s.imu_accel[2] = rp->gravity;
+  for (int l = 0; l < 2; ++l) {
+    for (int k = 0; k < 3; ++k) s.q[5 * l + 2 + k] = rp->stand_sagittal[k];
+    s.q[5 * l + 4] -= sole_pitch;
+    const double load = 0.5 * rp->total_mass * rp->gravity;
+    const double ahead = rp->sole[l].pos[0] - rp->ankle_ft[l].pos[0] + cop;
+    s.ankle_force[l][2] = -load;  // on the foot from the shank
+    s.ankle_torque[l][1] = load * ahead;
+  }
+  return s;
+}
+
+void tick(rtc_controller* c, const rtc_sensors& s0, int n) {
+  rtc_request r{RTC_MODE_IDLE, 0, 0};
+  rtc_output o;
+  for (int k = 0; k < n; ++k) {
+    rtc_sensors s = s0;
+    s.t_us = c->ticks * 1000;
+    rtc_step(c, &r, &s, s.t_us, &o);
+  }
+}
+
+TEST(SlopeTest, MeasuresTheSolePitchOnlyWhileTheFootIsLoadedAndFlat) {
+  rtc_params p;
+  rtc_params_default(&p);
+  rtc_controller c;
+  ASSERT_EQ(rtc_init(&c, &p), 0);
+  tick(&c, standing(0.0, 0.0), 1);
+  EXPECT_NEAR(c.slope.est, 0.0, 1e-9) << "first tick taken as is";
+  tick(&c, standing(0.1, 0.035), 3000);  // CoP 35 mm ahead: the foot tips on its toe edge
+  EXPECT_NEAR(c.slope.est, 0.0, 1e-9) << "a tipping foot is ignored";
+  EXPECT_NEAR(c.slope.cop_x[0], 0.035, 1e-9);
+  tick(&c, standing(0.1, 0.002), 3000);  // flat: 6 time constants
+  EXPECT_NEAR(c.slope.est, 0.1, 0.1 * std::exp(-5.0)) << "a flat loaded foot is followed";
+  EXPECT_NEAR(c.slope.tan, std::tan(c.slope.est), 1e-12);
+  rtc_sensors unloaded = standing(0.3, 0.0);
+  for (int l = 0; l < 2; ++l) unloaded.ankle_force[l][2] = -10;  // a light touch only
+  const double before = c.slope.est;
+  tick(&c, unloaded, 1000);
+  EXPECT_EQ(c.slope.est, before) << "unloaded feet are ignored";
+}
+
+TEST(SlopeTest, StandsTenSecondsUprightOnLevelTwoAndFiveDegrees) {
+  for (double deg : {0.0, 2.0, 5.0, -5.0}) {
+    auto h = on_slope(deg, false);
+    std::vector<rtc_test::Stats> st;
+    h->run({{RTC_MODE_STAND, 10.0, 0.0}}, &st);
+    expect_upright(st[0], "stand");
+    EXPECT_EQ(st[0].final_mode, RTC_MODE_STAND) << deg << " deg";
+    // Torso upright to 1 deg once settled, whatever the floor does.
+    EXPECT_LT(std::max(-st[0].pitch_min, st[0].pitch_max), 1.0 * kDeg) << deg << " deg";
+    EXPECT_NEAR(torso_height(*h, deg), 0.55, 0.005) << deg << " deg";
+    EXPECT_NEAR(h->controller()->slope.est, deg * kDeg, 0.2 * kDeg) << "measured slope";
+  }
+}
+
+TEST(SlopeTest, StepsInPlaceOnFiveDegrees) {
+  auto h = on_slope(5.0, true);
+  std::vector<rtc_test::Stats> st;
+  h->run({{RTC_MODE_STAND, 1.0, 0.0}, {RTC_MODE_WALK, 8.0, 0.0}}, &st);
+  expect_upright(st[1], "step in place on 5 deg");
+  EXPECT_EQ(st[1].final_mode, RTC_MODE_WALK);
+  EXPECT_GE(st[1].steps, 15);
+  EXPECT_LT(std::fabs(st[1].x_final), 0.2) << "stepping in place stays in place";
+  EXPECT_NEAR(h->controller()->slope.est, 5.0 * kDeg, 0.5 * kDeg) << "measured while stepping";
+}
+
+TEST(SlopeTest, WalksUpFiveDegreesAtTwentyCentimetresPerSecond) {
+  auto h = on_slope(5.0, true);  // velocity from the InEKF
+  std::vector<rtc_test::Stats> st;
+  h->run({{RTC_MODE_STAND, 1.0, 0.0}, {RTC_MODE_WALK, 2.0, 0.0}, {RTC_MODE_WALK, 8.0, 0.2}}, &st);
+  expect_upright(st[2], "walk up 5 deg");
+  EXPECT_GT(st[2].vx_mean, 0.15) << "mean forward speed over 8 s incl. the 1 s ramp";
+  EXPECT_LT(st[2].vx_mean, 0.25);
+  EXPECT_NEAR(torso_height(*h, 5.0), 0.547, 0.01) << "climbed with the floor";
+}
+
+}  // namespace
