@@ -75,7 +75,7 @@ TEST(SlopeTest, MeasuresTheSolePitchOnlyWhileTheFootIsLoadedAndFlat) {
   tick(&c, standing(0.1, 0.035), 3000);  // CoP 35 mm ahead: the foot tips on its toe edge
   EXPECT_NEAR(c.slope.est, 0.0, 1e-9) << "a tipping foot is ignored";
   EXPECT_NEAR(c.slope.cop_x[0], 0.035, 1e-9);
-  tick(&c, standing(0.1, 0.002), 3000);  // flat: 6 time constants
+  tick(&c, standing(0.1, 0.0), 3000);  // flat, centred: 6 time constants
   EXPECT_NEAR(c.slope.est, 0.1, 0.1 * std::exp(-5.0)) << "a flat loaded foot is followed";
   EXPECT_NEAR(c.slope.tan, std::tan(c.slope.est), 1e-12);
   rtc_sensors unloaded = standing(0.3, 0.0);
@@ -118,6 +118,7 @@ TEST(SlopeTest, WalksUpFiveDegreesAtTwentyCentimetresPerSecond) {
   EXPECT_GT(st[2].vx_mean, 0.15) << "mean forward speed over 8 s incl. the 1 s ramp";
   EXPECT_LT(st[2].vx_mean, 0.25);
   EXPECT_NEAR(torso_height(*h, 5.0), 0.547, 0.01) << "climbed with the floor";
+  EXPECT_NEAR(h->controller()->slope.est, 5.0 * kDeg, 0.3 * kDeg) << "measured while walking";
 }
 
 }  // namespace

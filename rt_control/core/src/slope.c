@@ -33,9 +33,13 @@ void rtc_slope_update(rtc_controller *c, const rtc_sensors *s) {
     c->slope.cop_x[l] = 0;
     if (!(c->fz[l] > 0)) continue;
     c->slope.cop_x[l] = cop_x(s, l, c->fz[l]);
-    if (c->fz[l] > min_load && fabs(c->slope.cop_x[l]) < RTC_SLOPE_COP_BAND) {
-      w_sum += c->fz[l];
-      s_sum += c->fz[l] * pitch;
+    const double off = fabs(c->slope.cop_x[l]) / RTC_SLOPE_COP_BAND;
+    if (c->fz[l] > min_load && off < 1) {
+      /* The soft contact turns the sole by the torque about its centre: trust a foot
+       * the more, the nearer its CoP is to the centre. */
+      const double w = c->fz[l] * (1 - off) * (1 - off);
+      w_sum += w;
+      s_sum += w * pitch;
     }
   }
   if (!c->slope.valid) { /* first tick: the robot starts with its soles on the ground */
@@ -48,7 +52,11 @@ void rtc_slope_update(rtc_controller *c, const rtc_sensors *s) {
     c->slope.est = m;
     c->slope.valid = 1;
   } else {
-    c->slope.est += c->p.dt / (RTC_SLOPE_TC + c->p.dt) * (m - c->slope.est);
+    /* Full weight (the robot's weight on flat feet with centred CoPs) gives the time
+     * constant RTC_SLOPE_TC; less trusted samples move the estimate less. */
+    double trust = w_sum / (rp->total_mass * rp->gravity);
+    trust = trust > 1 ? 1 : trust;
+    c->slope.est += trust * c->p.dt / (RTC_SLOPE_TC + c->p.dt) * (m - c->slope.est);
   }
   c->slope.tan = tan(c->slope.est);
 }

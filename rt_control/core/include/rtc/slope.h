@@ -10,7 +10,7 @@
 /* ... and only while its centre of pressure (from the ankle F/T) is this close to the
  * sole centre, m: a foot that tips about an edge, or rocks on the soft contact under a
  * large ankle torque, is not flat, and following it would feed back on itself. */
-#define RTC_SLOPE_COP_BAND 0.012
+#define RTC_SLOPE_COP_BAND 0.006
 
 typedef struct {
   double est;  /* ground pitch along the heading x axis, rad, + = uphill ahead */
