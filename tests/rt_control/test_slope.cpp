@@ -85,6 +85,23 @@ TEST(SlopeTest, MeasuresTheSolePitchOnlyWhileTheFootIsLoadedAndFlat) {
   EXPECT_EQ(c.slope.est, before) << "unloaded feet are ignored";
 }
 
+TEST(SlopeTest, ANonFiniteSensorPacketOnAResetTickLeavesTheEstimateFinite) {
+  rtc_params p;
+  rtc_params_default(&p);
+  rtc_controller c;
+  ASSERT_EQ(rtc_init(&c, &p), 0);
+  tick(&c, standing(0.05, 0.0), 10);
+  const double before = c.slope.est;
+  rtc_sensors bad = standing(0.05, 0.0);
+  bad.imu_quat[0] = NAN;  // the sole pitch is NaN while the feet are loaded and centred
+  bad.t_us = c.ticks * 1000;
+  rtc_request reset{RTC_MODE_RESET, 0, 0};
+  rtc_output o;
+  rtc_step(&c, &reset, &bad, bad.t_us, &o);
+  EXPECT_EQ(c.slope.est, before);
+  EXPECT_TRUE(std::isfinite(c.slope.tan));
+}
+
 TEST(SlopeTest, StandsTenSecondsUprightOnLevelTwoAndFiveDegrees) {
   for (double deg : {0.0, 2.0, 5.0, -5.0}) {
     auto h = on_slope(deg, false);

@@ -47,6 +47,7 @@ void rtc_slope_update(rtc_controller *c, const rtc_sensors *s) {
   }
   if (!(w_sum > 0)) return; /* no foot is flat and loaded: keep the last estimate */
   double m = s_sum / w_sum;
+  if (!isfinite(m)) return; /* a RESET tick may carry bad sensors: the state stays finite */
   m = m > RTC_SLOPE_MAX ? RTC_SLOPE_MAX : (m < -RTC_SLOPE_MAX ? -RTC_SLOPE_MAX : m);
   if (!c->slope.valid) {
     c->slope.est = m;
