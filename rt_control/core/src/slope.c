@@ -22,42 +22,45 @@ static double cop_x(const rtc_sensors *s, int leg, double load) {
   return dx - (rp->sole[leg].pos[0] - rp->ankle_ft[leg].pos[0]);
 }
 
-void rtc_slope_update(rtc_controller *c, const rtc_sensors *s) {
+/* Sole pitch of the feet that are loaded and flat, weighted by load and by how near the
+ * CoP is to the sole centre (the soft contact turns the sole by the torque about its
+ * centre). Returns the weighted mean pitch, rad; *w is the weight, N (0: no such foot). */
+static double flat_feet_pitch(rtc_controller *c, const rtc_sensors *s, double *w) {
   const rtc_robot_params *rp = rtc_robot();
   const double min_load = RTC_SLOPE_MIN_LOAD * rp->total_mass * rp->gravity;
-  double w_all = 0, s_all = 0, w_sum = 0, s_sum = 0;
+  double w_sum = 0, s_sum = 0;
   for (int l = 0; l < 2; ++l) {
-    const double pitch = rtc_sole_pitch(c, l);
-    w_all += 1;
-    s_all += pitch;
-    c->slope.cop_x[l] = 0;
-    if (!(c->fz[l] > 0)) continue;
-    c->slope.cop_x[l] = cop_x(s, l, c->fz[l]);
+    c->slope.cop_x[l] = c->fz[l] > 0 ? cop_x(s, l, c->fz[l]) : 0;
     const double off = fabs(c->slope.cop_x[l]) / RTC_SLOPE_COP_BAND;
-    if (c->fz[l] > min_load && off < 1) {
-      /* The soft contact turns the sole by the torque about its centre: trust a foot
-       * the more, the nearer its CoP is to the centre. */
-      const double w = c->fz[l] * (1 - off) * (1 - off);
-      w_sum += w;
-      s_sum += w * pitch;
-    }
+    if (!(c->fz[l] > min_load && off < 1)) continue;
+    const double wl = c->fz[l] * (1 - off) * (1 - off);
+    w_sum += wl;
+    s_sum += wl * rtc_sole_pitch(c, l);
   }
+  *w = w_sum;
+  return w_sum > 0 ? s_sum / w_sum : 0;
+}
+
+static double clamp_slope(double m) {
+  return m > RTC_SLOPE_MAX ? RTC_SLOPE_MAX : (m < -RTC_SLOPE_MAX ? -RTC_SLOPE_MAX : m);
+}
+
+void rtc_slope_update(rtc_controller *c, const rtc_sensors *s) {
+  const rtc_robot_params *rp = rtc_robot();
+  double w;
+  const double m = flat_feet_pitch(c, s, &w);
   if (!c->slope.valid) { /* first tick: the robot starts with its soles on the ground */
-    w_sum = w_all, s_sum = s_all;
-  }
-  if (!(w_sum > 0)) return; /* no foot is flat and loaded: keep the last estimate */
-  double m = s_sum / w_sum;
-  if (!isfinite(m)) return; /* a RESET tick may carry bad sensors: the state stays finite */
-  m = m > RTC_SLOPE_MAX ? RTC_SLOPE_MAX : (m < -RTC_SLOPE_MAX ? -RTC_SLOPE_MAX : m);
-  if (!c->slope.valid) {
-    c->slope.est = m;
+    const double m0 = 0.5 * (rtc_sole_pitch(c, 0) + rtc_sole_pitch(c, 1));
+    if (!isfinite(m0)) return;
+    c->slope.est = clamp_slope(m0);
     c->slope.valid = 1;
-  } else {
+  } else if (w > 0 && isfinite(m)) { /* else keep the last estimate (a RESET tick may
+                                       carry bad sensors: the state stays finite) */
     /* Full weight (the robot's weight on flat feet with centred CoPs) gives the time
      * constant RTC_SLOPE_TC; less trusted samples move the estimate less. */
-    double trust = w_sum / (rp->total_mass * rp->gravity);
+    double trust = w / (rp->total_mass * rp->gravity);
     trust = trust > 1 ? 1 : trust;
-    c->slope.est += trust * c->p.dt / (RTC_SLOPE_TC + c->p.dt) * (m - c->slope.est);
+    c->slope.est += trust * c->p.dt / (RTC_SLOPE_TC + c->p.dt) * (clamp_slope(m) - c->slope.est);
   }
   c->slope.tan = tan(c->slope.est);
 }

@@ -8,15 +8,17 @@
 #define RTC_SLOPE_MAX 0.35      /* estimates are clamped to +-this, rad (20 deg) */
 #define RTC_SLOPE_MIN_LOAD 0.35 /* a foot's pitch counts once it carries this share of m g */
 /* ... and only while its centre of pressure (from the ankle F/T) is this close to the
- * sole centre, m: a foot that tips about an edge, or rocks on the soft contact under a
- * large ankle torque, is not flat, and following it would feed back on itself. */
+ * sole centre, m, with a weight falling as (1 - |cop| / band)^2: a foot that tips about an
+ * edge, or rocks on the soft contact under an ankle torque, is not flat, and following
+ * it would feed back on itself (the ankle target follows the estimate). */
 #define RTC_SLOPE_COP_BAND 0.006
 
 typedef struct {
   double est;  /* ground pitch along the heading x axis, rad, + = uphill ahead */
   double tan;  /* tan(est) */
   int valid;   /* 0 before the first tick, whose mean sole pitch is taken as is: the robot
-                  starts with its soles on the ground */
+                  starts with its soles on the ground. Kept across RESET (a measurement
+                  of the ground, not a fault state). */
   double cop_x[2]; /* centre of pressure ahead of the sole centre [left, right], m */
 } rtc_slope;
 
