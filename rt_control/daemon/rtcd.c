@@ -225,6 +225,7 @@ static void publish_telemetry(rtcd *d) {
   t.step_time = d->out.step_time;
   t.v_target = d->req.v_target;
   memcpy(t.v_est, d->sens.v_world, sizeof t.v_est);
+  memcpy(t.v_baseline, d->est.v_baseline, sizeof t.v_baseline); /* 0 unless estimator mode */
   t.contact[0] = (int8_t)d->out.contact[0];
   t.contact[1] = (int8_t)d->out.contact[1];
   memcpy(t.q_des, d->out.q_des, sizeof t.q_des);

@@ -35,3 +35,10 @@ add_test(NAME estimator.cortex_m7_build
           -DINC=${COSMOS_SOURCE_DIR}/rt_control/estimator
           "-DSOURCES=${RTC_ESTIMATOR_SOURCES}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/arm_check.cmake)
+
+# Replay of recorded runs through the daemon's velocity input (rtcd_velest), for
+# parameter comparison on identical data (docs/benchmarks.md, ## Estimator).
+if(TARGET rtcd)
+  add_executable(inekf_replay inekf_replay.cpp)
+  target_link_libraries(inekf_replay PRIVATE rtcd)
+endif()

@@ -41,6 +41,9 @@ DEFINITIONS = {
                          "sum_j |tau_j qd_j| dt (measured torque x true joint velocity)",
     "estimator_velocity_rmse_mps": "RMS of |telemetry v_est[0:2] - ground-truth torso velocity "
                                    "[0:2]| over all ticks before a fall",
+    "baseline_velocity_rmse_mps": "the same for telemetry v_baseline (stance-leg kinematic "
+                                  "velocity, low-passed, computed in the same run; all zero "
+                                  "unless the controller runs its estimator)",
     "controller_tick_p99_us": "99th percentile of telemetry compute_ns (wall clock)",
     "slope_fit_residual_m": "RMS residual of a straight-line fit of CoM z against time, from "
                             f"{SLOPE_SETTLE_S} s after the speed plateau starts to the end",
@@ -145,6 +148,7 @@ def arrays(states, gts, tel):
     a["tel_stance"] = np.array([m.stance for m in tel])
     a["tel_vtarget"] = np.array([m.v_target for m in tel])
     a["tel_vest"] = np.array([m.v_est for m in tel])
+    a["tel_vbase"] = np.array([m.v_baseline for m in tel])
     a["tel_seq"] = np.array([m.seq for m in tel])
     a["tel_compute_ns"] = np.array([m.compute_ns for m in tel])
     a["tel_faults"] = np.array([m.faults for m in tel])
@@ -296,14 +300,19 @@ def _cop(a, walking, out):
 
 
 def _estimator(a, fall_t, out):
+    for key, field in (("estimator_velocity_rmse_mps", "tel_vest"),
+                       ("baseline_velocity_rmse_mps", "tel_vbase")):
+        out[key] = _velocity_rmse(a, a[field], fall_t)
+
+
+def _velocity_rmse(a, v, fall_t):
     if not len(a["tel_seq"]):
-        out["estimator_velocity_rmse_mps"] = None
-        return
+        return None
     idx = {int(q): i for i, q in enumerate(a["gseq"])}
     end = math.inf if fall_t is None else fall_t
-    e = [np.linalg.norm(np.array(a["tel_vest"][k][:2]) - a["base_linvel"][idx[int(q)], :2])
+    e = [np.linalg.norm(np.array(v[k][:2]) - a["base_linvel"][idx[int(q)], :2])
          for k, q in enumerate(a["tel_seq"]) if int(q) in idx and a["tel_t"][k] < end]
-    out["estimator_velocity_rmse_mps"] = float(np.sqrt(np.mean(np.square(e)))) if e else None
+    return float(np.sqrt(np.mean(np.square(e)))) if e else None
 
 
 def _slope_fit(s, a, out):
