@@ -4,6 +4,7 @@
 ground truth (torso CoM velocity), per regime of one scenario run, from the run's LCM log.
 
   velocity_accuracy.py SCENARIO.json RUN_DIR [SCENARIO.json RUN_DIR ...] [--build build]
+                       [--check]
 
 Regimes (times from the scenario's stand_s and velocity_profile, sim seconds):
   stand    : [0.3, stand_s]  (the controller stands; the EKF starts at t = 0)
@@ -11,7 +12,11 @@ Regimes (times from the scenario's stand_s and velocity_profile, sim seconds):
   v = X    : reference flat at X > 0, from 1 s after it is reached to its end
 Forward = the ground-truth heading's x axis (yaw of the torso), so a slow yaw drift of the
 robot does not count as velocity error. Prints one markdown row per regime.
-Exit 2 (one line on stderr) on a missing or unreadable run.
+--check: exit 1 (a FAIL line each) unless the robot did not fall and, per regime: stepping
+in place and walking, the EKF's forward RMS is below the baseline's; walking (v = X), at
+most the issue's goal, 0.03 m/s; standing, at most STAND_MAX_MPS (both estimators are then
+at the ~1 mm/s noise floor and the EKF does not reliably beat the baseline: see
+docs/benchmarks.md, ## Estimator). Exit 2 (one line on stderr) on a missing or unreadable run.
 """
 import argparse
 import math
@@ -25,6 +30,9 @@ sys.path.insert(0, os.path.join(TOP, "tools", "scenario"))
 import analyze  # noqa: E402
 import lcmlog  # noqa: E402
 import scenario as scen  # noqa: E402
+
+WALK_GOAL_MPS = 0.03  # issue 5: <= 0.03 m/s RMS while walking
+STAND_MAX_MPS = 0.005  # standing: a ceiling, not a comparison (both are ~1 mm/s)
 
 
 def prefix_of(log):
@@ -93,6 +101,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("pairs", nargs="+", help="SCENARIO.json RUN_DIR, repeated")
     ap.add_argument("--build", default=os.path.join(TOP, "build"))
+    ap.add_argument("--check", action="store_true", help="assert EKF < baseline, goal")
     a = ap.parse_args()
     if len(a.pairs) % 2:
         print("velocity_accuracy: give SCENARIO.json RUN_DIR pairs", file=sys.stderr)
@@ -100,20 +109,43 @@ def main():
     print("| run | regime | sim time (s) | EKF forward RMS (m/s) | baseline forward RMS (m/s) "
           "| EKF / baseline | EKF lateral RMS (m/s) |")
     print("|---|---|---|---|---|---|---|")
+    fails = []
     for sp, rd in zip(a.pairs[::2], a.pairs[1::2]):
         try:
             rows, fell = run_rows(sp, rd, a.build)
         except (OSError, ValueError, KeyError, lcmlog.LogError, scen.ScenarioError) as e:
             print(f"velocity_accuracy: {rd}: {e}", file=sys.stderr)
             return 2
+        if fell:
+            fails.append(f"{rd}: the robot fell")
         for name, reg, t0, t1, e, b, lat in rows:
+            fails += check_row(name, reg, e, b)
             if e is None:
                 print(f"| {name} | {reg} | {t0:.1f}-{t1:.1f} | (no samples) | | | |")
                 continue
             tag = " (fell later)" if fell else ""
             print(f"| {name}{tag} | {reg} | {t0:.1f}-{t1:.1f} | {e:.4f} | {b:.4f} | "
                   f"{e / b:.2f} | {lat:.4f} |")
+    if a.check:
+        for f in fails:
+            print("FAIL " + f)
+        return 1 if fails else 0
     return 0
+
+
+def check_row(name, reg, e, b):
+    """The --check criteria for one regime row; returns failure lines."""
+    if e is None:
+        return [f"{name} {reg}: no samples"]
+    out = []
+    if reg == "stand":
+        if e > STAND_MAX_MPS:
+            out.append(f"{name} {reg}: EKF {e:.4f} m/s above {STAND_MAX_MPS} while standing")
+    elif not e < b:
+        out.append(f"{name} {reg}: EKF {e:.4f} not below baseline {b:.4f} m/s")
+    if reg.startswith("v =") and e > WALK_GOAL_MPS:
+        out.append(f"{name} {reg}: EKF {e:.4f} m/s above the goal {WALK_GOAL_MPS}")
+    return out
 
 
 if __name__ == "__main__":
