@@ -2,7 +2,8 @@
 """ctest checks of the scenario runner (real processes over udpm LCM, lockstep).
 
 usage: run_checks.py CHECK RUNNER BUILD SCENARIO OUTDIR PORT
-  pass         the runner exits 0 (all the scenario's pass criteria hold)
+  pass         the runner exits 0 (all the scenario's pass criteria hold) and writes the
+               optimisation-against-simulation block and Fig. 13-15
   xfail        EXPECTED FAILURE: the runner must exit 1 (criteria fail, run itself fine);
                prints the failed criteria; an unexpected pass fails the test so the mark
                gets removed
@@ -39,7 +40,18 @@ def summary(d):
 
 def main():
     if check == "pass":
-        return 0 if run(out, port) == 0 else 1
+        if run(out, port) != 0:
+            return 1
+        # Fig. 13-15: the optimisation-against-simulation block and its three figures.
+        s = summary(out)
+        ovs, figs = s["opt_vs_sim"], s["files"]["figures"]
+        want = ["fig13_opt_vs_sim_cog.png", "fig14_opt_vs_sim_knee.png", "fig15_opt_vs_sim_energy.png"]
+        ok = (ovs.get("status") == "ok" and ovs["optimiser"]["status"] == "ok"
+              and ovs["controller_gait"]["status"] == "ok" and s["sim_period_steps"] in (1, 2)
+              and all(f in figs and os.path.getsize(os.path.join(out, f)) > 0 for f in want))
+        print(f"opt_vs_sim: status {ovs.get('status')}, window {ovs.get('window_s')}, "
+              f"sim period {s['sim_period_steps']} step(s), figures {figs}")
+        return 0 if ok else 1
     if check == "xfail":
         rc = run(out, port, extra=["--no-figures"])
         if rc == 1:

@@ -10,6 +10,7 @@ import numpy as np
 
 sys.path.insert(0, sys.argv.pop(1))
 import analyze  # noqa: E402
+import opt_vs_sim  # noqa: E402
 import scenario as scen  # noqa: E402
 
 
@@ -77,6 +78,46 @@ class PassCriteriaTest(unittest.TestCase):
             bad = dict(good, **{k: v})
             fails = analyze.check_pass(s, bad)
             self.assertEqual(len(fails), 1, (k, v, fails))
+
+
+class PeriodTest(unittest.TestCase):
+    def test_alternating_steps_show_period_two_and_repeating_steps_period_one(self):
+        ph = np.linspace(0, 1, opt_vs_sim.NPH)
+        base = np.sin(2 * np.pi * ph)
+        alt = [base + (0.5 if k % 2 else -0.5) * ph for k in range(8)]
+        self.assertEqual(opt_vs_sim.period_test(alt)["period_steps"], 2)
+        rng = np.random.default_rng(1)
+        same = [base + 0.05 * rng.standard_normal(len(ph)) for _k in range(8)]
+        self.assertEqual(opt_vs_sim.period_test(same)["period_steps"], 1)
+        self.assertIsNone(opt_vs_sim.period_test(alt[:3])["period_steps"], "too few steps")
+        self.assertEqual(opt_vs_sim._scalar_period([0.3, 0.4] * 4)["period_steps"], 2)
+
+
+def _gait(name, v, knee_l, knee_r, step_time=0.4):
+    n = 51
+    q = np.zeros((n, 10))
+    q[:, opt_vs_sim.L_KNEE], q[:, opt_vs_sim.R_KNEE] = knee_l, knee_r
+    return {"name": name, "slope": 0.0, "target_speed": v, "step_time": step_time,
+            "com_x": list(np.linspace(-0.1, 0.1, n) * (1 + v)), "com_z": [0.6] * n,
+            "q": q.tolist(), "qd": q.tolist(), "tau": q.tolist()}
+
+
+class ControllerGaitTest(unittest.TestCase):
+    def test_lookup_mixes_the_two_speeds_around_v_and_clamps_outside(self):
+        lib = {"gaits": [_gait("a", 0.0, 1.0, 2.0), _gait("b", 0.4, 3.0, 4.0, 0.3)]}
+        g = opt_vs_sim.header_lookup(lib, 0.1)
+        self.assertAlmostEqual(g["weight"], 0.25)
+        self.assertAlmostEqual(g["qd"][0, opt_vs_sim.L_KNEE], 1.5)
+        self.assertAlmostEqual(float(g["step_time"]), 0.375)
+        self.assertAlmostEqual(opt_vs_sim.header_lookup(lib, 0.9)["qd"][0, opt_vs_sim.L_KNEE], 3.0)
+
+    def test_right_stance_steps_show_the_swing_knee_as_the_left_knee(self):
+        g = opt_vs_sim.header_lookup({"gaits": [_gait("a", 0.0, 1.0, 2.0)]}, 0.0)
+        h = opt_vs_sim.header_series(g, 4)
+        self.assertEqual(list(h["knee_qd"][h["step"] == 0][:1]), [1.0])
+        self.assertEqual(list(h["knee_qd"][h["step"] == 1][:1]), [2.0])
+        self.assertAlmostEqual(h["t"][-1], 1.6)
+        self.assertAlmostEqual(float(np.mean(h["cog_vx"])), 0.2 / 0.4)
 
 
 if __name__ == "__main__":

@@ -107,40 +107,93 @@ def fig12(s, a, summ, out):
     return _save(fig, out, "fig12_slope_cop_in_foot.png")
 
 
-def fig13_15(s, a, summ, out):
-    """Four walking cycles from the start of the fastest flat reference segment (the paper:
-    7.8-9.2 s at 1 m/s), cut at the telemetry's stance switches: CoG vx and z, left knee
-    velocity and torque, total energy. Simulation only: the optimiser's curves are not here."""
-    segs = analyze._flat_segments(s["velocity_profile"], s["duration_s"])
-    st = summ["step_speeds"]
-    if not segs or not st:
-        return None
-    ts, te, v = max(segs, key=lambda x: x[2])
-    starts = [r[0] for r in st if r[0] >= ts]
-    if len(starts) < 5:
-        return None
-    t0, t1 = starts[0], starts[4]
-    t = a["t"]
-    sel = (t >= t0) & (t < t1)
-    fig, ax = plt.subplots(5, 1, figsize=(8, 10), sharex=True)
-    series = [(a["com_vel"][sel, 0], "CoG vx (m/s)"), (a["com_pos"][sel, 2], "CoG z (m)"),
-              (a["qd"][sel, 3], "l_knee qd (rad/s)"), (a["tau"][sel, 3], "l_knee tau (N m)"),
-              (a["energy"][sel], "KE + PE (J)")]
-    for axi, (y, lab) in zip(ax, series):
-        axi.plot(t[sel], y)
-        axi.set_ylabel(lab, fontsize=8)
-        for x in starts[:5]:
-            axi.axvline(x, color="0.7", lw=0.6)
-    ax[-1].set_xlabel("sim time (s)")
-    fig.suptitle(f"Four cycles at {v} m/s reference, {t0:.2f}-{t1:.2f} s (simulation side of Fig. 13-15)")
-    return _save(fig, out, "fig13_15_four_cycles.png")
+def _ovs_panel(ax, ser, key, ylabel):
+    """One signal of Fig. 13-15: simulation, optimiser and the controller's gait over the window."""
+    sim, (w0, w1) = ser["sim"], ser["window_s"]
+    sel = (sim["t"] >= -1e-9) & (sim["t"] <= w1 - w0 + 1e-9)
+    ax.plot(sim["t"][sel], sim[key][sel], color="C0", lw=1.0, label="simulation")
+    if "opt" in ser:
+        o = ser["opt"]
+        for k in sorted(set(o["step"].tolist())):
+            m = o["step"] == k
+            ax.plot(o["t"][m], o[key][m], "o-", color="C1", ms=2.5, lw=0.9,
+                    label="optimiser" if k == 0 else None)
+    if "hdr" in ser and key in ser["hdr"]:
+        h = ser["hdr"]
+        for k in sorted(set(h["step"].tolist())):
+            m = h["step"] == k
+            ax.plot(h["t"][m], h[key][m], "--", color="C2", lw=0.9,
+                    label="controller's gait (header)" if k == 0 else None)
+    for b0, _b1 in ser["sim_bounds"]:
+        ax.axvline(b0, color="0.75", lw=0.6)
+    ax.set_ylabel(ylabel, fontsize=8)
+
+
+def _ovs_title(s, ser, what):
+    return (f"{s['name']}: {what} over four steps at {ser['speed']} m/s "
+            f"(sim {ser['window_s'][0]:.2f}-{ser['window_s'][1]:.2f} s; cf. paper)")
+
+
+def _ovs_two(s, ser, out, panels, what, fig_no, name):
+    """Two stacked signals of Fig. 13 or 14: panels = [(key, ylabel), (key, ylabel)]."""
+    fig, ax = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for axi, (key, ylabel) in zip(ax, panels):
+        _ovs_panel(axi, ser, key, ylabel)
+    ax[0].legend(fontsize=7)
+    ax[1].set_xlabel("time from the window start (s); grey: simulated step starts")
+    fig.suptitle(_ovs_title(s, ser, what) + f" Fig. {fig_no}", fontsize=9)
+    return _save(fig, out, name)
+
+
+def fig13(s, ser, out):
+    return _ovs_two(s, ser, out, [("cog_vx", "CoG x velocity (m/s)"), ("cog_z", "CoG z (m)")],
+                    "CoG x velocity and height", 13, "fig13_opt_vs_sim_cog.png")
+
+
+def fig14(s, ser, out):
+    return _ovs_two(s, ser, out, [("knee_qd", "left knee velocity (rad/s)"),
+                                  ("knee_tau", "left knee torque (N m)")],
+                    "left knee velocity and torque", 14, "fig14_opt_vs_sim_knee.png")
+
+
+def fig15(s, ser, blk, out):
+    """Total energy (each gait minus its own mean over the window: PE references differ) and
+    the energy change per step."""
+    fig, ax = plt.subplots(2, 1, figsize=(8, 6))
+    sim, (w0, w1) = ser["sim"], ser["window_s"]
+    sel = (sim["t"] >= -1e-9) & (sim["t"] <= w1 - w0 + 1e-9)
+    ax[0].plot(sim["t"][sel], sim["energy"][sel] - np.mean(sim["energy"][sel]), color="C0",
+               lw=1.0, label="simulation")
+    if "opt" in ser:
+        o = ser["opt"]
+        ax[0].plot(o["t"], o["energy"] - np.mean(o["energy"]), "o-", color="C1", ms=2.5, lw=0.9,
+                   label="optimiser")
+    for b0, _b1 in ser["sim_bounds"]:
+        ax[0].axvline(b0, color="0.75", lw=0.6)
+    ax[0].set_ylabel("KE + PE - mean (J)", fontsize=8)
+    ax[0].set_xlabel("time from the window start (s)", fontsize=8)
+    ax[0].legend(fontsize=7)
+    k = np.arange(len(blk["sim_energy_step_change_j"]))
+    ax[1].bar(k - 0.2, blk["sim_energy_step_change_j"], 0.4, color="C0", label="simulation")
+    oc = (blk.get("optimiser") or {}).get("energy_step_change_j")
+    if oc:
+        ax[1].bar(np.arange(len(oc)) + 0.2, oc, 0.4, color="C1", label="optimiser (step 0: free start)")
+    ax[1].axhline(0, color="k", lw=0.6)
+    ax[1].set_xticks(k)
+    ax[1].set_xlabel("step in the window", fontsize=8)
+    ax[1].set_ylabel("energy change per step (J)", fontsize=8)
+    ax[1].legend(fontsize=7)
+    per = blk["period_tests"]["energy"].get("period_steps")
+    fig.suptitle(_ovs_title(s, ser, "total energy") + f" Fig. 15; simulated period {per} step(s)",
+                 fontsize=9)
+    return _save(fig, out, "fig15_opt_vs_sim_energy.png")
 
 
 def make_all(s, a, summ, out):
     names = [fig8(s, a, summ, out), fig9(s, a, summ, out), fig10(s, a, summ, out)]
-    f = fig13_15(s, a, summ, out)
-    if f:
-        names.append(f)
+    ser = summ.pop("_opt_vs_sim_series", None)
+    if ser is not None:
+        names += [fig13(s, ser, out), fig14(s, ser, out), fig15(s, ser, summ["opt_vs_sim"], out)]
     if s["slope_deg"] != 0:
         names += [fig11(s, a, summ, out), fig12(s, a, summ, out)]
     return names

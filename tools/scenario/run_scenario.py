@@ -20,6 +20,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import analyze  # noqa: E402
 import lcmlog  # noqa: E402
+import opt_vs_sim  # noqa: E402
 import scenario as scen  # noqa: E402
 
 TOP = os.path.dirname(os.path.dirname(HERE))
@@ -282,7 +283,7 @@ def main():
             prefix, wall = earlier_run(out)
             a.no_video = not os.path.exists(os.path.join(out, "run.mp4"))
             summ = summarise(s, a, out, prefix, wall)
-        except (RunError, lcmlog.LogError, OSError, ValueError) as e:
+        except (RunError, lcmlog.LogError, opt_vs_sim.GaitError, OSError, ValueError) as e:
             die(str(e))
         report(s, summ, out)
         sys.exit(1 if summ["failed_criteria"] else 0)
@@ -295,7 +296,7 @@ def main():
               file=sys.stderr)
         wall = run_processes(s, a, out, url, prefix)
         summ = summarise(s, a, out, prefix, wall)
-    except (RunError, lcmlog.LogError) as e:
+    except (RunError, lcmlog.LogError, opt_vs_sim.GaitError) as e:
         die(str(e))
     report(s, summ, out)
     sys.exit(1 if summ["failed_criteria"] else 0)
@@ -321,6 +322,10 @@ def summarise(s, a, out, prefix, wall):
     summ = {"scenario": os.path.abspath(a.scenario), "name": s["name"],
             "mode": "realtime" if a.realtime else "lockstep"}
     summ.update(analyze.analyze(s, arr, tel))
+    ovs, series = opt_vs_sim.compare(s, arr, summ, TOP, a.build)
+    summ["opt_vs_sim"] = ovs
+    summ["sim_period_steps"] = opt_vs_sim.sim_period(ovs)
+    summ["definitions"] = dict(summ["definitions"], **opt_vs_sim.DEFINITIONS)
     summ["wall_time_s"] = wall
     summ["realtime_factor"] = summ["sim_time_s"] / wall if wall > 0 else None
     summ["log_undecodable_messages"] = bad
@@ -329,6 +334,7 @@ def summarise(s, a, out, prefix, wall):
     summ["files"] = {"lcm_log": "run.lcmlog", "video": None if a.no_video else "run.mp4"}
     if not a.no_figures:
         import figures
+        summ["_opt_vs_sim_series"] = series
         summ["files"]["figures"] = figures.make_all(s, arr, summ, out)
     write_atomic(os.path.join(out, "summary.json"), json.dumps(summ, indent=1, sort_keys=True) + "\n")
     return summ
