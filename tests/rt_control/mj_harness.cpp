@@ -79,6 +79,18 @@ void Harness::apply(const rtc_output& o) {
   }
 }
 
+static double profile_at(const Phase& ph, double t) {
+  if (ph.profile.empty()) return ph.v_target;
+  if (t <= ph.profile.front().first) return ph.profile.front().second;
+  for (size_t i = 1; i < ph.profile.size(); ++i)
+    if (t <= ph.profile[i].first) {
+      const auto& a = ph.profile[i - 1];
+      const auto& b = ph.profile[i];
+      return a.second + (b.second - a.second) * (t - a.first) / (b.first - a.first);
+    }
+  return ph.profile.back().second;
+}
+
 static double torso_rp(const mjData* d, int which) {
   double w = d->qpos[3], x = d->qpos[4], y = d->qpos[5], z = d->qpos[6];
   if (which == 0) return std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
@@ -104,11 +116,21 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
     const int n = (int)std::lround(ph.duration / ctl_.p.dt);
     const int steps0 = ctl_.gg.steps;
     double vx_sum = 0;
+    std::vector<double> vwin(1000, 0.0), rwin(1000, 0.0);
+    double vwin_sum = 0, rwin_sum = 0;
     for (int k = 0; k < n; ++k) {
+      r.v_target = profile_at(ph, k * ctl_.p.dt);
       read_sensors(&s);
       const int prev_steps = ctl_.gg.steps;
       const double prev_phase = ctl_.gg.phase;
+      const uint32_t faults_before = ctl_.faults;
       rtc_step(&ctl_, &r, &s, s.t_us, &o);
+      if (verbose && (ctl_.faults & ~faults_before)) {
+        std::fprintf(stderr, "t=%.3f new faults 0x%x stance %d phase %.2f q:", d_->time,
+                     ctl_.faults & ~faults_before, ctl_.gg.stance, ctl_.gg.phase);
+        for (int j = 0; j < RTC_NJ; ++j) std::fprintf(stderr, " %+.3f", s.q[j]);
+        std::fprintf(stderr, "\n");
+      }
       if (ctl_.gg.steps != prev_steps && prev_phase + ctl_.p.dt / ctl_.gg.step_time < 1.0)
         st.touchdowns++;
       const double tp = k * ctl_.p.dt;
@@ -124,6 +146,11 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
       st.pitch_min = std::fmin(st.pitch_min, pt), st.pitch_max = std::fmax(st.pitch_max, pt);
       if (z < 0.35) st.fell = true;
       vx_sum += d_->qvel[0];
+      vwin_sum += d_->qvel[0] - vwin[k % 1000];
+      vwin[k % 1000] = d_->qvel[0];
+      rwin_sum += r.v_target - rwin[k % 1000];
+      rwin[k % 1000] = r.v_target;
+      if (k >= 2000) st.vx_err_max = std::fmax(st.vx_err_max, std::fabs(vwin_sum - rwin_sum) / 1000);
       if (f && k % 10 == 0)
         std::fprintf(f, "%.3f,%d,%u,%d,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.1f,%.1f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%.1f,%.1f\n",
                      d_->time, o.mode, o.faults, o.stance, o.phase, d_->qpos[0], d_->qpos[1], z,

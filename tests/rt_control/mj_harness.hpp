@@ -20,6 +20,8 @@ struct Phase {
   double v_target;  // m/s
   double push[3] = {0, 0, 0};  // force on the torso CoM, world, N, from push_at for push_for s
   double push_at = 0, push_for = 0;
+  // Piecewise-linear v_target (t s into the phase, m/s); empty: v_target throughout.
+  std::vector<std::pair<double, double>> profile;
 };
 
 struct Stats {
@@ -28,6 +30,7 @@ struct Stats {
   double pitch_min = 1e9, pitch_max = -1e9;
   double x_final = 0, y_final = 0, yaw_final = 0;
   double vx_mean = 0;   // mean forward speed over the last phase, m/s
+  double vx_err_max = 0;  // max |1 s moving mean of vx - v_target| after the first 2 s, m/s
   int steps = 0;        // stance switches
   int touchdowns = 0;   // switches triggered by the F/T detector (phase < 1)
   uint32_t faults = 0;
@@ -51,7 +54,8 @@ class Harness {
   // true: the velocity input comes from the invariant EKF (rtcd_velest) fed with the
   // model's IMU, joint and ankle F/T sensors; false: MuJoCo's ground truth.
   bool use_estimator = false;
-  bool shadow_estimator = false;  // run the estimator, measure its error, feed ground truth
+  bool shadow_estimator = false;
+  bool verbose = false;  // new faults (with the joint angles) on stderr  // run the estimator, measure its error, feed ground truth
   double v_err_max = 0, v_err_sum2 = 0;  // estimator - ground truth, horizontal, m/s
   long v_err_n = 0;
 

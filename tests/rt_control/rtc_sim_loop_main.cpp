@@ -1,6 +1,7 @@
 // rtc_sim_loop: runs the in-process closed loop (MuJoCo + rtc_core) and prints the
 // stats per phase. For tuning: --set name=value overrides a gain (names: see table).
 //   rtc_sim_loop [--stand 10] [--step 10] [--walk 0] [--v 0.2] [--csv log.csv] [--set k=v]...
+//   --case1: scenarios/level_walk.json's stand and velocity profile instead of the phases
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -25,6 +26,7 @@ bool set_param(rtc_params* p, const char* kv) {
                      {"kp_yaw", &p->kp_att[2]}, {"kd_roll", &p->kd_att[0]},
                      {"kd_pitch", &p->kd_att[1]}, {"kd_yaw", &p->kd_att[2]},
                      {"stand_height", &p->stand_height}, {"stand_com_x", &p->stand_com_x},
+                     {"walk_height_max", &p->walk_height_max}, {"q_target_margin", &p->q_target_margin},
                      {"fz_td", &p->fz_touchdown}, {"min_phase_td", &p->min_phase_touchdown},
                      {"step_width", &p->step_width}, {"k_lat_v", &p->k_lat_v},
                      {"k_lat_y", &p->k_lat_y}, {"k_fp_v", &p->k_fp_v},
@@ -49,9 +51,9 @@ bool set_param(rtc_params* p, const char* kv) {
 
 void print(const char* what, const rtc_test::Stats& s) {
   std::printf("%-6s t=%5.1f z=[%.3f %.3f] roll=[%+.3f %+.3f] pitch=[%+.3f %+.3f] steps=%d "
-              "touchdowns=%d x=%+.3f y=%+.3f yaw=%+.3f vx_mean=%+.3f mode=%d faults=0x%x%s\n",
+              "touchdowns=%d x=%+.3f y=%+.3f yaw=%+.3f vx_mean=%+.3f vx_err_max=%.3f mode=%d faults=0x%x%s\n",
               what, s.sim_time, s.z_min, s.z_max, s.roll_min, s.roll_max, s.pitch_min,
-              s.pitch_max, s.steps, s.touchdowns, s.x_final, s.y_final, s.yaw_final, s.vx_mean,
+              s.pitch_max, s.steps, s.touchdowns, s.x_final, s.y_final, s.yaw_final, s.vx_mean, s.vx_err_max,
               s.final_mode, s.faults, s.fell ? " FELL" : "");
 }
 }  // namespace
@@ -59,7 +61,7 @@ void print(const char* what, const rtc_test::Stats& s) {
 int main(int argc, char** argv) {
   double stand = 10, step = 10, walk = 0, v = 0.2;
   std::string csv;
-  bool use_est = false, shadow = false;
+  bool use_est = false, shadow = false, case1 = false;
   double push[3] = {0, 0, 0};  // N for 0.1 s, 5 s into stepping in place
   double mass_scale = 1.0;     // the simulated robot's masses vs the controller's model
   rtc_params p;
@@ -72,6 +74,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--v") && has) v = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--csv") && has) csv = argv[++i];
     else if (!std::strcmp(argv[i], "--estimator")) use_est = true;
+    else if (!std::strcmp(argv[i], "--case1")) case1 = true;
     else if (!std::strcmp(argv[i], "--push-x") && has) push[0] = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--mass-scale") && has) mass_scale = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--push-y") && has) push[1] = std::atof(argv[++i]);
@@ -94,14 +97,19 @@ int main(int argc, char** argv) {
   }
   h.use_estimator = use_est;
   h.shadow_estimator = shadow;
+  h.verbose = true;
   std::vector<rtc_test::Phase> ph = {{RTC_MODE_STAND, stand, 0}, {RTC_MODE_WALK, step, 0}};
   for (int i = 0; i < 3; ++i) ph[1].push[i] = push[i];
   ph[1].push_at = 5.0;
   ph[1].push_for = 0.1;
   if (walk > 0) ph.push_back({RTC_MODE_WALK, walk, v});
+  if (case1) {  // scenarios/level_walk.json: stand 1 s, then its profile for 19 s
+    ph = {{RTC_MODE_STAND, 1.0, 0}, {RTC_MODE_WALK, 19.0, 0}};
+    ph[1].profile = {{0, 0}, {2, 0}, {7, 1}, {11, 1}, {16, 0}, {19, 0}};
+  }
   std::vector<rtc_test::Stats> st;
   h.run(ph, &st, csv);
-  const char* names[] = {"stand", "step", "walk"};
+  const char* names[] = {"stand", case1 ? "case1" : "step", "walk"};
   for (size_t i = 0; i < st.size(); ++i) print(names[i], st[i]);
   if (use_est || shadow)
     std::printf("velocity from the InEKF: horizontal error vs ground truth rms %.3f max %.3f m/s\n",

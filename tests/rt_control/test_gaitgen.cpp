@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 extern "C" {
 #include "cosmos_gaitlib.h"
@@ -61,10 +62,16 @@ TEST(GaitLookupTest, ClampsSpeedAndPhaseOutsideTheLibrary) {
   EXPECT_DOUBLE_EQ(a.swing_x, rtc_gaitlib_gaits[0].swing_x[0]);
 }
 
-TEST(GaitLibraryTest, BootstrapGaitsAreLabelledNotOptimised) {
-  for (int i = 0; i < RTC_GAIT_COUNT; ++i)
-    if (std::string(RTC_GAITLIB_IPOPT_VERSION).empty())
-      EXPECT_STREQ(rtc_gaitlib_provenance[i].status, "bootstrap_not_optimised");
+TEST(GaitLibraryTest, EveryGaitIsLabelledBootstrapOrConvergedOptimised) {
+  for (int i = 0; i < RTC_GAIT_COUNT; ++i) {
+    const rtc_gait_provenance& p = rtc_gaitlib_provenance[i];
+    if (std::string(p.name).rfind("bootstrap", 0) == 0 || std::string(RTC_GAITLIB_IPOPT_VERSION).empty()) {
+      EXPECT_STREQ(p.status, "bootstrap_not_optimised") << p.name;
+    } else {
+      EXPECT_STREQ(p.status, "Solve_Succeeded") << p.name;
+      EXPECT_LE(p.max_constraint_violation, 1e-6) << p.name;
+    }
+  }
   EXPECT_EQ(std::string(RTC_GAITLIB_MODEL_HASH).size(), 64u);
 }
 

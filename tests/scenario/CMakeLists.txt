@@ -21,12 +21,13 @@ scenario_check(ci_level_short pass ci_level_short.json 7851 180)
 scenario_check(determinism determinism ci_level_short.json 7852 300)
 scenario_check(video_smoke video ci_smoke_video.json 7854 300)
 scenario_check(interrupt interrupt level_walk.json 7855 60)
-# The paper's two cases, full length. The current controller FAILS both (level: falls at
-# ~10.5 s after ~3 s near 1 m/s; slope: cannot stand on a 5 deg slope, tilt e-stop at
-# ~1.1 s). They are registered as EXPECTED FAILURES: the test passes only if the runner
-# completes the run and reports failed criteria (exit 1), printing which; it fails if the
-# run breaks, and fails when the case starts passing, so the mark gets removed.
-scenario_check(level_walk_full_xfail xfail level_walk.json 7856 300)
+# The paper's two cases, full length (lockstep, no video: ~15-40 s wall each).
+# Case 1 passes its criteria (no fall, plateau speed error <= 0.05 m/s, CoG height band).
+scenario_check(level_walk_full pass level_walk.json 7856 300)
+# Case 2 FAILS today (slope: cannot stand on a 5 deg slope, tilt e-stop at ~1.1 s): an
+# EXPECTED FAILURE: the test passes only if the runner completes the run and reports
+# failed criteria (exit 1), printing which; it fails if the run breaks, and fails when the
+# case starts passing, so the mark gets removed.
 scenario_check(slope_walk_full_xfail xfail slope_walk.json 7857 300)
 
 add_test(NAME scenario.analysis_definitions COMMAND ${_py} ${_t}/test_analyze.py ${COSMOS_SOURCE_DIR}/tools/scenario)

@@ -6,6 +6,7 @@
 typedef struct {
   double q[RTC_NJ], qd[RTC_NJ];
   double tau_ff[RTC_NJ];  /* gait feed-forward, N m (0 when unused) */
+  int ff_replaces_gravity; /* 1: tau_ff is the whole model torque, tau_G is left out */
   double gain_scale[2];   /* joint PD gain scale per leg */
   double posture_w[2];    /* share of the posture torque per leg (stance legs) */
 } rtc_targets;

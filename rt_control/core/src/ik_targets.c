@@ -4,6 +4,19 @@
 
 #include "control.h"
 
+/* Targets stay q_target_margin inside the joint range: a swing foot far behind asks for
+ * more ankle dorsiflexion than the ankle has (the foot then pitches a little instead of
+ * the joint-limit fault latching). */
+static void clamp_to_range(const rtc_controller *c, int leg, double q[5], double qd[5]) {
+  const rtc_robot_params *rp = rtc_robot();
+  for (int k = 0; k < 5; ++k) {
+    const double lo = rp->q_min[5 * leg + k] + c->p.q_target_margin;
+    const double hi = rp->q_max[5 * leg + k] - c->p.q_target_margin;
+    if (q[k] < lo) q[k] = lo, qd[k] = 0;
+    if (q[k] > hi) q[k] = hi, qd[k] = 0;
+  }
+}
+
 void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const double v[3],
                      int world_placed, double q[5], double qd[5]) {
   double s[3], sv[3], fp = 0;
@@ -30,6 +43,7 @@ void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const 
   qd[0] = r2 > 1e-9 ? (-s[2] * sv[1] + s[1] * sv[2]) / r2 : 0;
   qd[1] = 0;
   rtc_leg_ik_vel(&c->leg, q + 2, av, 0, qd + 2);
+  clamp_to_range(c, leg, q, qd);
 }
 
 static void copy_leg(int leg, const double q5[5], const double qd5[5], rtc_targets *t) {
@@ -58,4 +72,5 @@ void rtc_stand_targets(rtc_controller *c, double shift, rtc_targets *t) {
   c->support_w[0] = wl;
   c->support_w[1] = 1 - wl;
   t->posture_w[0] = t->posture_w[1] = 0.5;
+  t->ff_replaces_gravity = 0;
 }

@@ -10,7 +10,7 @@
 #include "internal.h"
 
 void rtc_params_default(rtc_params *p) {
-  static const double kp[5] = {600, 150, 300, 300, 200}, kd[5] = {8, 4, 8, 8, 3};
+  static const double kp[5] = {600, 150, 300, 300, 200}, kd[5] = {8, 4, 15, 15, 3};
   memset(p, 0, sizeof *p);
   p->dt = 0.001;
   p->stale_us = 5000;
@@ -21,6 +21,7 @@ void rtc_params_default(rtc_params *p) {
   p->kd_att[0] = 10; p->kd_att[1] = 20; p->kd_att[2] = 5;
   p->stand_height = 0.55;
   p->stand_com_x = 0.0; /* CoM over the sole centre */
+  p->walk_height_max = 0.55;
   p->fz_touchdown = 40;
   p->min_phase_touchdown = 0.6;
   p->step_width = 0.07;
@@ -28,7 +29,7 @@ void rtc_params_default(rtc_params *p) {
   p->k_lat_y = 0.2;
   p->k_fp_v = 1.5;
   p->k_v_gait = 0.2;
-  p->k_v_int = 0.5;
+  p->k_v_int = 0.3;
   p->v_accel_max = 0.2;
   p->v_filter_tc = 0.05;
   p->shift_time = 1.0;
@@ -38,6 +39,7 @@ void rtc_params_default(rtc_params *p) {
   p->use_gait_tau_ff = 0;
   p->tilt_estop = 0.6;
   p->q_limit_margin = 0.05;
+  p->q_target_margin = 0.1;
   p->torque_sat_ticks = 200;
 }
 

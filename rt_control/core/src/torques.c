@@ -32,7 +32,10 @@ static void posture(const rtc_controller *c, const rtc_targets *t, double tp[RTC
 int rtc_torques(rtc_controller *c, const rtc_sensors *s, const rtc_targets *t, rtc_output *o) {
   const double lim = rtc_robot()->tau_max;
   double tg[RTC_NJ], tp[RTC_NJ];
-  gravity_comp(c, tg);
+  if (t->ff_replaces_gravity)
+    for (int j = 0; j < RTC_NJ; ++j) tg[j] = 0;
+  else
+    gravity_comp(c, tg);
   posture(c, t, tp);
   int sat = 0;
   for (int j = 0; j < RTC_NJ; ++j) {

@@ -33,21 +33,32 @@ static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   return p;
 }
 
+/* The gait's torso height, capped at walk_height_max (and its rate zero while capped). */
+static double body_height(const rtc_controller *c, const rtc_gait_sample *g, double *vz) {
+  if (g->body_z <= c->p.walk_height_max) {
+    if (vz) *vz = g->body_vz;
+    return g->body_z;
+  }
+  if (vz) *vz = 0;
+  return c->p.walk_height_max;
+}
+
 static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_gait_sample *g,
                     double pst[3], double psw[3]) {
   const int st = c->gg.stance;
+  const double bz = body_height(c, g, 0);
   const double omega = sqrt(rtc_robot()->gravity / g->body_z);
   /* Velocity feedback at joint level (Sec. 5.2.1): Raibert-style foot placement on the
    * speed error, with an integral term that removes the gait's steady speed error. */
   const double dx = c->p.k_fp_v * (c->v_filt[0] - c->v_cmd - c->v_int) / omega;
   pst[0] = -g->body_x;
   pst[1] = c->foot[st][1];
-  pst[2] = -g->body_z;
+  pst[2] = -bz;
   /* The gait's swing foot relative to its CoM, placed relative to the measured CoM, so a
    * torso pitch error does not bias the foothold. */
   psw[0] = c->com[0] + g->swing_x - g->com_x + dx;
   psw[1] = swing_y(c, req, st);
-  psw[2] = g->swing_z - g->body_z;
+  psw[2] = g->swing_z - bz;
 }
 
 /* At a stance switch, remember how far each foot is from its nominal start, and fade
@@ -68,6 +79,7 @@ static void capture_offsets(rtc_controller *c, const rtc_request *req) {
 static void feed_forward(const rtc_controller *c, const rtc_gait_sample *g, rtc_targets *t) {
   const int st = c->gg.stance;
   for (int j = 0; j < RTC_NJ; ++j) t->tau_ff[j] = 0;
+  t->ff_replaces_gravity = c->p.use_gait_tau_ff == 2;
   if (!c->p.use_gait_tau_ff) return;
   for (int k = 0; k < 5; ++k) {
     const double m = (st == RTC_RIGHT && k < 2) ? -1.0 : 1.0; /* roll, yaw mirror */
@@ -88,8 +100,10 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
     if (i != 1) pst[i] += fade * c->start_off[st][i];
     psw[i] += fade * c->start_off[sw][i];
   }
-  const double vst[3] = {-g.body_vx, 0, -g.body_vz};
-  const double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - g.body_vz};
+  double bvz;
+  body_height(c, &g, &bvz);
+  const double vst[3] = {-g.body_vx, 0, -bvz};
+  const double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - bvz};
   double q5[5], qd5[5];
   rtc_leg_targets(c, st, pst, vst, 0, q5, qd5);
   for (int k = 0; k < 5; ++k) t->q[5 * st + k] = q5[k], t->qd[5 * st + k] = qd5[k];

@@ -60,6 +60,8 @@ typedef struct {
   double kp_att[3], kd_att[3];  /* eq. (29) roll, pitch, yaw: N m / rad, N m s / rad */
   double stand_height;          /* torso origin above the soles when standing, m */
   double stand_com_x;           /* CoM ahead of the sole centre when standing, m */
+  double walk_height_max;       /* walking torso height above the stance sole is capped here, m
+                                 * (the optimised gaits' 0.585 m is a near-straight knee) */
   double fz_touchdown;          /* normal ankle force that means touchdown, N */
   double min_phase_touchdown;   /* phase before which touchdown is ignored */
   double step_width;            /* CoM inside the stance foot at the end of a step, m */
@@ -74,9 +76,11 @@ typedef struct {
   double shift_y;               /* torso shift toward the first stance foot, m */
   double support_blend_time;    /* weight transfer to the new stance leg, s */
   double blend_time;            /* phase fraction over which touchdown offsets fade */
-  int use_gait_tau_ff;          /* add the gait's feed-forward torque (1) or not (0) */
+  int use_gait_tau_ff;          /* walking: 0 no gait torque; 1 add the gait's torque to
+                                 * tau_G; 2 the gait's torque replaces tau_G */
   double tilt_estop;            /* torso tilt that means e-stop, rad */
   double q_limit_margin;        /* beyond the joint range by this much is a fault, rad */
+  double q_target_margin;       /* joint targets stay this far inside the range, rad */
   int torque_sat_ticks;         /* consecutive saturated ticks that latch a fault */
 } rtc_params;
 
