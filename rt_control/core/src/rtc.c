@@ -21,7 +21,7 @@ void rtc_params_default(rtc_params *p) {
   p->kd_att[0] = 10; p->kd_att[1] = 20; p->kd_att[2] = 5;
   p->stand_height = 0.55;
   p->stand_com_x = 0.0; /* CoM over the sole centre */
-  p->walk_height_max = 0.55;
+  p->walk_height_max = 0.56;
   p->fz_touchdown = 40;
   p->min_phase_touchdown = 0.6;
   p->step_width = 0.07;
