@@ -162,4 +162,30 @@ TEST_F(KinematicsVsMujoco, LegTargetsPlaceTheSoleWhereAskedInMujoco) {
     }
 }
 
+// A trailing swing foot high behind the hip asks for more ankle dorsiflexion than the
+// ankle has (flat sole): the target stops q_target_margin inside the range, with zero rate.
+TEST(LegTargetsTest, KeepsJointTargetsInsideTheRangeByTheMargin) {
+  rtc_params p;
+  rtc_params_default(&p);
+  static rtc_controller c;
+  ASSERT_EQ(rtc_init(&c, &p), 0);
+  const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  for (int i = 0; i < 9; ++i) c.tree.R[0][i] = I[i];
+  const rtc_robot_params* rp = rtc_robot();
+  const double t[3] = {-0.30, c.leg.hip_y[0], -0.32}, v[3] = {0.5, 0, 0.5};
+  double q5[5], qd5[5];
+  rtc_leg_targets(&c, 0, t, v, 0, q5, qd5);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_GE(q5[k], rp->q_min[k] + p.q_target_margin - 1e-12) << k;
+    EXPECT_LE(q5[k], rp->q_max[k] - p.q_target_margin + 1e-12) << k;
+  }
+  EXPECT_DOUBLE_EQ(q5[4], rp->q_min[4] + p.q_target_margin) << "the ankle must be the clamped joint";
+  EXPECT_EQ(qd5[4], 0.0);
+  p.q_target_margin = -10;  // no clamp: the same target is beyond the ankle's range
+  ASSERT_EQ(rtc_init(&c, &p), 0);
+  for (int i = 0; i < 9; ++i) c.tree.R[0][i] = I[i];
+  rtc_leg_targets(&c, 0, t, v, 0, q5, qd5);
+  EXPECT_LT(q5[4], rp->q_min[4]);
+}
+
 }  // namespace
