@@ -139,14 +139,20 @@ TEST(LegIkTest, JointRatesMatchFiniteDifferences) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR((q2[i] - q[i]) / h, qd[i], 1e-5);
 }
 
+// A controller with an upright torso (identity attitude in its FK scratch).
+int init_upright(rtc_controller* c, const rtc_params& p) {
+  if (rtc_init(c, &p) != 0) return -1;
+  const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  for (int i = 0; i < 9; ++i) c->tree.R[0][i] = I[i];
+  return 0;
+}
+
 // The 3-D leg targets (hip roll + sagittal IK) put the sole exactly where asked in MuJoCo.
 TEST_F(KinematicsVsMujoco, LegTargetsPlaceTheSoleWhereAskedInMujoco) {
   rtc_params p;
   rtc_params_default(&p);
   static rtc_controller c;
-  ASSERT_EQ(rtc_init(&c, &p), 0);
-  const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  for (int i = 0; i < 9; ++i) c.tree.R[0][i] = I[i];
+  ASSERT_EQ(init_upright(&c, p), 0);
   const double targets[3][3] = {{0.05, 0.10, -0.50}, {-0.08, 0.02, -0.45}, {0.0, 0.16, -0.53}};
   const char* sole[2] = {"l_sole", "r_sole"};
   for (int leg = 0; leg < 2; ++leg)
@@ -168,9 +174,7 @@ TEST(LegTargetsTest, KeepsJointTargetsInsideTheRangeByTheMargin) {
   rtc_params p;
   rtc_params_default(&p);
   static rtc_controller c;
-  ASSERT_EQ(rtc_init(&c, &p), 0);
-  const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  for (int i = 0; i < 9; ++i) c.tree.R[0][i] = I[i];
+  ASSERT_EQ(init_upright(&c, p), 0);
   const rtc_robot_params* rp = rtc_robot();
   const double t[3] = {-0.30, c.leg.hip_y[0], -0.32}, v[3] = {0.5, 0, 0.5};
   double q5[5], qd5[5];
@@ -182,8 +186,7 @@ TEST(LegTargetsTest, KeepsJointTargetsInsideTheRangeByTheMargin) {
   EXPECT_DOUBLE_EQ(q5[4], rp->q_min[4] + p.q_target_margin) << "the ankle must be the clamped joint";
   EXPECT_EQ(qd5[4], 0.0);
   p.q_target_margin = -10;  // no clamp: the same target is beyond the ankle's range
-  ASSERT_EQ(rtc_init(&c, &p), 0);
-  for (int i = 0; i < 9; ++i) c.tree.R[0][i] = I[i];
+  ASSERT_EQ(init_upright(&c, p), 0);
   rtc_leg_targets(&c, 0, t, v, 0, q5, qd5);
   EXPECT_LT(q5[4], rp->q_min[4]);
 }
