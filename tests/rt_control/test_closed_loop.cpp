@@ -95,4 +95,22 @@ TEST(ClosedLoopTest, WalksForwardAtTheTargetSpeed) {
   EXPECT_LT(st[2].vx_mean, 0.25);
 }
 
+// Without the integral (k_v_int = 0) the optimised 1 m/s gait walks about 0.95 m/s here;
+// the velocity feedback's integral removes that steady error (paper 5.2.1). Estimated
+// velocity, as in the daemon.
+TEST(ClosedLoopTest, WalksOneMetrePerSecondWithoutSteadySpeedError) {
+  rtc_params p;
+  rtc_params_default(&p);
+  std::unique_ptr<rtc_test::Harness> h(make(p));
+  h->use_estimator = true;
+  std::vector<rtc_test::Stats> st;
+  h->run({{RTC_MODE_STAND, 1.0, 0.0}, {RTC_MODE_WALK, 2.0, 0.0}, {RTC_MODE_WALK, 7.0, 1.0},
+          {RTC_MODE_WALK, 3.0, 1.0}}, &st);
+  ASSERT_EQ(st.size(), 4u);
+  EXPECT_FALSE(st[3].fell);
+  EXPECT_EQ(st[3].faults, 0u);
+  EXPECT_GT(st[3].z_min, 0.50);
+  EXPECT_NEAR(st[3].vx_mean, 1.0, 0.03) << "mean torso speed over the last 3 s (k_v_int = 0: 0.949)";
+}
+
 }  // namespace
