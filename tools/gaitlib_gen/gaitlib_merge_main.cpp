@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -92,7 +93,14 @@ int main(int argc, char** argv) {
   double below = 0.45;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
-    else if (!std::strcmp(argv[i], "--bootstrap-below") && i + 1 < argc) below = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--bootstrap-below") && i + 1 < argc) {
+      char* end = nullptr;
+      below = std::strtod(argv[++i], &end);
+      if (end == argv[i] || *end || !(below >= 0 && below <= 1.5)) {
+        std::fprintf(stderr, "gaitlib_merge: --bootstrap-below '%s' is not a speed in [0, 1.5] m/s\n", argv[i]);
+        return 2;
+      }
+    }
     else if (argv[i][0] != '-' && cfg_path.empty()) cfg_path = argv[i];
     else {
       std::fprintf(stderr, "gaitlib_merge: bad argument '%s' (CONFIG.json [--bootstrap-below V] [--out PATH])\n", argv[i]);
