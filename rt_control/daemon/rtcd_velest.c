@@ -6,13 +6,17 @@ void rtcd_velest_params_default(rtcd_velest_params *p) {
   rtc_inekf_params_default(&p->ekf);
   rtc_inekf_contact_params_default(&p->contact);
   rtc_inekf_kinvel_params_default(&p->baseline);
-  /* Chosen on replays of MuJoCo runs (docs/benchmarks.md, ## Estimator): the sole site
-   * is not a fixed point while the foot lands and rolls onto its toe, so a 1 cm foot
-   * position std (not the encoders' ~0.1 mm) halves the walking error; a foot counts as
-   * in contact from 100 N to 60 N (standing load here: 133 N per foot). */
-  p->fk_var = 1e-4;
+  /* Chosen on replays of MuJoCo runs (docs/benchmarks.md, ## Estimator, "Parameter
+   * choice"). The sole site is not a fixed point: the foot slides for a few ms after it
+   * lands and rolls onto its toe before lift-off. So the leg measurement gets a 1.7 cm
+   * std (not the encoders' ~0.1 mm), the foot slip noise is halved, and a foot counts as
+   * in contact from 100 N to 60 N held for 5 ticks (standing load here: 133 N per foot).
+   * Together they cut the walking error 3x against the library defaults. */
+  p->fk_var = 3e-4;
+  p->ekf.contact_noise = 0.01;
   p->contact.f_on = 100.0;
   p->contact.f_off = 60.0;
+  p->contact.debounce = 5;
 }
 
 int rtcd_velest_init_with(rtcd_velest *e, const rtcd_velest_params *p) {

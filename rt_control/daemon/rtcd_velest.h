@@ -23,14 +23,14 @@ typedef struct {
   int contact[RTC_INEKF_MAX_FEET]; /* detector output of the last tick [left, right] */
 } rtcd_velest;
 
-/* Every number of the velocity input: the library defaults, except the contact
- * thresholds (100 N on, 60 N off), plus the FK variance. All listed in
- * rt_control/estimator/README.md, "Noise and guard parameters". */
+/* Every number of the velocity input: the library defaults, except the contact detector
+ * (100 N on, 60 N off, 5-tick debounce) and the slip noise (0.01), plus the FK variance.
+ * All listed in rt_control/estimator/README.md, "Noise and guard parameters". */
 typedef struct {
   rtc_inekf_params ekf;
   rtc_inekf_contact_params contact;
   rtc_inekf_kinvel_params baseline;
-  double fk_var; /* m^2, foot position variance per axis, default 1e-4 */
+  double fk_var; /* m^2, foot position variance per axis, default 3e-4 */
 } rtcd_velest_params;
 
 void rtcd_velest_params_default(rtcd_velest_params *p);

@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
               e.faults, e.f.counts.gated, e.f.counts.touchdowns);
   for (const Window& w : win) {
     const double n = w.n ? (double)w.n : NAN;
-    std::printf("%s %.1f-%.1f %ld %.4f %.4f %+.4f %.2f\n", w.name.c_str(), w.t0, w.t1, w.n,
+    std::printf("%s %.1f-%.1f %ld %.4f %.4f %+.4f %.3f\n", w.name.c_str(), w.t0, w.t1, w.n,
                 std::sqrt(w.se_ekf / n), std::sqrt(w.se_base / n), w.sum_ekf / n,
                 w.n_nees ? w.nees / (double)w.n_nees : NAN);
   }
