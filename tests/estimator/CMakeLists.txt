@@ -41,6 +41,10 @@ add_test(NAME estimator.cortex_m7_build
 if(TARGET rtcd)
   add_executable(inekf_replay inekf_replay.cpp)
   target_link_libraries(inekf_replay PRIVATE rtcd)
+  # The daemon's velocity input: the baseline's J qd against the tree's FK.
+  add_executable(test_velest test_velest.cpp)
+  target_link_libraries(test_velest PRIVATE rtcd GTest::gtest_main)
+  gtest_discover_tests(test_velest TEST_PREFIX "estimator." DISCOVERY_TIMEOUT 30)
 endif()
 
 # Closed loop through the real processes (sim_bridge + the rt_control daemon over LCM, in
