@@ -30,3 +30,5 @@ scenario_check(level_walk_full_xfail xfail level_walk.json 7856 300)
 scenario_check(slope_walk_full_xfail xfail slope_walk.json 7857 300)
 
 add_test(NAME scenario.analysis_definitions COMMAND ${_py} ${_t}/test_analyze.py ${COSMOS_SOURCE_DIR}/tools/scenario)
+# Real time (SCHED_FIFO, needs root as here): completes and reports its timing; 3 s.
+scenario_check(realtime_smoke realtime ci_smoke_video.json 7858 120)

@@ -10,6 +10,9 @@ usage: run_checks.py CHECK RUNNER BUILD SCENARIO OUTDIR PORT
   determinism  two runs give identical summary.json simulation fields (PORT and PORT+1)
   video        the run writes run.mp4 with frames (ffprobe) and passes
   interrupt    SIGINT mid-run: runner exits 2 and no process it started is left
+  realtime     --realtime run (SCHED_FIFO): completes (exit 0 or 1; falling is not a test
+               failure on this shared VM) and summary.json holds the timing block with one
+               STATE per simulated ms and the stall witnesses' verdict
 """
 import json
 import os
@@ -100,6 +103,18 @@ def main():
                 pass
         print(f"interrupt: runner exit {p.returncode}, processes left with prefix {prefix}: {left}")
         return 0 if p.returncode == 2 and not left and "interrupted" in err else 1
+    if check == "realtime":
+        rc = run(out, port, extra=["--realtime", "--no-figures"])
+        if rc == 2:
+            return 1
+        s = summary(out)
+        t = s.get("timing", {})
+        n = (t.get("state_interval_ms") or {}).get("n", 0)
+        want = round(s["sim_time_s"] * 1000)
+        print(f"realtime: exit {rc}, fell {s['fell']}, timing {t.get('status')}, STATE intervals {n} "
+              f"(want {want}), p99 {t.get('state_interval_ms', {}).get('p99')} ms, ticks p99 "
+              f"{t.get('tick_interval_ms', {}).get('p99')} ms, witness {t.get('witness')}")
+        return 0 if t.get("status") == "ok" and n == want and "witness" in t else 1
     print(f"unknown check {check}")
     return 2
 

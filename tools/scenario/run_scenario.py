@@ -2,8 +2,8 @@
 """Runs one scenario: scn_logger (an lcm-logger that does not drop) + sim_bridge + rt_control as separate processes over udpm
 LCM (lockstep by default), then analyses the LCM log into DIR/summary.json and figures.
 
-usage: tools/scenario/run_scenario.py SCENARIO.json --out DIR [--build DIR] [--realtime]
-       [--no-video] [--port N] [--no-figures] [--quiet]
+usage: tools/scenario/run_scenario.py SCENARIO.json --out DIR [--build DIR] [--realtime
+       [--rt-priority P] [--stale-ms MS]] [--no-video] [--port N] [--no-figures] [--quiet]
 Exit: 0 pass, 1 a pass criterion failed (each printed), 2 bad input or a run failure.
 """
 import argparse
@@ -21,12 +21,17 @@ sys.path.insert(0, HERE)
 import analyze  # noqa: E402
 import lcmlog  # noqa: E402
 import opt_vs_sim  # noqa: E402
+import rt_timing  # noqa: E402
 import scenario as scen  # noqa: E402
 
 TOP = os.path.dirname(os.path.dirname(HERE))
 DEFAULT_PORTS = range(7870, 7900)  # scenario range 7850-7899; tests pass their own --port
 MCAST = "239.255.76.67"
+# rt_control's own default is 5 ms (a real robot's limit). Here the hypervisor stops a vCPU
+# for 10-30 ms about once a second (stall_witness.py sees it in a SCHED_FIFO thread doing
+# nothing), so a 5 ms limit latches damping within seconds; 50 ms clears those stalls.
 REALTIME_STALE_MS = 50
+REALTIME_PRIORITY = 80     # SCHED_FIFO (root may use it here; docs/results.md has the figures)
 
 
 class RunError(Exception):
@@ -88,14 +93,28 @@ def sim_args(s, a, url, prefix, out):
 
 def ctl_args(s, a, url, prefix, profile):
     args = [os.path.join(a.build, "rt_control", "daemon", "rt_control"),
-            "--realtime" if a.realtime else "--lockstep", "--no-mlock", "--mode", "stand",
+            "--realtime" if a.realtime else "--lockstep", "--mode", "stand",
             "--walk-at", repr(s["stand_s"]), "--profile", profile, "--lcm-url", url,
             "--prefix", prefix, "--telemetry-every", "1"]
     if a.realtime:
-        # Without SCHED_FIFO on this shared machine, STATE gaps of 10-30 ms happen; the
-        # default 5 ms stale limit then latches damping and the robot falls.
-        args += ["--stale-ms", str(REALTIME_STALE_MS)]
+        args += ["--stale-ms", str(a.stale_ms)]
+        if a.rt_priority > 0:  # SCHED_FIFO and mlockall, one below the simulator
+            args += ["--priority", str(a.rt_priority - 1)]
+        else:
+            args.append("--no-mlock")
+    else:
+        args.append("--no-mlock")
     return args
+
+
+def fifo(priority):
+    """preexec_fn putting a child under SCHED_FIFO at `priority` (None: leave it alone)."""
+    if priority <= 0:
+        return None
+
+    def setup():
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    return setup
 
 
 class Procs:
@@ -105,11 +124,16 @@ class Procs:
         self.out = out
         self.p = {}
 
-    def start(self, name, args):
+    def start(self, name, args, priority=0):
         err = open(os.path.join(self.out, f"{name}.log"), "w")
-        self.p[name] = subprocess.Popen(args, stdout=err, stderr=subprocess.STDOUT,
-                                        start_new_session=True)
-        err.close()
+        try:
+            self.p[name] = subprocess.Popen(args, stdout=err, stderr=subprocess.STDOUT,
+                                            start_new_session=True, preexec_fn=fifo(priority))
+        except (OSError, subprocess.SubprocessError) as e:
+            raise RunError(f"cannot start {name} (SCHED_FIFO {priority}): {e}; "
+                           "try --rt-priority 0") from e
+        finally:
+            err.close()
 
     def stop(self, name, grace=3.0):
         pr = self.p.get(name)
@@ -145,64 +169,17 @@ def progress(follower, prefix, gt_type, state, duration, t_wall0, quiet):
           f"vx {g.com_vel[0]:+.2f} m/s  torso z {h:.3f} m   ", end="", file=sys.stderr, flush=True)
 
 
-class RawLcm:
-    """Minimal LCM UDP multicast endpoint (LCM's short-message wire format: 'LC02' magic,
-    sequence number, channel, NUL, payload), because Debian has no LCM Python binding.
-    Used only in real-time mode, where the controller latches a stale-sensor fault before the
-    simulator's first STATE and needs RESET then STAND (in lockstep no request is sent)."""
-
-    MAGIC = 0x4C433032
-
-    def __init__(self, port):
-        import struct
-        self.struct = struct
-        self.addr = (MCAST, port)
-        self.tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.tx.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 0)
-        self.rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.rx.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        self.rx.bind(("", port))
-        mreq = struct.pack("4s4s", socket.inet_aton(MCAST), socket.inet_aton("0.0.0.0"))
-        self.rx.setsockopt(socket.IPPROTO_IP, socket.IP_ADD_MEMBERSHIP, mreq)
-        self.rx.settimeout(0.01)
-        self.seq = 0
-
-    def publish(self, channel, data):
-        hdr = self.struct.pack(">II", self.MAGIC, self.seq)
-        self.seq += 1
-        self.tx.sendto(hdr + channel.encode() + b"\0" + data, self.addr)
-
-    def saw(self, channel):
-        """True if a message on `channel` arrived within the 10 ms timeout."""
-        try:
-            pkt = self.rx.recv(65536)
-        except socket.timeout:
-            return False
-        return pkt[8:8 + len(channel) + 1] == channel.encode() + b"\0"
-
-    def close(self):
-        self.tx.close()
-        self.rx.close()
-
-
-def realtime_start(port, prefix, build, procs):
-    """Real time only: once the first STATE is out, RESET (clears the latched stale fault)
-    then STAND; the profile switches to WALK at stand_s as in lockstep."""
-    sys.path.insert(0, os.path.join(build, "lcm_types", "python"))
-    from cosmos import control_request_t
-    raw = RawLcm(port)
-    try:
-        t_end = time.monotonic() + 5.0
-        while not raw.saw(prefix + "STATE"):
-            if time.monotonic() > t_end or procs.p["sim_bridge"].poll() is not None:
-                raise RunError("real time: no STATE from sim_bridge within 5 s")
-        for mode in (4, 1, 1, 1):  # MODE_RESET, then MODE_STAND (repeated: UDP may drop)
-            r = control_request_t()
-            r.utime, r.mode, r.v_target, r.y_target = 0, mode, 0.0, 0.0
-            raw.publish(prefix + "REQUEST", r.encode())
-            time.sleep(0.003)
-    finally:
-        raw.close()
+def start_witnesses(procs, out, rt_priority):
+    """Real time: a stall witness per CPU (stall_witness.py), above our processes, so the
+    analysis can tell a stall of the whole vCPU from a late process of ours."""
+    for f in os.listdir(out):
+        if f.startswith("stalls_cpu"):
+            os.remove(os.path.join(out, f))
+    prio = min(rt_priority + 5, 98) if rt_priority > 0 else 0
+    for cpu in sorted(os.sched_getaffinity(0)):
+        procs.start(f"witness{cpu}", [sys.executable, os.path.join(HERE, "stall_witness.py"),
+                                      "--cpu", str(cpu), "--priority", str(prio), "--out",
+                                      os.path.join(out, f"stalls_cpu{cpu}.txt")])
 
 
 def run_processes(s, a, out, url, prefix):
@@ -221,17 +198,21 @@ def run_processes(s, a, out, url, prefix):
     old = {sg: signal.signal(sg, on_sig) for sg in (signal.SIGINT, signal.SIGTERM)}
     t0 = time.monotonic()
     try:
+        rt = a.rt_priority if a.realtime else 0
         procs.start("logger", [os.path.join(a.build, "tools", "scenario", "scn_logger"),
                                "--lcm-url", f"{url}&recv_buf_size=4194304", "--channel",
-                               prefix + ".*", log])
-        procs.start("rt_control", ctl_args(s, a, url, prefix, profile))
+                               prefix + ".*", log], max(rt - 2, 0))
+        # Under SCHED_FIFO from the start: rt_control's own --priority sets only its main
+        # thread, after LCM has started its receive thread, which then stays SCHED_OTHER
+        # and, on this loaded machine, handed STATE over up to ~90 ms late (measured).
+        procs.start("rt_control", ctl_args(s, a, url, prefix, profile), max(rt - 1, 0))
         time.sleep(0.8)  # logger subscribed, rt_control primed its receive pool
         for n in ("logger", "rt_control"):
             if procs.p[n].poll() is not None:
                 raise RunError(f"{n} exited at start: see {out}/{n}.log")
-        procs.start("sim_bridge", sim_args(s, a, url, prefix, out))
         if a.realtime:
-            realtime_start(int(url.split(":")[2].split("?")[0]), prefix, a.build, procs)
+            start_witnesses(procs, out, a.rt_priority)
+        procs.start("sim_bridge", sim_args(s, a, url, prefix, out), rt)
         follower, state = lcmlog.Follower(log), {}
         while procs.p["sim_bridge"].poll() is None:
             if stop["sig"] is not None:
@@ -260,6 +241,11 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--build", default=os.path.join(os.getcwd(), "build"))
     ap.add_argument("--realtime", action="store_true", help="real time instead of lockstep")
+    ap.add_argument("--rt-priority", type=int, default=REALTIME_PRIORITY,
+                    help="real time: SCHED_FIFO priority of sim_bridge (rt_control one below, "
+                         f"the logger two below); 0 = normal scheduling (default {REALTIME_PRIORITY})")
+    ap.add_argument("--stale-ms", type=int, default=REALTIME_STALE_MS,
+                    help=f"real time: rt_control's stale-sensor limit (default {REALTIME_STALE_MS})")
     ap.add_argument("--no-video", action="store_true")
     ap.add_argument("--no-figures", action="store_true")
     ap.add_argument("--port", type=int, default=0, help="udpm port (default: a free one)")
@@ -267,6 +253,10 @@ def main():
     ap.add_argument("--analyze-only", action="store_true",
                     help="re-analyse DIR/run.lcmlog of an earlier run (wall time kept from its summary)")
     a = ap.parse_args()
+    if not 0 <= a.rt_priority <= 98 or a.rt_priority in (1, 2):
+        die(f"--rt-priority {a.rt_priority}: expected 0 (normal scheduling) or 3..98")
+    if not 1 <= a.stale_ms <= 10000:
+        die(f"--stale-ms {a.stale_ms}: expected 1..10000")
     try:
         s = scen.load(a.scenario)
     except scen.ScenarioError as e:
@@ -278,6 +268,12 @@ def main():
             die(f"{os.path.join(a.build, b)} missing: build first (cmake --build {a.build})")
     os.makedirs(a.out, exist_ok=True)
     out = os.path.abspath(a.out)
+    if a.realtime and not a.no_video and not a.analyze_only:
+        # sim_bridge renders in its loop; here a software-GL frame stalled it 50-90 ms
+        # (measured: 215 STATE gaps > 50 ms in 15 s, 2 of 456 gaps > 5 ms explained by the VM).
+        print("run_scenario: real time: no video (in-loop rendering stops the simulator "
+              "50-90 ms a frame here); render a lockstep run instead", file=sys.stderr)
+        a.no_video = True
     if a.analyze_only:
         try:
             prefix, wall = earlier_run(out)
@@ -329,6 +325,12 @@ def summarise(s, a, out, prefix, wall):
     summ["wall_time_s"] = wall
     summ["realtime_factor"] = summ["sim_time_s"] / wall if wall > 0 else None
     summ["log_undecodable_messages"] = bad
+    if a.realtime:
+        summ["timing"] = rt_timing.analyse(rt_timing.read(os.path.join(out, "run.lcmlog"), prefix,
+                                                          a.build), a.stale_ms,
+                                           rt_timing.read_witnesses(out))
+        summ["realtime_setup"] = {"sched_fifo_priority_sim": a.rt_priority or None,
+                                  "stale_ms": a.stale_ms}
     summ["failed_criteria"] = analyze.check_pass(s, summ)
     summ["passed"] = not summ["failed_criteria"]
     summ["files"] = {"lcm_log": "run.lcmlog", "video": None if a.no_video else "run.mp4"}
