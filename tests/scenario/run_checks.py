@@ -2,8 +2,8 @@
 """ctest checks of the scenario runner (real processes over udpm LCM, lockstep).
 
 usage: run_checks.py CHECK RUNNER BUILD SCENARIO OUTDIR PORT
-  pass         the runner exits 0 (all the scenario's pass criteria hold) and writes the
-               optimisation-against-simulation block and Fig. 13-15
+  pass         the runner exits 0 (all the scenario's pass criteria hold)
+  pass_ovs     pass, and it writes the optimisation-against-simulation block and Fig. 13-15
   xfail        EXPECTED FAILURE: the runner must exit 1 (criteria fail, run itself fine);
                prints the failed criteria; an unexpected pass fails the test so the mark
                gets removed
@@ -43,6 +43,8 @@ def summary(d):
 
 def main():
     if check == "pass":
+        return 0 if run(out, port) == 0 else 1
+    if check == "pass_ovs":
         if run(out, port) != 0:
             return 1
         # Fig. 13-15: the optimisation-against-simulation block and its three figures.
