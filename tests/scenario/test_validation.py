@@ -20,6 +20,16 @@ CASES = [
     ("unknown criterion", dict(GOOD, **{"pass": {"fast": True}}), "unknown criterion"),
     ("missing duration", {"velocity_profile": [[0, 0]]}, "duration_s"),
     ("noise key", dict(GOOD, imu_noise={"gyro": 1}), "imu_noise"),
+    ("name not a string", dict(GOOD, name=5), "name"),
+    ("criterion not a bool", dict(GOOD, **{"pass": {"no_fall": "yes"}}), "pass.no_fall"),
+    ("band not numbers", dict(GOOD, **{"pass": {"com_z_band_m": ["a", 1]}}), "com_z_band_m"),
+]
+# Bad command lines with a good scenario: (name, extra arguments, out dir or None, expected text).
+CLI = [
+    ("unknown option", ["--bogus"], None, "--bogus"),
+    ("port out of range", ["--port", "99999"], None, "--port"),
+    ("priority not a number", ["--rt-priority", "x"], None, "--rt-priority"),
+    ("out not writable", [], "/proc/no_such_dir/out", "cannot write"),
 ]
 fails = 0
 with tempfile.TemporaryDirectory() as d:
@@ -42,5 +52,17 @@ with tempfile.TemporaryDirectory() as d:
         ok = r.returncode == 2 and len(lines) == 1 and want in lines[0] and not os.path.exists(out)
         print(f"{'ok  ' if ok else 'FAIL'} {name}: exit {r.returncode}, stderr {r.stderr.strip()!r}")
         fails += not ok
-print(f"{len(files) - fails}/{len(files)} bad scenarios rejected with one line before anything started")
+    good = os.path.join(d, "good.json")
+    with open(good, "w") as f:
+        json.dump(GOOD, f)
+    for name, extra, out, want in CLI:
+        out = out or os.path.join(d, "out_cli_" + name.replace(" ", "_"))
+        r = subprocess.run([sys.executable, runner, good, "--out", out, "--build", build] + extra,
+                           capture_output=True, text=True, timeout=30)
+        lines = r.stderr.strip().splitlines()
+        ok = r.returncode == 2 and len(lines) == 1 and want in lines[0] and not os.path.exists(out)
+        print(f"{'ok  ' if ok else 'FAIL'} command line, {name}: exit {r.returncode}, stderr {r.stderr.strip()!r}")
+        fails += not ok
+n = len(files) + len(CLI)
+print(f"{n - fails}/{n} bad scenarios and command lines rejected with one line before anything started")
 sys.exit(1 if fails else 0)

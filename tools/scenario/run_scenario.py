@@ -235,8 +235,15 @@ def run_processes(s, a, out, url, prefix):
             signal.signal(sg, h)
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """Command-line errors as one line on stderr and exit 2 (argparse prints usage too)."""
+
+    def error(self, message):
+        die(f"{message} (see --help)")
+
+
 def main():
-    ap = argparse.ArgumentParser(description="Run one Cosmos scenario and analyse it.")
+    ap = OneLineParser(description="Run one Cosmos scenario and analyse it.")
     ap.add_argument("scenario")
     ap.add_argument("--out", required=True)
     ap.add_argument("--build", default=os.path.join(os.getcwd(), "build"))
@@ -257,6 +264,8 @@ def main():
         die(f"--rt-priority {a.rt_priority}: expected 0 (normal scheduling) or 3..98")
     if not 1 <= a.stale_ms <= 10000:
         die(f"--stale-ms {a.stale_ms}: expected 1..10000")
+    if a.port and not 1024 <= a.port <= 65534:
+        die(f"--port {a.port}: expected 1024..65534")
     try:
         s = scen.load(a.scenario)
     except scen.ScenarioError as e:
@@ -266,7 +275,13 @@ def main():
               "tools/scenario/scn_logger"):
         if not os.path.exists(os.path.join(a.build, b)):
             die(f"{os.path.join(a.build, b)} missing: build first (cmake --build {a.build})")
-    os.makedirs(a.out, exist_ok=True)
+    try:
+        os.makedirs(a.out, exist_ok=True)
+        probe = os.path.join(a.out, f".write_test{os.getpid()}")
+        open(probe, "w").close()
+        os.remove(probe)
+    except OSError as e:
+        die(f"--out {a.out}: cannot write there: {e.strerror}")
     out = os.path.abspath(a.out)
     if a.realtime and not a.no_video and not a.analyze_only:
         # sim_bridge renders in its loop; here a software-GL frame stalled it 50-90 ms

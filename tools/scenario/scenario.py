@@ -110,8 +110,17 @@ def validate(raw, where="scenario"):
             raise ScenarioError(f"pass: unknown criterion '{k}' (allowed: {', '.join(sorted(PASS_KEYS))})")
         if PASS_KEYS[k] is float:
             _num(f"pass.{k}", v, 0, 10)
-        elif PASS_KEYS[k] is list and not (isinstance(v, list) and len(v) == 2 and v[0] < v[1]):
-            raise ScenarioError(f"pass.{k}: expected [low, high] with low < high")
+        elif PASS_KEYS[k] is bool and not isinstance(v, bool):
+            raise ScenarioError(f"pass.{k}: expected true or false, got {v!r}")
+        elif PASS_KEYS[k] is list:
+            if not (isinstance(v, list) and len(v) == 2):
+                raise ScenarioError(f"pass.{k}: expected [low, high] with low < high")
+            lo, hi = (_num(f"pass.{k}[{j}]", v[j], -1, 1) for j in range(2))
+            if not lo < hi:
+                raise ScenarioError(f"pass.{k}: expected [low, high] with low < high")
+    for k in ("name", "description"):
+        if not isinstance(s[k], str):
+            raise ScenarioError(f"{k}: expected a string, got {s[k]!r}")
     return s
 
 
