@@ -5,7 +5,8 @@ scenario run through the runner (lockstep, no video).
 usage: tools/scenario/push_sweep.py BASE.json --axis x|y --out DIR [--t 10] [--dur 0.1]
        [--max-n 400] [--iters 6] [--build DIR]
 Writes DIR/push_<axis>.json: trials and the largest survived impulse (N*s). The base
-scenario must not fall without a push (checked first).
+scenario must not fall without a push (checked first); after the bisection, pushes of 25, 50
+and 75 % of the limit are run too (bisection assumes survival is monotonic in the force).
 """
 import argparse
 import json
@@ -45,6 +46,7 @@ def trial(base, axis, force, a, tag):
 
 def main():
     ap = argparse.ArgumentParser()
+    ap.error = lambda m: sys.exit(f"push_sweep: {m} (see --help)")
     ap.add_argument("base")
     ap.add_argument("--axis", choices=("x", "y"), required=True)
     ap.add_argument("--out", required=True)
@@ -70,8 +72,14 @@ def main():
         ok = trial(base, a.axis, mid, a, f"{i}")
         trials.append({"force_n": mid, "impulse_ns": mid * a.dur, "survived": ok})
         lo, hi = (mid, hi) if ok else (lo, mid)
+    # Bisection assumes that a robot surviving a push survives any smaller one. Check it.
+    tried = {t["force_n"] for t in trials}
+    check = [{"force_n": f, "impulse_ns": f * a.dur,
+              "survived": trial(base, a.axis, f, a, f"check{k}")}
+             for k, f in enumerate(lo * x for x in (0.25, 0.5, 0.75)) if f > 0 and f not in tried]
     res = {"base": os.path.abspath(a.base), "axis": a.axis, "t_s": a.t, "duration_s": a.dur,
-           "trials": trials, "largest_survived_force_n": lo,
+           "trials": trials, "monotonic_check": check,
+           "monotonic": all(c["survived"] for c in check), "largest_survived_force_n": lo,
            "largest_survived_impulse_ns": lo * a.dur,
            "bracket_impulse_ns": [lo * a.dur, hi * a.dur]}
     path = os.path.join(a.out, f"push_{a.axis}.json")
@@ -79,7 +87,8 @@ def main():
         json.dump(res, fh, indent=1)
     os.replace(path + ".tmp", path)
     print(f"push_sweep: {a.axis}: largest survived impulse {lo * a.dur:.2f} N*s "
-          f"(bracket [{lo * a.dur:.2f}, {hi * a.dur:.2f}]) -> {path}")
+          f"(bracket [{lo * a.dur:.2f}, {hi * a.dur:.2f}]); smaller pushes all survived: "
+          f"{res['monotonic']} -> {path}")
 
 
 if __name__ == "__main__":

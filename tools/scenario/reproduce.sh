@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Re-runs every scenario reported in docs/results.md and regenerates it.
-#   tools/scenario/reproduce.sh [BUILD_DIR]   (about 10 min on 2 cores; the two paper cases render video)
+#   nice -n 10 tools/scenario/reproduce.sh [BUILD_DIR]
+# About 30-40 min on the shared 2 cores (the push sweeps are 26 runs); the two paper cases
+# render video. The real-time runs put sim_bridge, rt_control and the logger under SCHED_FIFO
+# (the runner does it; nice does not apply to them) and take their duration in wall time.
 set -uo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${1:-$top/build}"
@@ -12,13 +15,26 @@ run scenarios/ci_level_short.json --out out/ci_level_short --no-video
 extra=()
 for f in scenarios/beyond/*.json; do
   n="$(basename "$f" .json)"
-  run "$f" --out "out/beyond/$n" --no-video --no-figures
+  figs=--no-figures
+  [ "$n" = walk05_base ] && figs=  # its Fig. 13-15 stand in while Case 1 falls
+  run "$f" --out "out/beyond/$n" --no-video $figs
   extra+=(--extra "$n=out/beyond/$n")
 done
+# Real time: the runner's default (SCHED_FIFO, 50 ms stale limit), the controller's own 5 ms
+# limit, and normal scheduling (what earlier sessions ran).
+rt=()
+run scenarios/beyond/walk05_base.json --out out/rt/walk05_fifo_stale50 --realtime
+run scenarios/beyond/walk05_base.json --out out/rt/walk05_fifo_stale5 --realtime --stale-ms 5
+run scenarios/beyond/walk05_base.json --out out/rt/walk05_other_stale50 --realtime --rt-priority 0
+run scenarios/level_walk.json --out out/rt/level_walk_fifo_stale50 --realtime
+for n in walk05_fifo_stale50 walk05_fifo_stale5 walk05_other_stale50 level_walk_fifo_stale50; do
+  rt+=(--rt "$n=out/rt/$n")
+done
+# Largest push survived while walking at 0.5 m/s (the issue's "beyond the paper").
 for ax in x y; do
-  /usr/bin/python3 tools/scenario/push_sweep.py scenarios/ci_level_short.json --axis $ax --out out/push \
-    --t 8 --iters 5 --max-n $([ $ax = x ] && echo 400 || echo 300) --build "$build"
+  /usr/bin/python3 tools/scenario/push_sweep.py scenarios/beyond/walk05_base.json --axis $ax \
+    --out out/push05 --t 10 --iters 6 --max-n $([ $ax = x ] && echo 200 || echo 150) --build "$build"
 done
 /usr/bin/python3 tools/scenario/results_md.py --level out/level_walk --slope out/slope_walk \
-  --extra ci_level_short=out/ci_level_short "${extra[@]}" \
-  --push out/push/push_x.json --push out/push/push_y.json --out docs/results.md
+  --extra ci_level_short=out/ci_level_short "${extra[@]}" "${rt[@]}" \
+  --push out/push05/push_x.json --push out/push05/push_y.json --out docs/results.md

@@ -49,7 +49,7 @@ def reached(summ, v):
     return m is not None and m >= v - 0.1
 
 
-def rows(lv, sl):
+def rows(lv, sl, ovs):
     r = []
     fell = g(lv, "fell")
     fast_ok = lv is not None and reached(lv, 1.0)
@@ -100,13 +100,63 @@ def rows(lv, sl):
               f"mean CoP distance from the toe: slope {f3(d_sl, ' m')}, level slow walking {f3(d_lv, ' m')}"
               + ("" if sl_walked else f" (the slope run took {f3(g(sl, 'steps'))} steps: no comparison)"),
               verdict(None if d_sl is None or d_lv is None else d_sl < d_lv)))
-    per = g(lv, "energy_period_steps")
-    r.append(("5.3, Fig. 15: the simulated energy per step has period two",
-              f"period {f3(per)} steps (mean |lag-1|, |lag-2| differences of step work "
-              f"{f3(g(lv, 'energy_lag1_lag2_mean_abs_diff_j'), ' J')}), "
-              f"energy per step {f3(g(lv, 'energy_per_step_j'), ' J')}",
+    r += ovs_rows(ovs)
+    return r
+
+
+OVS_VX_RMS, OVS_Z_RMS = 0.1, 0.02  # m/s, m: "follows the optimised gait" here
+
+
+def pick_ovs(runs):
+    """(name, summary) of the run for Fig. 13-15: Case 1 if it has four steps at speed, else
+    the run that has them at the highest speed."""
+    ok = [(n, s) for n, _d, s in runs if s is not None and g(s, "opt_vs_sim", "status") == "ok"]
+    for n, s in ok:
+        if n == "level_walk":
+            return n, s
+    ok = [x for x in ok if g(x[1], "mode") == "lockstep"
+          and "slope_" not in (g(x[1], "opt_vs_sim", "optimiser", "file") or "")]
+    return max(ok, key=lambda x: g(x[1], "opt_vs_sim", "speed_mps")) if ok else (None, None)
+
+
+def ovs_rows(ovs):
+    name, s = ovs
+    o = g(s, "opt_vs_sim") or {}
+    where = (f"run `{name}` at {o.get('speed_mps')} m/s, sim {f3(o.get('window_s'))} s"
+             if name else "no run with four steps at a steady speed")
+    rms = g(o, "optimiser", "rms_sim_minus_optimiser") or {}
+    hrms = g(o, "controller_gait", "rms_sim_minus_controller_gait") or {}
+    gen = g(o, "controller_gait", "generator")
+    vx, z = rms.get("cog_vx"), rms.get("cog_z")
+    r = [("5.3, Fig. 13-14: the simulated CoG x velocity and height, knee velocity and torque "
+          f"follow the optimised gait (here: RMS CoG vx <= {OVS_VX_RMS} m/s and CoG z <= {OVS_Z_RMS} m)",
+          f"{where}: RMS sim - optimiser (`{g(o, 'optimiser', 'name')}`) CoG vx {f3(vx, ' m/s')}, "
+          f"z {f3(z, ' m')}, knee qd {f3(rms.get('knee_qd'), ' rad/s')}, knee tau "
+          f"{f3(rms.get('knee_tau'), ' N m')}; the controller plays `{gen}` (RMS sim - that gait: "
+          f"CoG vx {f3(hrms.get('cog_vx'), ' m/s')}, knee tau {f3(hrms.get('knee_tau'), ' N m')})",
+          verdict(None if vx is None else (vx <= OVS_VX_RMS and z <= OVS_Z_RMS)))]
+    per = g(s, "sim_period_steps")
+    e = g(o, "period_tests", "energy") or {}
+    r.append(("5.3, Fig. 15: the simulated energy has period two (steps)",
+              f"{where}: period {f3(per)} step(s) from the total-energy waveform over "
+              f"{f3(e.get('steps'))} plateau steps (mean RMS difference lag 1 {f3(e.get('lag1_rms'), ' J')}, "
+              f"lag 2 {f3(e.get('lag2_rms'), ' J')}); from the step work: {f3(g(s, 'energy_period_steps'))}; "
+              f"energy change per step in the window {f3(o.get('sim_energy_step_change_j'), ' J')}, "
+              f"optimiser {f3(g(o, 'optimiser', 'energy_step_change_j'), ' J')}",
               verdict(None if per is None else per == 2)))
     return r
+
+
+def gait_line(runs):
+    gens = sorted({g(s, "opt_vs_sim", "controller_gait", "generator") for _n, _d, s in runs
+                   if s is not None} - {None})
+    if not gens:
+        return "The gait library the controller ran is not recorded in these runs."
+    boot = any("bootstrap" in x.lower() for x in gens)
+    return (f"The controller ran the gait library `{'`, `'.join(gens)}` (`rt_control/gaitlib/"
+            "cosmos_gaitlib.h`, read back by `gaitlib_dump`)"
+            + (": BOOTSTRAP gaits, not optimised, so the claims about the optimised gait test the "
+               "stack as it is today." if boot else "."))
 
 
 def notes(lv, sl):
@@ -125,9 +175,61 @@ def notes(lv, sl):
     if g(lv, "energy_period_steps") == 1:
         n.append("- Energy per step: the simulated step work shows no period-two pattern on the 1 m/s "
                  f"plateau ({f3(g(lv, 'energy_period_steps_used'))} steps before the fall).")
-    n.append("- These are the BOOTSTRAP gaits, not the optimiser's. The paper's claims about the "
-             "optimised gait's CoP/CoG behaviour are about a different gait library.")
+    gen = g(lv, "opt_vs_sim", "controller_gait", "generator") or ""
+    if "bootstrap" in gen.lower():
+        n.append("- These are the BOOTSTRAP gaits, not the optimiser's. The paper's claims about the "
+                 "optimised gait's CoP/CoG behaviour are about a different gait library.")
     return n
+
+
+FAULTS = {1: "stale sensor", 2: "non-finite", 4: "joint limit", 8: "torque limit", 16: "tilt",
+          32: "e-stop", 64: "bad request"}
+
+
+def fault_names(bits):
+    return "+".join(v for k, v in FAULTS.items() if bits & k) or "none"
+
+
+def pct(d, unit=" ms"):
+    if not d:
+        return "not measured"
+    return f"{d['p50']:.2f} / {d['p99']:.2f} / {d['max']:.1f}{unit}"
+
+
+def realtime_section(rt_runs):
+    L = ["", "## Real time (`--realtime`): sim_bridge and rt_control free-running at 1 kHz over udpm LCM", "",
+         "Timing from the LCM log's kernel receive stamps (`rt_timing.py`) and one stall witness per "
+         "CPU (`stall_witness.py`: a SCHED_FIFO thread above ours that does nothing). p50 / p99 / max.", "",
+         "| run | scheduling | stale limit (ms) | fell | steps | plateau error (m/s) | first fault (culprit) | "
+         "STATE interval (ms) | controller tick interval (ms) | sensor age at tick (ms) | "
+         "sim / controller gaps > 5 ms (in a witness stall) | largest witness stall (ms) | deadline misses |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    facts = []
+    for name, d, s in rt_runs:
+        t = g(s, "timing")
+        if s is None or t is None:
+            L.append(f"| {name} | ({d}: no real-time summary.json) |" + " |" * 11)
+            continue
+        pr = g(s, "realtime_setup", "sched_fifo_priority_sim")
+        sched = f"SCHED_FIFO {pr}" if pr else "normal (SCHED_OTHER)"
+        ff = t.get("first_fault")
+        ffs = "none" if not ff else (f"{fault_names(ff['bits'])} at {ff['sim_time_s']:.3f} s "
+                                     f"({ff['culprit']})")
+        w = t.get("witness") or {}
+        sg, cg = w.get("simulator_gaps_over_5ms") or {}, w.get("controller_gaps_over_5ms") or {}
+        wl = max((c.get("largest_ms") or 0 for c in (w.get("per_cpu") or {}).values()), default=None)
+        fell = f"{s['fell']}" + (f" at {s['fall_time_s']:.2f} s" if s.get("fall_time_s") else "")
+        L.append(f"| {name} | {sched} | {g(s, 'realtime_setup', 'stale_ms')} | {fell} | {s['steps']} | "
+                 f"{f3(s['plateau_speed_error_mps'])} | {ffs} | {pct(t.get('state_interval_ms'))} | "
+                 f"{pct(t.get('tick_interval_ms'))} | {pct(t.get('state_age_at_tick_ms'))} | "
+                 f"{sg.get('gaps')} ({sg.get('during_a_witness_stall')}) / {cg.get('gaps')} "
+                 f"({cg.get('during_a_witness_stall')}) | {f3(wl)} | {t.get('deadline_misses')} |")
+        if sg.get("gaps"):
+            facts.append(f"- `{name}`: {sg.get('during_a_witness_stall')} of the simulator's "
+                         f"{sg.get('gaps')} and {cg.get('during_a_witness_stall')} of the "
+                         f"controller's {cg.get('gaps')} gaps > 5 ms fell in a stall of the "
+                         "witness, i.e. of the vCPU itself.")
+    return L + [""] + facts
 
 
 def main():
@@ -135,6 +237,7 @@ def main():
     ap.add_argument("--level", required=True)
     ap.add_argument("--slope", required=True)
     ap.add_argument("--extra", action="append", default=[], help="NAME=DIR of further runs")
+    ap.add_argument("--rt", action="append", default=[], help="NAME=DIR of a --realtime run")
     ap.add_argument("--push", action="append", default=[], help="push_sweep.py result JSON")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
@@ -142,23 +245,29 @@ def main():
     if lv is None and sl is None:
         print(f"results_md: no summary.json in {a.level} or {a.slope}", file=sys.stderr)
         sys.exit(2)
-    L = ["# Results: the paper's simulations (Sec. 5.2-5.3) on this robot", "",
-         "GENERATED by `tools/scenario/results_md.py` from the runs' `summary.json` files; do not "
-         "edit. Definitions of every metric are in each `summary.json` under `definitions`.", "",
-         "The controller runs with BOOTSTRAP gaits (`rt_control/gaitlib/cosmos_gaitlib.h`, not "
-         "optimised; speeds 0-0.4 m/s), so the claims about fast walking test the stack as it is "
-         "today, not the paper's optimised gaits.", "",
-         "| claim (paper section) | measured here | verdict |", "|---|---|---|"]
-    for c, m, v in rows(lv, sl):
-        L.append(f"| {c} | {m} | {v} |")
-    L += ["", "## Where this robot does not reproduce the paper", ""] + notes(lv, sl)
-    L += ["", "## Runs", "", "| run | scenario | mode | sim time (s) | wall (s) | RTF | passed | failed criteria | "
-          "estimator v RMSE (m/s) | tick p99 (us) | CoP in support |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     runs = [("level_walk", a.level, lv), ("slope_walk", a.slope, sl)]
     for e in a.extra:
         name, _, d = e.partition("=")
         runs.append((name, d, load(d)))
-    for name, d, s in runs:
+    rt_runs = []
+    for e in a.rt:
+        name, _, d = e.partition("=")
+        rt_runs.append((name, d, load(d)))
+    L = ["# Results: the paper's simulations (Sec. 5.2-5.3) on this robot", "",
+         "GENERATED by `tools/scenario/results_md.py` from the runs' `summary.json` files; do not "
+         "edit. Definitions of every metric are in each `summary.json` under `definitions`.", "",
+         gait_line(runs), "",
+         "| claim (paper section) | measured here | verdict |", "|---|---|---|"]
+    ovs = pick_ovs(runs)
+    for c, m, v in rows(lv, sl, ovs):
+        L.append(f"| {c} | {m} | {v} |")
+    L += ["", "## Where this robot does not reproduce the paper", ""] + notes(lv, sl)
+    if ovs[0]:
+        L += ["", f"Fig. 13-15 of run `{ovs[0]}`: `fig13_opt_vs_sim_cog.png`, `fig14_opt_vs_sim_knee.png`, "
+              f"`fig15_opt_vs_sim_energy.png` in its output folder (`{dict((n, d) for n, d, _ in runs)[ovs[0]]}`)."]
+    L += ["", "## Runs", "", "| run | scenario | mode | sim time (s) | wall (s) | RTF | passed | failed criteria | "
+          "estimator v RMSE (m/s) | tick p99 (us) | CoP in support |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, d, s in runs + rt_runs:
         if s is None:
             L.append(f"| {name} | ({d}: no summary.json) | | | | | | | | | |")
             continue
@@ -169,17 +278,20 @@ def main():
                  f"{f3(s['controller_tick_p99_us'])} | {f3(s['cop_in_support_fraction'])} |")
     if a.push:
         L += ["", "## Largest push survived (push_sweep.py: bisection, one torso push per run)", "",
-              "| axis | base scenario | push at (s) | duration (s) | largest survived impulse (N s) | bracket (N s) |",
-              "|---|---|---|---|---|---|"]
+              "| axis | base scenario | push at (s) | duration (s) | largest survived impulse (N s) | bracket (N s) | "
+              "25/50/75 % of it survived too |",
+              "|---|---|---|---|---|---|---|"]
         for pth in a.push:
             if not os.path.exists(pth):
-                L.append(f"| ({pth}: not measured) | | | | | |")
+                L.append(f"| ({pth}: not measured) | | | | | | |")
                 continue
             with open(pth) as fh:
                 r = json.load(fh)
             L.append(f"| {r['axis']} | `{os.path.relpath(r['base'], os.getcwd())}` | {r['t_s']} | {r['duration_s']} | "
                      f"{r['largest_survived_impulse_ns']:.2f} | [{r['bracket_impulse_ns'][0]:.2f}, "
-                     f"{r['bracket_impulse_ns'][1]:.2f}] |")
+                     f"{r['bracket_impulse_ns'][1]:.2f}] | {r.get('monotonic', 'not checked')} |")
+    if rt_runs:
+        L += realtime_section(rt_runs)
     L += ["", "Reproduce: `tools/scenario/reproduce.sh` (every run above, then this file). Runs with "
           "video render in the loop, so their wall time and RTF are lower.", ""]
     tmp = a.out + ".tmp"
