@@ -10,6 +10,7 @@ usage: run_checks.py CHECK RUNNER BUILD SCENARIO OUTDIR PORT
   determinism  two runs give identical summary.json simulation fields (PORT and PORT+1)
   video        the run writes run.mp4 with frames (ffprobe) and passes
   interrupt    SIGINT mid-run: runner exits 2 and no process it started is left
+  interrupt_realtime  the same for a --realtime run (its stall witnesses too)
   realtime     --realtime run (SCHED_FIFO): completes (exit 0 or 1; falling is not a test
                failure on this shared VM) and summary.json holds the timing block with one
                STATE per simulated ms and the stall witnesses' verdict
@@ -87,23 +88,27 @@ def main():
         frames = int(r.stdout.strip() or 0)
         print(f"video: {mp4}: {frames} frames")
         return 0 if frames >= 60 else 1
-    if check == "interrupt":
+    if check in ("interrupt", "interrupt_realtime"):
+        rt = ["--realtime"] if check == "interrupt_realtime" else []
         p = subprocess.Popen([sys.executable, runner, scen, "--out", out, "--build", build, "--port",
-                              str(port), "--no-video", "--quiet"], stderr=subprocess.PIPE, text=True)
+                              str(port), "--no-video", "--quiet"] + rt, stderr=subprocess.PIPE, text=True)
         time.sleep(3.0)
         p.send_signal(signal.SIGINT)
         _o, err = p.communicate(timeout=30)
         print(err.strip())
-        prefix = f"SCN{p.pid}_"
+        # Our children carry the channel prefix (sim_bridge, rt_control, logger) or the
+        # output folder (the real-time stall witnesses) on their command lines.
+        marks = [f"SCN{p.pid}_".encode(), os.path.abspath(out).encode()]
         left = []
         for pid in os.listdir("/proc"):
             try:
                 with open(f"/proc/{pid}/cmdline", "rb") as f:
-                    if prefix.encode() in f.read():
-                        left.append(pid)
-            except OSError:
+                    cmd = f.read()
+                if any(m in cmd for m in marks) and int(pid) != os.getpid():
+                    left.append(pid)
+            except (OSError, ValueError):
                 pass
-        print(f"interrupt: runner exit {p.returncode}, processes left with prefix {prefix}: {left}")
+        print(f"{check}: runner exit {p.returncode}, processes left: {left}")
         return 0 if p.returncode == 2 and not left and "interrupted" in err else 1
     if check == "realtime":
         rc = run(out, port, extra=["--realtime", "--no-figures"])
