@@ -298,8 +298,13 @@ def _add_header(build, v, sim_sh, block, series):
     h = header_series(g)
     hb = [(k * h["step_time_s"], (k + 1) * h["step_time_s"]) for k in range(WINDOW_STEPS)]
     hsh = {k: _step_shapes(h["t"], h[k], hb) for k in ("cog_vx", "cog_z", "knee_qd", "knee_tau")}
+    level = [x for x in lib["gaits"] if abs(x["slope"]) < 1e-9]
+    boot = lambda x: "bootstrap" in x.get("status", "")  # noqa: E731
     block["controller_gait"] = {
         "status": "ok", "generator": lib.get("generator"), "mixed": g["mixed"],
+        "level_speeds_optimised": [x["target_speed"] for x in level if not boot(x)],
+        "level_speeds_bootstrap": [x["target_speed"] for x in level if boot(x)],
+        "looked_up_gaits_status": [x.get("status") for x in level if x["name"] in g["mixed"]],
         "weight": round(g["weight"], 4), "step_time_s": round(h["step_time_s"], 4),
         "rms_sim_minus_controller_gait": {k: _rms(np.concatenate(sim_sh[k]), np.concatenate(hsh[k]))
                                           for k in hsh}}

@@ -143,20 +143,30 @@ def ovs_rows(ovs):
               f"lag 2 {f3(e.get('lag2_rms'), ' J')}); from the step work: {f3(g(s, 'energy_period_steps'))}; "
               f"energy change per step in the window {f3(o.get('sim_energy_step_change_j'), ' J')}, "
               f"optimiser {f3(g(o, 'optimiser', 'energy_step_change_j'), ' J')}",
-              verdict(None if per is None else per == 2)))
+              period_verdict(per, g(s, "energy_period_steps"))))
     return r
 
 
+def period_verdict(wave, work):
+    """Both period tests agree, or say plainly that they do not."""
+    if wave is None and work is None:
+        return verdict(None)
+    if wave == work or None in (wave, work):
+        return verdict((wave or work) == 2)
+    return (f"**partly**: step work period {work}, total-energy waveform period {wave}")
+
+
 def gait_line(runs):
-    gens = sorted({g(s, "opt_vs_sim", "controller_gait", "generator") for _n, _d, s in runs
-                   if s is not None} - {None})
-    if not gens:
+    cg = [g(s, "opt_vs_sim", "controller_gait") for _n, _d, s in runs if s is not None]
+    cg = [c for c in cg if c and c.get("status") == "ok"]
+    if not cg:
         return "The gait library the controller ran is not recorded in these runs."
-    boot = any("bootstrap" in x.lower() for x in gens)
-    return (f"The controller ran the gait library `{'`, `'.join(gens)}` (`rt_control/gaitlib/"
-            "cosmos_gaitlib.h`, read back by `gaitlib_dump`)"
-            + (": BOOTSTRAP gaits, not optimised, so the claims about the optimised gait test the "
-               "stack as it is today." if boot else "."))
+    c = cg[0]
+    opt, boot = c.get("level_speeds_optimised"), c.get("level_speeds_bootstrap")
+    sp = lambda v: ", ".join(f"{x:.2f}" for x in v) if v else "none"  # noqa: E731
+    return (f"The controller ran the gait library `{c.get('generator')}` (`rt_control/gaitlib/"
+            "cosmos_gaitlib.h`, read back by `gaitlib_dump`). Level gaits from the optimiser at "
+            f"{sp(opt)} m/s; BOOTSTRAP (not optimised) gaits at {sp(boot)} m/s.")
 
 
 def notes(lv, sl):
@@ -172,13 +182,16 @@ def notes(lv, sl):
                  f"{f3(g(sl, 'fall_time_s'), ' s')} (tilt e-stop), before its first step. The same "
                  "happens standing only and on a 2 deg slope (runs `slope5_stand_only`, "
                  "`slope2_walk` below, if listed). So the slope claims are not measured.")
-    if g(lv, "energy_period_steps") == 1:
-        n.append("- Energy per step: the simulated step work shows no period-two pattern on the 1 m/s "
-                 f"plateau ({f3(g(lv, 'energy_period_steps_used'))} steps before the fall).")
-    gen = g(lv, "opt_vs_sim", "controller_gait", "generator") or ""
-    if "bootstrap" in gen.lower():
-        n.append("- These are the BOOTSTRAP gaits, not the optimiser's. The paper's claims about the "
-                 "optimised gait's CoP/CoG behaviour are about a different gait library.")
+    if g(lv, "sim_period_steps") == 1:
+        e = g(lv, "opt_vs_sim", "period_tests", "energy") or {}
+        n.append("- Fig. 15: on Case 1's 1 m/s plateau the simulated total energy repeats every step, "
+                 f"not every two (over {f3(e.get('steps'))} steps: lag-1 {f3(e.get('lag1_rms'), ' J')}, "
+                 f"lag-2 {f3(e.get('lag2_rms'), ' J')}); the step work says period "
+                 f"{f3(g(lv, 'energy_period_steps'))}.")
+    st = g(lv, "opt_vs_sim", "controller_gait", "looked_up_gaits_status") or []
+    if any("bootstrap" in x for x in st):
+        n.append("- At Case 1's top speed the controller looked up BOOTSTRAP gaits, not the "
+                 "optimiser's; the paper's claims about the optimised gait are about another library.")
     return n
 
 
