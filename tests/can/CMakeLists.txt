@@ -12,12 +12,18 @@ target_link_libraries(can_vmtest PRIVATE rtc_can)
 target_link_options(can_vmtest PRIVATE -static)
 target_compile_options(can_vmtest PRIVATE -Wall -Wextra)
 
+# Case 6 (rt_control --realtime --motors can on the emulated boards) gets its
+# IMU/F-T STATE from this publisher.
+add_executable(can_vm_state_pub vm/state_pub.c)
+target_link_libraries(can_vm_state_pub PRIVATE cosmos_lcm_c)
+target_compile_options(can_vm_state_pub PRIVATE -Wall -Wextra)
+
 # Case 5 (the MuJoCo robot, sim_bridge as the CAN motors, rt_control --motors can) needs
 # sim_bridge; without it the VM runs cases 1-4 and says so.
 set(_robot_args)
 if(TARGET sim_bridge)
   set(_robot_args --sim-bridge $<TARGET_FILE:sim_bridge> --rt-control $<TARGET_FILE:rt_control>
-      --models ${COSMOS_MODEL_DIR})
+      --state-pub $<TARGET_FILE:can_vm_state_pub> --models ${COSMOS_MODEL_DIR})
 else()
   message(WARNING "can_vm: sim_bridge target missing: VM case 5 (robot over vcan) NOT run")
 endif()
@@ -25,7 +31,7 @@ add_test(NAME can_vm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vm/run_vm_test.sh
           --cache ${CMAKE_BINARY_DIR}/can_vm_cache
           --emu $<TARGET_FILE:mit_motor_emu> --vmtest $<TARGET_FILE:can_vmtest> ${_robot_args})
-# RUN_SERIAL: TCG is CPU-bound and the 1 kHz cases need the two cores.
+# RUN_SERIAL: TCG is CPU-bound; the real-time cases need all the CPU they can get.
 set_tests_properties(can_vm PROPERTIES LABELS "vm;can" SKIP_RETURN_CODE 77
                      TIMEOUT 900 RUN_SERIAL TRUE)
 

@@ -79,6 +79,28 @@ struct FakeBus {
 
   static void Close(void *c, int fd) { Self(c)->buses.at(fd).open = false; }
 
+  // Batched variants (sendmmsg/recvmmsg semantics) built on the per-frame ones.
+  static int SendMany(void *c, int fd, const can_frame *f, int n) {
+    int k = 0;
+    for (; k < n; ++k) {
+      int r = Send(c, fd, &f[k]);
+      if (r < 0) return k ? k : r;
+    }
+    return k;
+  }
+
+  static int RecvMany(void *c, int fd, can_frame *f, uint8_t *bad, int max, uint32_t *drops) {
+    int k = 0;
+    for (; k < max; ++k) {
+      int r = Recv(c, fd, &f[k], drops);
+      if (r == -EMSGSIZE) { bad[k] = 1; continue; }
+      if (r < 0) return k ? k : r;
+      if (r == 0) break;
+      bad[k] = 0;
+    }
+    return k;
+  }
+
   can_frame Reply(int id) {
     mitcan_reply r{};
     r.id = static_cast<uint8_t>(id);
@@ -101,4 +123,7 @@ struct FakeBus {
 };
 
 inline const rtc_can_ops kFakeOps = {FakeBus::Open, FakeBus::Send,
-                                     FakeBus::Recv, FakeBus::Close};
+                                     FakeBus::Recv, FakeBus::Close, nullptr, nullptr};
+inline const rtc_can_ops kFakeOpsBatched = {FakeBus::Open,  FakeBus::Send,
+                                            FakeBus::Recv,  FakeBus::Close,
+                                            FakeBus::SendMany, FakeBus::RecvMany};

@@ -34,7 +34,7 @@ static int f_recv(void *c, int fd, struct can_frame *f, uint32_t *drops) {
   return 1;
 }
 static void f_close(void *c, int fd) { (void)c; (void)fd; }
-static const rtc_can_ops k_ops = {f_open, f_send, f_recv, f_close};
+static const rtc_can_ops k_ops = {f_open, f_send, f_recv, f_close, NULL, NULL};
 
 static void check_parse(const uint8_t *d, size_t len) {
   for (int a = 0; a < MITCAN_NUM_ACTUATORS; ++a) {

@@ -33,11 +33,14 @@ rtc_can_cfg TenMotorsFourBuses() {
   return c;
 }
 
-class RtcCanTest : public ::testing::Test {
+// Every driver test runs twice: per-frame socket calls and batched ones
+// (sendmmsg/recvmmsg), which the real SocketCAN ops use.
+class RtcCanTest : public ::testing::TestWithParam<bool> {
  protected:
   void SetUp() override {
     cfg = TenMotorsFourBuses();
-    ASSERT_EQ(rtc_can_init(&d, &cfg, &kFakeOps, &bus, msg, sizeof msg), RTC_CAN_OK) << msg;
+    const rtc_can_ops *ops = GetParam() ? &kFakeOpsBatched : &kFakeOps;
+    ASSERT_EQ(rtc_can_init(&d, &cfg, ops, &bus, msg, sizeof msg), RTC_CAN_OK) << msg;
   }
   void TearDown() override { rtc_can_close(&d); }
   void Enable() {
@@ -147,7 +150,7 @@ TEST(RtcCanConfigTest, OpenFailureClosesEarlierSockets) {
   EXPECT_NE(std::string(m).find("not supported"), std::string::npos) << m;
 }
 
-TEST_F(RtcCanTest, InstallsFiltersForMasterAndMotorIdsAndAllErrors) {
+TEST_P(RtcCanTest, InstallsFiltersForMasterAndMotorIdsAndAllErrors) {
   ASSERT_EQ(bus.buses.size(), 4u);
   const auto &f = bus.buses[1].filters;  // motors 4, 5, 6
   ASSERT_EQ(f.size(), 4u);
@@ -158,7 +161,7 @@ TEST_F(RtcCanTest, InstallsFiltersForMasterAndMotorIdsAndAllErrors) {
   EXPECT_EQ(bus.buses[1].err_mask, CAN_ERR_MASK);
 }
 
-TEST_F(RtcCanTest, SendsNothingUntilEnabledThenEnterFrameThenCommands) {
+TEST_P(RtcCanTest, SendsNothingUntilEnabledThenEnterFrameThenCommands) {
   Tick();
   for (auto &b : bus.buses) EXPECT_TRUE(b.tx.empty());
   Enable();
@@ -178,7 +181,7 @@ TEST_F(RtcCanTest, SendsNothingUntilEnabledThenEnterFrameThenCommands) {
   EXPECT_EQ(bus.buses[0].tx.size(), 6u);  // one frame per motor per tick
 }
 
-TEST_F(RtcCanTest, MatchesRepliesToMotorsById) {
+TEST_P(RtcCanTest, MatchesRepliesToMotorsById) {
   for (int i = 1; i <= 10; ++i) bus.pos[i] = -0.5 * i;
   Enable();
   Tick();
@@ -192,7 +195,7 @@ TEST_F(RtcCanTest, MatchesRepliesToMotorsById) {
   EXPECT_EQ(rtc_can_outstanding(&d), 10u);  // the last tick's replies are due
 }
 
-TEST_F(RtcCanTest, MissingReplyLatchesFaultWithinThreeTicksAndZeroesAllTorques) {
+TEST_P(RtcCanTest, MissingReplyLatchesFaultWithinThreeTicksAndZeroesAllTorques) {
   Enable();
   for (int k = 0; k < 5; ++k) ASSERT_EQ(Tick(), 0u);
   bus.silent.insert(5);  // motor index 4 stops answering from this command on
@@ -213,7 +216,7 @@ TEST_F(RtcCanTest, MissingReplyLatchesFaultWithinThreeTicksAndZeroesAllTorques) 
   for (int i = 0; i < 10; ++i) EXPECT_TRUE(IsZeroTorque(LastTx(i), i)) << i;
 }
 
-TEST_F(RtcCanTest, ToleratesOneLateReplyBelowTheMissLimit) {
+TEST_P(RtcCanTest, ToleratesOneLateReplyBelowTheMissLimit) {
   Enable();
   Tick();
   bus.silent.insert(2);
@@ -225,7 +228,7 @@ TEST_F(RtcCanTest, ToleratesOneLateReplyBelowTheMissLimit) {
   EXPECT_EQ(d.motor[1].miss, 0u);
 }
 
-TEST_F(RtcCanTest, RepliesReadBetweenTicksCountForTheNextTick) {
+TEST_P(RtcCanTest, RepliesReadBetweenTicksCountForTheNextTick) {
   Enable();
   Tick();
   EXPECT_EQ(rtc_can_receive(&d), 0);  // the fake answers at once
@@ -238,7 +241,7 @@ TEST_F(RtcCanTest, RepliesReadBetweenTicksCountForTheNextTick) {
   EXPECT_EQ(rtc_can_fd(&d, 4), -1);
 }
 
-TEST_F(RtcCanTest, BusOffErrorFramePutsDriverInSafeState) {
+TEST_P(RtcCanTest, BusOffErrorFramePutsDriverInSafeState) {
   Enable();
   Tick();
   bus.buses[2].rx.push_back(FakeBus::Frame(CAN_ERR_FLAG | CAN_ERR_BUSOFF, {0, 0, 0, 0, 0, 0, 0, 0}));
@@ -249,7 +252,7 @@ TEST_F(RtcCanTest, BusOffErrorFramePutsDriverInSafeState) {
   for (int i = 0; i < 10; ++i) EXPECT_TRUE(IsZeroTorque(LastTx(i), i)) << i;
 }
 
-TEST_F(RtcCanTest, ControllerWarningWarnsButPassiveStateFaults) {
+TEST_P(RtcCanTest, ControllerWarningWarnsButPassiveStateFaults) {
   Enable();
   bus.buses[0].rx.push_back(FakeBus::Frame(CAN_ERR_FLAG | CAN_ERR_CRTL, {0, CAN_ERR_CRTL_RX_WARNING, 0, 0, 0, 0, 0, 0}));
   bus.buses[0].rx.push_back(FakeBus::Frame(CAN_ERR_FLAG | CAN_ERR_ACK, {0, 0, 0, 0, 0, 0, 0, 0}));
@@ -260,7 +263,7 @@ TEST_F(RtcCanTest, ControllerWarningWarnsButPassiveStateFaults) {
   EXPECT_EQ(Tick(), static_cast<uint32_t>(RTC_CAN_FAULT_CONTROLLER));
 }
 
-TEST_F(RtcCanTest, IgnoresAndCountsMalformedFramesWithoutAffectingControl) {
+TEST_P(RtcCanTest, IgnoresAndCountsMalformedFramesWithoutAffectingControl) {
   Enable();
   Tick();
   auto &rx = bus.buses[1].rx;
@@ -284,7 +287,7 @@ TEST_F(RtcCanTest, IgnoresAndCountsMalformedFramesWithoutAffectingControl) {
   EXPECT_FALSE(IsZeroTorque(LastTx(4), 4));
 }
 
-TEST_F(RtcCanTest, RepliesOnTheMotorsOwnIdAreAccepted) {
+TEST_P(RtcCanTest, RepliesOnTheMotorsOwnIdAreAccepted) {
   Enable();
   bus.auto_reply = false;
   Tick();
@@ -296,7 +299,7 @@ TEST_F(RtcCanTest, RepliesOnTheMotorsOwnIdAreAccepted) {
   EXPECT_EQ(d.bus[1].st.rx_unknown, 0u);
 }
 
-TEST_F(RtcCanTest, NonFiniteTorqueLatchesBadInputAndZeroesAll) {
+TEST_P(RtcCanTest, NonFiniteTorqueLatchesBadInputAndZeroesAll) {
   Enable();
   tau[6] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(Tick(), static_cast<uint32_t>(RTC_CAN_FAULT_BAD_INPUT));
@@ -304,7 +307,7 @@ TEST_F(RtcCanTest, NonFiniteTorqueLatchesBadInputAndZeroesAll) {
   for (int i = 0; i < 10; ++i) EXPECT_TRUE(IsZeroTorque(LastTx(i), i)) << i;
 }
 
-TEST_F(RtcCanTest, ResetClearsLatchedFaults) {
+TEST_P(RtcCanTest, ResetClearsLatchedFaults) {
   Enable();
   bus.buses[0].rx.push_back(FakeBus::Frame(CAN_ERR_FLAG | CAN_ERR_BUSOFF, {0, 0, 0, 0, 0, 0, 0, 0}));
   EXPECT_NE(Tick(), 0u);
@@ -314,7 +317,7 @@ TEST_F(RtcCanTest, ResetClearsLatchedFaults) {
   EXPECT_FALSE(IsZeroTorque(LastTx(0), 0));
 }
 
-TEST_F(RtcCanTest, MotorErrorCodeInReplyLatchesFault) {
+TEST_P(RtcCanTest, MotorErrorCodeInReplyLatchesFault) {
   rtc_can_close(&d);
   for (int i = 0; i < 10; ++i) cfg.motor[i].reply_len = 8;
   cfg.rate_hz = 500.0;
@@ -329,7 +332,7 @@ TEST_F(RtcCanTest, MotorErrorCodeInReplyLatchesFault) {
   EXPECT_EQ(meas[0].error, MITCAN_ERR_OVER_TEMP);
 }
 
-TEST_F(RtcCanTest, CountsKernelDropsAndSendFailures) {
+TEST_P(RtcCanTest, CountsKernelDropsAndSendFailures) {
   Enable();
   bus.buses[3].drops = 17;
   bus.buses[2].send_error = -ENOBUFS;
@@ -342,13 +345,13 @@ TEST_F(RtcCanTest, CountsKernelDropsAndSendFailures) {
   EXPECT_TRUE(Tick() & RTC_CAN_FAULT_SEND);
 }
 
-TEST_F(RtcCanTest, RecvErrorLatchesFault) {
+TEST_P(RtcCanTest, RecvErrorLatchesFault) {
   Enable();
   bus.buses[0].rx_errors.push_back(-ENETDOWN);
   EXPECT_TRUE(Tick() & RTC_CAN_FAULT_RECV);
 }
 
-TEST_F(RtcCanTest, ZeroIsRefusedWhileEnabledAndSentWhenDisabled) {
+TEST_P(RtcCanTest, ZeroIsRefusedWhileEnabledAndSentWhenDisabled) {
   Enable();
   EXPECT_EQ(rtc_can_request_seq(&d, RTC_CAN_REQ_ZERO), RTC_CAN_ESTATE);
   ASSERT_EQ(rtc_can_request_seq(&d, RTC_CAN_REQ_DISABLE), RTC_CAN_OK);
@@ -363,6 +366,11 @@ TEST_F(RtcCanTest, ZeroIsRefusedWhileEnabledAndSentWhenDisabled) {
   EXPECT_EQ(bus.buses[0].tx.size(), n);
   EXPECT_EQ(rtc_can_outstanding(&d), 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(SocketCalls, RtcCanTest, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool> &i) {
+                           return i.param ? std::string("Batched") : std::string("PerFrame");
+                         });
 
 TEST(RtcCanErrorTest, DecodesOnlyErrorFrames) {
   rtc_can_bus_error e;

@@ -30,6 +30,7 @@ extern "C" {
 #define RTC_CAN_MAX_MOTORS 16
 #define RTC_CAN_IFNAMSIZ 16       /* = IFNAMSIZ, including the NUL */
 #define RTC_CAN_RX_BUDGET 64      /* frames read per bus per tick at most */
+#define RTC_CAN_RX_BATCH 16       /* frames per recv_many call */
 #define RTC_CAN_MAX_LOAD 0.80     /* bus-load limit, fraction of bitrate */
 #define RTC_CAN_DEFAULT_MISS_TICKS 3
 
@@ -86,6 +87,16 @@ typedef struct {
    * the socket's cumulative kernel drop count when the kernel reports it. */
   int (*recv)(void *ctx, int fd, struct can_frame *frame, uint32_t *drops);
   void (*close)(void *ctx, int fd);
+  /* Optional (NULL: the driver calls send/recv per frame). Batches cost one
+   * syscall per bus and tick (sendmmsg/recvmmsg).
+   * send_many writes frames[0..n-1] in order: returns how many were written
+   * (>= 1), or -errno if the first one failed.
+   * recv_many reads up to max frames without blocking: returns how many (0:
+   * nothing pending) or -errno; bad_size[k] = 1 marks a read of the wrong
+   * size; *drops as for recv. */
+  int (*send_many)(void *ctx, int fd, const struct can_frame *frames, int n);
+  int (*recv_many)(void *ctx, int fd, struct can_frame *frames, uint8_t *bad_size,
+                   int max, uint32_t *drops);
 } rtc_can_ops;
 
 /* The real SocketCAN implementation (rtc_can_socket.c). */

@@ -293,21 +293,50 @@ static void on_frame(rtc_can *d, int b, const struct can_frame *f) {
   on_reply(d, b, f);
 }
 
-static void receive_bus(rtc_can *d, int b) {
+static void note_drops(rtc_can *d, rtc_can_bus *bus, uint32_t drops) {
+  if (drops == bus->st.kernel_drops) return;
+  bus->st.kernel_drops = drops;
+  d->warns |= RTC_CAN_WARN_KERNEL_DROP;
+}
+
+/* Per-frame receive: up to RTC_CAN_RX_BUDGET frames. */
+static void receive_bus_each(rtc_can *d, int b) {
   rtc_can_bus *bus = &d->bus[b];
   for (int k = 0; k < RTC_CAN_RX_BUDGET; ++k) {
     struct can_frame f;
     uint32_t drops = bus->st.kernel_drops;
     int r = d->ops->recv(d->ops_ctx, bus->fd, &f, &drops);
-    if (drops != bus->st.kernel_drops) {
-      bus->st.kernel_drops = drops;
-      d->warns |= RTC_CAN_WARN_KERNEL_DROP;
-    }
+    note_drops(d, bus, drops);
     if (r == 0) return;
     if (r == -EMSGSIZE) { ++bus->st.rx; ++bus->st.rx_malformed; continue; }
     if (r < 0) { d->faults |= RTC_CAN_FAULT_RECV; return; }
     on_frame(d, b, &f);
   }
+}
+
+/* Batched receive: RTC_CAN_RX_BATCH frames per call, same budget. */
+static void receive_bus_many(rtc_can *d, int b) {
+  rtc_can_bus *bus = &d->bus[b];
+  struct can_frame f[RTC_CAN_RX_BATCH];
+  uint8_t bad[RTC_CAN_RX_BATCH];
+  for (int got = 0; got < RTC_CAN_RX_BUDGET;) {
+    uint32_t drops = bus->st.kernel_drops;
+    int r = d->ops->recv_many(d->ops_ctx, bus->fd, f, bad, RTC_CAN_RX_BATCH, &drops);
+    note_drops(d, bus, drops);
+    if (r < 0) { d->faults |= RTC_CAN_FAULT_RECV; return; }
+    if (r > RTC_CAN_RX_BATCH) r = RTC_CAN_RX_BATCH;
+    for (int k = 0; k < r; ++k) {
+      if (bad[k]) { ++bus->st.rx; ++bus->st.rx_malformed; }
+      else on_frame(d, b, &f[k]);
+    }
+    got += r;
+    if (r < RTC_CAN_RX_BATCH) return;
+  }
+}
+
+static void receive_bus(rtc_can *d, int b) {
+  if (d->ops->recv_many) receive_bus_many(d, b);
+  else receive_bus_each(d, b);
 }
 
 static void supervise(rtc_can *d) {
@@ -343,24 +372,54 @@ static void build_commands(rtc_can *d, const double *tau, const double *q,
   }
 }
 
-static void send_all(rtc_can *d, uint8_t data[][MITCAN_CMD_LEN]) {
-  for (int i = 0; i < d->cfg.n_motors; ++i) {
-    rtc_can_bus *bus = &d->bus[d->cfg.motor[i].bus];
-    struct can_frame f;
-    memset(&f, 0, sizeof f);
-    f.can_id = d->cfg.motor[i].id;
-    f.can_dlc = MITCAN_CMD_LEN;
-    memcpy(f.data, data[i], MITCAN_CMD_LEN);
-    int r = d->ops->send(d->ops_ctx, bus->fd, &f);
-    if (r == 0) {
-      ++bus->st.tx;
-      ++d->motor[i].st.tx_cmd;
-      if (d->motor[i].outstanding++ == 0) d->motor[i].oldest_tick = d->tick;
+static void sent_ok(rtc_can *d, rtc_can_bus *bus, int i) {
+  ++bus->st.tx;
+  ++d->motor[i].st.tx_cmd;
+  if (d->motor[i].outstanding++ == 0) d->motor[i].oldest_tick = d->tick;
+}
+
+static void sent_fail(rtc_can *d, rtc_can_bus *bus, int err) {
+  ++bus->st.tx_fail;
+  if (err == -EAGAIN || err == -ENOBUFS) d->warns |= RTC_CAN_WARN_TX_FULL;
+  else d->faults |= RTC_CAN_FAULT_SEND;
+}
+
+/* Writes n frames of bus b (motors idx[]): one call per frame, or batches;
+ * a failed frame is counted and the rest are still tried. */
+static void send_bus(rtc_can *d, int b, const struct can_frame *f, const int *idx, int n) {
+  rtc_can_bus *bus = &d->bus[b];
+  for (int k = 0; k < n;) {
+    int r;
+    if (d->ops->send_many) {
+      r = d->ops->send_many(d->ops_ctx, bus->fd, f + k, n - k);
+    } else {
+      r = d->ops->send(d->ops_ctx, bus->fd, f + k);
+      r = r == 0 ? 1 : r;
+    }
+    if (r <= 0) {
+      sent_fail(d, bus, r < 0 ? r : -EIO);
+      ++k;
       continue;
     }
-    ++bus->st.tx_fail;
-    if (r == -EAGAIN || r == -ENOBUFS) d->warns |= RTC_CAN_WARN_TX_FULL;
-    else d->faults |= RTC_CAN_FAULT_SEND;
+    if (r > n - k) r = n - k;
+    for (int j = 0; j < r; ++j) sent_ok(d, bus, idx[k + j]);
+    k += r;
+  }
+}
+
+static void send_all(rtc_can *d, uint8_t data[][MITCAN_CMD_LEN]) {
+  for (int b = 0; b < d->cfg.n_buses; ++b) {
+    struct can_frame f[RTC_CAN_MAX_MOTORS];
+    int idx[RTC_CAN_MAX_MOTORS], n = 0;
+    for (int i = 0; i < d->cfg.n_motors; ++i) {
+      if (d->cfg.motor[i].bus != b) continue;
+      memset(&f[n], 0, sizeof f[n]);
+      f[n].can_id = d->cfg.motor[i].id;
+      f[n].can_dlc = MITCAN_CMD_LEN;
+      memcpy(f[n].data, data[i], MITCAN_CMD_LEN);
+      idx[n++] = i;
+    }
+    if (n) send_bus(d, b, f, idx, n);
   }
 }
 

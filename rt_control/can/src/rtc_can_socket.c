@@ -90,9 +90,58 @@ static int sc_recv(void *ctx, int fd, struct can_frame *f, uint32_t *drops) {
   return 1;
 }
 
+static int sc_send_many(void *ctx, int fd, const struct can_frame *f, int n) {
+  (void)ctx;
+  struct mmsghdr mm[RTC_CAN_MAX_MOTORS];
+  struct iovec iov[RTC_CAN_MAX_MOTORS];
+  if (n > RTC_CAN_MAX_MOTORS) n = RTC_CAN_MAX_MOTORS;
+  memset(mm, 0, sizeof mm[0] * (size_t)n);
+  for (int k = 0; k < n; ++k) {
+    iov[k].iov_base = (void *)&f[k];
+    iov[k].iov_len = sizeof f[k];
+    mm[k].msg_hdr.msg_iov = &iov[k];
+    mm[k].msg_hdr.msg_iovlen = 1;
+  }
+  int r = sendmmsg(fd, mm, (unsigned)n, MSG_DONTWAIT);
+  return r < 0 ? -errno : r;
+}
+
+/* recvmmsg with one SO_RXQ_OVFL control buffer per frame; the last one that
+ * carries the counter wins (it is cumulative). */
+static int sc_recv_many(void *ctx, int fd, struct can_frame *f, uint8_t *bad, int max,
+                        uint32_t *drops) {
+  (void)ctx;
+  struct mmsghdr mm[RTC_CAN_RX_BATCH];
+  struct iovec iov[RTC_CAN_RX_BATCH];
+  char ctrl[RTC_CAN_RX_BATCH][CMSG_SPACE(sizeof(uint32_t))];
+  if (max > RTC_CAN_RX_BATCH) max = RTC_CAN_RX_BATCH;
+  memset(mm, 0, sizeof mm[0] * (size_t)max);
+  for (int k = 0; k < max; ++k) {
+    iov[k].iov_base = &f[k];
+    iov[k].iov_len = sizeof f[k];
+    mm[k].msg_hdr.msg_iov = &iov[k];
+    mm[k].msg_hdr.msg_iovlen = 1;
+    mm[k].msg_hdr.msg_control = ctrl[k];
+    mm[k].msg_hdr.msg_controllen = sizeof ctrl[k];
+  }
+  int r = recvmmsg(fd, mm, (unsigned)max, MSG_DONTWAIT, NULL);
+  if (r < 0) return (errno == EAGAIN || errno == EWOULDBLOCK) ? 0 : -errno;
+  for (int k = 0; k < r; ++k) {
+    struct msghdr *h = &mm[k].msg_hdr;
+    for (struct cmsghdr *c = CMSG_FIRSTHDR(h); c; c = CMSG_NXTHDR(h, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+        memcpy(drops, CMSG_DATA(c), sizeof *drops);
+      }
+    }
+    bad[k] = mm[k].msg_len != CAN_MTU || (h->msg_flags & MSG_TRUNC);
+  }
+  return r;
+}
+
 static void sc_close(void *ctx, int fd) {
   (void)ctx;
   close(fd);
 }
 
-const rtc_can_ops rtc_can_socketcan_ops = {sc_open, sc_send, sc_recv, sc_close};
+const rtc_can_ops rtc_can_socketcan_ops = {sc_open, sc_send, sc_recv, sc_close,
+                                           sc_send_many, sc_recv_many};

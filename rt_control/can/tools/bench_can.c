@@ -78,7 +78,7 @@ static int m_recv(void *c, int fd, struct can_frame *f, uint32_t *drops) {
   return 1;
 }
 static void m_close(void *c, int fd) { (void)c; (void)fd; }
-static const rtc_can_ops k_mem = {m_open, m_send, m_recv, m_close};
+static const rtc_can_ops k_mem = {m_open, m_send, m_recv, m_close, NULL, NULL};
 
 static void bench_driver(double *s, long n) {
   static rtc_can d;

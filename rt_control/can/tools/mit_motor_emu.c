@@ -1,4 +1,6 @@
-/* mit_motor_emu: emulates N MIT-mode motor drivers on one CAN interface.
+/* mit_motor_emu: emulates N MIT-mode motor drivers on one or more CAN
+ * interfaces (a test rig with one board per motor; several buses in one
+ * process cost the VM test fewer context switches).
  *
  * Like the mini-cheetah firmware it sends exactly one reply per command or
  * special frame it receives (reply CAN id = master id, motor id in data[0]),
@@ -9,7 +11,11 @@
  * For fault tests one motor can be made silent after it has received a given
  * number of frames (--silent-id, --silent-after).
  *
- * usage: mit_motor_emu --if IFACE --ids 1,2,3 [--type cosmos] [--reply-len 6]
+ * Each wake-up drains every pending frame of a bus (recvmmsg) and sends the
+ * replies in one sendmmsg, in the order the commands came.
+ *
+ * usage: mit_motor_emu --if IFACE --ids 1,2,3 [--if IFACE2 --ids 4,5 ...]
+ *        [--type cosmos] [--reply-len 6]
  *        [--master-id 0] [--silent-id ID --silent-after N] [--seconds S]
  *        [--ready-file PATH]   (created once the socket is bound)
  * Exits 0 on SIGTERM/SIGINT or after S seconds, printing one summary line. */
@@ -31,9 +37,12 @@
 #include "mitcan.h"
 
 #define EMU_MAX 32
+#define EMU_BUSES 8
+#define EMU_BATCH 32 /* frames read per recvmmsg */
 
 typedef struct {
   int id;
+  int bus;
   int enabled;
   mitcan_cmd cmd;
   double q, qd, tau;
@@ -42,8 +51,10 @@ typedef struct {
 } emu_motor;
 
 typedef struct {
-  const char *ifname;
-  const char *ready_file; /* created once the socket is bound */
+  const char *ifname[EMU_BUSES];
+  int fd[EMU_BUSES];
+  int n_buses;
+  const char *ready_file; /* created once the sockets are bound */
   emu_motor m[EMU_MAX];
   int n;
   const mitcan_range *r;
@@ -75,7 +86,8 @@ static int parse_ids(emu *e, const char *s) {
   for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
     char *end;
     long v = strtol(tok, &end, 0);
-    if (*end || v < 1 || v > 0x7FF || e->n >= EMU_MAX) return -1;
+    if (*end || v < 1 || v > 0x7FF || e->n >= EMU_MAX || e->n_buses < 1) return -1;
+    e->m[e->n].bus = e->n_buses - 1;
     e->m[e->n++].id = (int)v;
   }
   return e->n > 0 ? 0 : -1;
@@ -87,7 +99,10 @@ static int parse_args(emu *e, int argc, char **argv) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     if (!v) return -1;
     ++i;
-    if (!strcmp(a, "--if")) e->ifname = v;
+    if (!strcmp(a, "--if")) {
+      if (e->n_buses >= EMU_BUSES) return -1;
+      e->ifname[e->n_buses++] = v;
+    }
     else if (!strcmp(a, "--ids")) { if (parse_ids(e, v)) return -1; }
     else if (!strcmp(a, "--type")) { if (mitcan_range_find(v, &type)) return -1; }
     else if (!strcmp(a, "--reply-len")) e->reply_len = atoi(v);
@@ -100,26 +115,33 @@ static int parse_args(emu *e, int argc, char **argv) {
   }
   e->r = mitcan_range_get(type);
   if (!e->reply_len) e->reply_len = e->r->reply_len;
-  if (!e->ifname || !e->n || e->reply_len < 6 || e->reply_len > 8) return -1;
+  if (!e->n_buses || !e->n || e->reply_len < 6 || e->reply_len > 8) return -1;
+  for (int b = 0; b < e->n_buses; ++b) {
+    int k = 0;
+    for (int i = 0; i < e->n; ++i) k += e->m[i].bus == b;
+    if (!k) return -1; /* every --if needs its --ids */
+  }
   return 0;
 }
 
-static int open_bus(const emu *e) {
-  int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+static int open_bus(const emu *e, int b) {
+  int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK, CAN_RAW);
   if (fd < 0) { perror("mit_motor_emu: socket(PF_CAN)"); return -1; }
   struct can_filter f[EMU_MAX];
+  int nf = 0;
   for (int i = 0; i < e->n; ++i) {
-    f[i].can_id = (canid_t)e->m[i].id;
-    f[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
+    if (e->m[i].bus != b) continue;
+    f[nf].can_id = (canid_t)e->m[i].id;
+    f[nf++].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
   }
   if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, f,
-                 (socklen_t)(e->n * (int)sizeof f[0])) < 0) {
+                 (socklen_t)(nf * (int)sizeof f[0])) < 0) {
     perror("mit_motor_emu: setsockopt(CAN_RAW_FILTER)");
     return -1;
   }
   struct sockaddr_can addr = {0};
   addr.can_family = AF_CAN;
-  addr.can_ifindex = (int)if_nametoindex(e->ifname);
+  addr.can_ifindex = (int)if_nametoindex(e->ifname[b]);
   if (!addr.can_ifindex) { perror("mit_motor_emu: if_nametoindex"); return -1; }
   if (bind(fd, (struct sockaddr *)&addr, sizeof addr) < 0) {
     perror("mit_motor_emu: bind");
@@ -149,7 +171,7 @@ static void on_frame(const emu *e, emu_motor *m, const struct can_frame *f) {
   else if (m->enabled) (void)mitcan_unpack_cmd(e->r, f->data, f->can_dlc, &m->cmd);
 }
 
-static int send_reply(const emu *e, int fd, emu_motor *m) {
+static void make_reply(const emu *e, emu_motor *m, struct can_frame *f) {
   mitcan_reply rep = {0};
   rep.id = (uint8_t)m->id;
   rep.len = (uint8_t)e->reply_len;
@@ -158,50 +180,83 @@ static int send_reply(const emu *e, int fd, emu_motor *m) {
   rep.t = m->tau;
   rep.vbus = 48.0;
   rep.temp_c = 30;
-  struct can_frame f;
-  memset(&f, 0, sizeof f);
-  f.can_id = (canid_t)e->master_id;
-  f.can_dlc = (uint8_t)mitcan_pack_reply(e->r, &rep, f.data);
-  if (write(fd, &f, sizeof f) != (ssize_t)sizeof f) return -1;
-  ++m->tx;
-  return 0;
+  memset(f, 0, sizeof *f);
+  f->can_id = (canid_t)e->master_id;
+  f->can_dlc = (uint8_t)mitcan_pack_reply(e->r, &rep, f->data);
 }
 
-static emu_motor *find(emu *e, canid_t id) {
+static emu_motor *find(emu *e, int b, canid_t id) {
   for (int i = 0; i < e->n; ++i) {
-    if ((canid_t)e->m[i].id == id) return &e->m[i];
+    if (e->m[i].bus == b && (canid_t)e->m[i].id == id) return &e->m[i];
   }
   return NULL;
 }
 
-static void handle(emu *e, int fd, const struct can_frame *f) {
-  emu_motor *m = find(e, f->can_id & CAN_SFF_MASK);
-  if (!m || f->can_dlc != MITCAN_CMD_LEN) return; /* firmware: commands only */
+/* One received frame; returns 1 and fills *reply if the motor answers. */
+static int handle(emu *e, int b, const struct can_frame *f, struct can_frame *reply) {
+  emu_motor *m = find(e, b, f->can_id & CAN_SFF_MASK);
+  if (!m || f->can_dlc != MITCAN_CMD_LEN) return 0; /* firmware: commands only */
   double t = now_s(), dt = fmin(t - m->last_t, 0.01);
   m->last_t = t;
   step_model(e, m, dt);
   on_frame(e, m, f);
   ++m->rx;
-  if (m->id == e->silent_id && m->rx > e->silent_after) return;
-  if (send_reply(e, fd, m) < 0) perror("mit_motor_emu: write");
+  if (m->id == e->silent_id && m->rx > e->silent_after) return 0;
+  make_reply(e, m, reply);
+  ++m->tx;
+  return 1;
+}
+
+/* Drains bus b and answers every command in one sendmmsg. */
+static int serve_bus(emu *e, int b) {
+  static struct can_frame in[EMU_BATCH], out[EMU_BATCH];
+  static struct iovec iv_in[EMU_BATCH], iv_out[EMU_BATCH];
+  static struct mmsghdr mm_in[EMU_BATCH], mm_out[EMU_BATCH];
+  for (;;) {
+    for (int k = 0; k < EMU_BATCH; ++k) {
+      iv_in[k] = (struct iovec){&in[k], sizeof in[k]};
+      memset(&mm_in[k], 0, sizeof mm_in[k]);
+      mm_in[k].msg_hdr.msg_iov = &iv_in[k];
+      mm_in[k].msg_hdr.msg_iovlen = 1;
+    }
+    int n = recvmmsg(e->fd[b], mm_in, EMU_BATCH, MSG_DONTWAIT, NULL);
+    if (n < 0) return (errno == EAGAIN || errno == EINTR) ? 0 : -1;
+    int r = 0;
+    for (int k = 0; k < n; ++k) {
+      if (mm_in[k].msg_len != sizeof in[k] || !handle(e, b, &in[k], &out[r])) continue;
+      iv_out[r] = (struct iovec){&out[r], sizeof out[r]};
+      memset(&mm_out[r], 0, sizeof mm_out[r]);
+      mm_out[r].msg_hdr.msg_iov = &iv_out[r];
+      mm_out[r].msg_hdr.msg_iovlen = 1;
+      ++r;
+    }
+    for (int sent = 0; sent < r;) {
+      int w = sendmmsg(e->fd[b], mm_out + sent, (unsigned)(r - sent), 0);
+      if (w <= 0) { perror("mit_motor_emu: sendmmsg"); break; }
+      sent += w;
+    }
+    if (n < EMU_BATCH) return 0;
+  }
 }
 
 static void summary(const emu *e) {
   long rx = 0, tx = 0;
   for (int i = 0; i < e->n; ++i) { rx += e->m[i].rx; tx += e->m[i].tx; }
-  printf("mit_motor_emu %s: %d motors, rx %ld, tx %ld\n", e->ifname, e->n, rx, tx);
+  printf("mit_motor_emu %s%s: %d motors, rx %ld, tx %ld\n", e->ifname[0],
+         e->n_buses > 1 ? " and more" : "", e->n, rx, tx);
   fflush(stdout);
 }
 
 int main(int argc, char **argv) {
   static emu e = {.silent_id = -1, .inertia = 0.05, .damping = 0.5};
   if (parse_args(&e, argc, argv)) {
-    return die("usage: --if IFACE --ids 1,2,3 [--type NAME] [--reply-len 6|7|8] "
+    return die("usage: --if IFACE --ids 1,2,3 [--if IFACE --ids ...] [--type NAME] [--reply-len 6|7|8] "
                "[--master-id ID] [--silent-id ID --silent-after N] [--seconds S] "
                "[--ready-file PATH]");
   }
-  int fd = open_bus(&e);
-  if (fd < 0) return 1;
+  for (int b = 0; b < e.n_buses; ++b) {
+    if ((e.fd[b] = open_bus(&e, b)) < 0) return 1;
+  }
   if (e.ready_file) {
     FILE *rf = fopen(e.ready_file, "w");
     if (!rf) { perror("mit_motor_emu: --ready-file"); return 1; }
@@ -213,16 +268,19 @@ int main(int argc, char **argv) {
   sigaction(SIGINT, &sa, NULL);
   const double t0 = now_s();
   for (int i = 0; i < e.n; ++i) e.m[i].last_t = t0;
+  struct pollfd p[EMU_BUSES];
+  for (int b = 0; b < e.n_buses; ++b) p[b] = (struct pollfd){e.fd[b], POLLIN, 0};
   while (!g_stop && (e.seconds <= 0 || now_s() - t0 < e.seconds)) {
-    struct pollfd p = {fd, POLLIN, 0};
-    int r = poll(&p, 1, 100);
+    int r = poll(p, (nfds_t)e.n_buses, 100);
     if (r < 0 && errno != EINTR) { perror("mit_motor_emu: poll"); return 1; }
-    if (r <= 0) continue;
-    struct can_frame f;
-    ssize_t n = read(fd, &f, sizeof f);
-    if (n == (ssize_t)sizeof f) handle(&e, fd, &f);
+    for (int b = 0; r > 0 && b < e.n_buses; ++b) {
+      if ((p[b].revents & POLLIN) && serve_bus(&e, b) < 0) {
+        perror("mit_motor_emu: recvmmsg");
+        return 1;
+      }
+    }
   }
   summary(&e);
-  close(fd);
+  for (int b = 0; b < e.n_buses; ++b) close(e.fd[b]);
   return 0;
 }

@@ -6,6 +6,14 @@
  *       [--expect-badlen N] [--expect-unknown N] [--expect-malformed N]
  *       [-- INJECT-COMMAND ARGS...]
  *   can_vmtest check-dump CASE FILE --bus ... [--expect-safe]
+ *   can_vmtest sched fifo:PRIO|idle -- PROGRAM ARGS...   (busybox has no chrt)
+ *   can_vmtest sched fifo:PRIO|idle --pid PID        (e.g. ksoftirqd/0)
+ *
+ * With --lockstep-ms 0 the loop is real time: absolute 1/rate deadlines
+ * (clock_nanosleep TIMER_ABSTIME) and no waiting for replies; a wake-up half a
+ * period or more late skips grid points (counted), so ticks never bunch up.
+ * --warmup N lockstep ticks come first; --fifo PRIO runs the loop SCHED_FIFO
+ * with memory locked.
  *
  * CASE is stream, silent, malformed or busoff. Motor i (in --bus order) gets a
  * deterministic command pattern, so that check-dump can decode the frames
@@ -17,9 +25,11 @@
 #include <math.h>
 #include <poll.h>
 #include <signal.h>
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -35,6 +45,8 @@ typedef struct {
   double seconds, inject_at;
   double lockstep_ms; /* > 0: after each tick wait up to this long for replies */
   int silent_id, expect_safe;
+  int fifo; /* > 0: SCHED_FIFO priority of the loop */
+  long warmup; /* real time: lockstep ticks before the timed loop */
   long expect_badlen, expect_unknown, expect_malformed;
   char **inject_argv;
 } opts;
@@ -95,6 +107,8 @@ static int parse(opts *o, int argc, char **argv) {
     else if (!strcmp(a, "--silent-id")) o->silent_id = atoi(v);
     else if (!strcmp(a, "--inject-at")) o->inject_at = atof(v);
     else if (!strcmp(a, "--lockstep-ms")) o->lockstep_ms = atof(v);
+    else if (!strcmp(a, "--fifo")) o->fifo = atoi(v);
+    else if (!strcmp(a, "--warmup")) o->warmup = atol(v);
     else if (!strcmp(a, "--expect-badlen")) o->expect_badlen = atol(v);
     else if (!strcmp(a, "--expect-unknown")) o->expect_unknown = atol(v);
     else if (!strcmp(a, "--expect-malformed")) o->expect_malformed = atol(v);
@@ -149,66 +163,141 @@ static void await_replies(rtc_can *d, double max_ms) {
   }
 }
 
+#define MAX_TICKS 200000 /* wake-up latencies kept for the percentiles */
+
 typedef struct {
   double wall_s; /* duration of the command loop, s */
   long ticks, overruns;
+  long skipped;  /* real time: grid points skipped after a late wake-up */
+  long warmup;   /* lockstep ticks before the timed loop */
+  long n_lat;
+  float lat_us[MAX_TICKS]; /* real time: wake-up minus deadline, us */
   uint32_t max_miss;
   uint64_t first_fault_tick;
   uint32_t first_faults;
-  int inject_rc;
+  int inject_rc, inject_done;
 } run_log;
 
-/* The fixed-rate loop: enable, n commands, disable, drain. */
-static void stream(rtc_can *d, const opts *o, run_log *lg) {
-  const int nm = o->cfg.n_motors;
-  const long period = (long)(1e9 / o->cfg.rate_hz), n_ticks = (long)(o->seconds * o->cfg.rate_hz);
+/* Sleeps to the next grid point (real time) or the next period after the last
+ * wake-up (lockstep, which waits for replies anyway). */
+static void wait_next(const opts *o, run_log *lg, struct timespec *next, long period) {
+  struct timespec now;
+  ts_add(next, period);
+  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, next, NULL);
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  const double late = ts_diff(&now, next);
+  if (o->lockstep_ms > 0) {
+    if (late > 1e-9 * (double)period) { ++lg->overruns; *next = now; }
+    return;
+  }
+  if (lg->n_lat < MAX_TICKS) lg->lat_us[lg->n_lat++] = (float)(1e6 * late);
+  /* Late by half a period or more: skip grid points, so that ticks are never
+   * closer than half a period (no catch-up bursts). */
+  if (late >= 0.5e-9 * (double)period) {
+    const long k = (long)(late * 1e9 / (double)period + 0.5);
+    ++lg->overruns;
+    lg->skipped += k;
+    ts_add(next, k * period);
+  }
+}
+
+/* Command number n of the pattern to every motor; tracks faults and misses. */
+static void command_tick(rtc_can *d, run_log *lg, long n, rtc_can_meas *meas) {
   double tau[RTC_CAN_MAX_MOTORS], q[RTC_CAN_MAX_MOTORS], qd[RTC_CAN_MAX_MOTORS],
       kp[RTC_CAN_MAX_MOTORS], kd[RTC_CAN_MAX_MOTORS];
+  for (int i = 0; i < d->cfg.n_motors; ++i) {
+    mitcan_cmd c;
+    pattern(i, n, &c);
+    q[i] = c.p; qd[i] = c.v; kp[i] = c.kp; kd[i] = c.kd; tau[i] = c.t;
+  }
+  uint32_t f = rtc_can_tick(d, tau, q, qd, kp, kd, meas);
+  if (f && !lg->first_faults) { lg->first_faults = f; lg->first_fault_tick = d->tick; }
+  for (int i = 0; i < d->cfg.n_motors; ++i) {
+    if (d->motor[i].miss > lg->max_miss) lg->max_miss = d->motor[i].miss;
+  }
+}
+
+/* The fixed-rate loop: zero and enable (each confirmed by every motor's
+ * reply), in real time first a lockstep warm-up (TCG translates code on first
+ * use, so the first ticks are slow), then commands for o->seconds, then
+ * disable and drain. */
+static void stream(rtc_can *d, const opts *o, run_log *lg) {
+  const long period = (long)(1e9 / o->cfg.rate_hz), n_grid = (long)(o->seconds * o->cfg.rate_hz);
+  const double confirm_ms = o->lockstep_ms > 0 ? o->lockstep_ms : 1000.0;
   rtc_can_meas meas[RTC_CAN_MAX_MOTORS];
   pid_t child = -1;
   struct timespec t0, next, now;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
-  next = t0;
   rtc_can_request_seq(d, RTC_CAN_REQ_ZERO); /* FE while disabled, then FC */
   rtc_can_tick(d, NULL, NULL, NULL, NULL, NULL, meas);
-  if (o->lockstep_ms > 0) await_replies(d, o->lockstep_ms);
+  await_replies(d, confirm_ms);
   rtc_can_request_seq(d, RTC_CAN_REQ_ENABLE);
   rtc_can_tick(d, NULL, NULL, NULL, NULL, NULL, meas);
-  if (o->lockstep_ms > 0) await_replies(d, o->lockstep_ms);
-  for (long n = 0; n < n_ticks; ++n) {
-    ts_add(&next, period);
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL);
+  await_replies(d, confirm_ms);
+  long n = 0;
+  for (; o->lockstep_ms <= 0 && n < o->warmup; ++n) {
+    command_tick(d, lg, n, meas);
+    await_replies(d, confirm_ms);
+  }
+  lg->warmup = n;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  next = t0;
+  /* The injector (cansend under TCG is slow) must finish inside the run, and
+   * 0.2 s more of ticks must follow it. */
+  long until = n_grid;
+  int injecting = 0;
+  for (; lg->ticks + lg->skipped < until || injecting; ++n) {
+    wait_next(o, lg, &next, period);
     clock_gettime(CLOCK_MONOTONIC, &now);
-    if (ts_diff(&now, &next) > 1e-9 * (double)period) { ++lg->overruns; next = now; }
-    for (int i = 0; i < nm; ++i) {
-      mitcan_cmd c;
-      pattern(i, n, &c);
-      q[i] = c.p; qd[i] = c.v; kp[i] = c.kp; kd[i] = c.kd; tau[i] = c.t;
-    }
-    uint32_t f = rtc_can_tick(d, tau, q, qd, kp, kd, meas);
-    if (f && !lg->first_faults) { lg->first_faults = f; lg->first_fault_tick = d->tick; }
-    for (int i = 0; i < nm; ++i) {
-      if (d->motor[i].miss > lg->max_miss) lg->max_miss = d->motor[i].miss;
-    }
+    command_tick(d, lg, n, meas);
     if (o->inject_argv && child < 0 && ts_diff(&now, &t0) >= o->inject_at) {
       child = spawn(o->inject_argv);
+      injecting = child > 0;
+    }
+    int st = 0;
+    if (injecting && waitpid(child, &st, WNOHANG) == child) {
+      injecting = 0;
+      lg->inject_done = 1;
+      lg->inject_rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
+      const long after = lg->ticks + lg->skipped + (long)(0.2 * o->cfg.rate_hz);
+      if (after > until) until = after;
     }
     ++lg->ticks;
     if (o->lockstep_ms > 0) await_replies(d, o->lockstep_ms);
   }
   clock_gettime(CLOCK_MONOTONIC, &now);
   lg->wall_s = ts_diff(&now, &t0);
+  /* One more tick on the grid reads the last commands' replies. */
+  wait_next(o, lg, &next, period);
   rtc_can_request_seq(d, RTC_CAN_REQ_DISABLE);
   rtc_can_tick(d, NULL, NULL, NULL, NULL, NULL, meas);
   for (int k = 0; k < 50 && rtc_can_outstanding(d); ++k) {
     usleep(2000);
     rtc_can_tick(d, NULL, NULL, NULL, NULL, NULL, meas);
   }
-  if (child > 0) {
+  if (child > 0 && !lg->inject_done) {
     int st = 0;
     waitpid(child, &st, 0);
     lg->inject_rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
   }
+}
+
+static int cmp_float(const void *a, const void *b) {
+  const float x = *(const float *)a, y = *(const float *)b;
+  return (x > y) - (x < y);
+}
+
+/* Wake-up latency percentiles (sorts lg->lat_us). */
+static void print_jitter(const char *name, run_log *lg, long period_us) {
+  if (lg->n_lat == 0) return;
+  qsort(lg->lat_us, (size_t)lg->n_lat, sizeof lg->lat_us[0], cmp_float);
+  const long n = lg->n_lat;
+  long over_half = 0;
+  for (long i = 0; i < n; ++i) over_half += lg->lat_us[i] > 0.5f * (float)period_us;
+  printf("VMTEST INFO %s wake-up latency (actual minus deadline) over %ld ticks: p50 %.0f us, "
+         "p90 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.0f us; %ld ticks woke more than half a "
+         "period late, %ld grid points skipped after %ld late wake-ups\n", name, n,
+         lg->lat_us[n / 2], lg->lat_us[n * 9 / 10], lg->lat_us[n * 99 / 100],
+         lg->lat_us[n * 999 / 1000], lg->lat_us[n - 1], over_half, lg->skipped, lg->overruns);
 }
 
 static void totals(const rtc_can *d, rtc_can_bus_stats *t) {
@@ -226,9 +315,15 @@ static void totals(const rtc_can *d, rtc_can_bus_stats *t) {
 static void print_stats(const char *name, const rtc_can *d, const run_log *lg) {
   rtc_can_bus_stats t;
   totals(d, &t);
-  printf("VMTEST INFO %s rate %.0f Hz commanded, %ld ticks in %.2f s (%.0f Hz achieved), "
-         "%ld ticks late by more than a period\n", name, d->cfg.rate_hz, lg->ticks, lg->wall_s,
-         lg->ticks / lg->wall_s, lg->overruns);
+  printf("VMTEST INFO %s %s at %.0f Hz commanded: %ld ticks in %.2f s wall (%.0f Hz achieved), "
+         "%ld ticks late by %s\n", name,
+         lg->n_lat ? "REAL TIME (absolute deadlines, no waiting for replies)"
+                   : "LOCKSTEP (each tick waits for the last replies)",
+         d->cfg.rate_hz, lg->ticks, lg->wall_s, lg->ticks / lg->wall_s, lg->overruns,
+         lg->n_lat ? "half a period or more" : "more than a period");
+  if (lg->warmup) {
+    printf("VMTEST INFO %s after zero + enable and %ld warm-up ticks in lockstep\n", name, lg->warmup);
+  }
   printf("VMTEST INFO %s tx %llu tx_fail %llu rx %llu "
          "replies %llu lost %llu badlen %llu unknown %llu malformed %llu "
          "err_frames %llu kernel_drops %u max_miss %u faults 0x%x warns 0x%x\n",
@@ -284,7 +379,21 @@ static int judge(const opts *o, const rtc_can *d, const run_log *lg) {
   if (!strcmp(o->name, "stream")) {
     ok = check_clean(d, why, sizeof why) &&
          t.rx_badlen + t.rx_unknown + t.rx_malformed == 0;
-    if (ok) snprintf(why, sizeof why, "%ld ticks x %d motors, 0 lost replies", lg->ticks, d->cfg.n_motors);
+    if (ok && lg->n_lat) {
+      const double hz = lg->ticks / lg->wall_s;
+      snprintf(why, sizeof why, "REAL TIME, %.0f Hz commanded, %.0f Hz achieved: %ld ticks x %d "
+               "motors in %.1f s, 0 lost replies, every reply within %u ticks (limit %d)",
+               d->cfg.rate_hz, hz, lg->ticks, d->cfg.n_motors, lg->wall_s, lg->max_miss + 1,
+               d->cfg.miss_ticks);
+      if (hz < 0.95 * d->cfg.rate_hz) {
+        printf("VMTEST INFO %s: %.0f Hz real time NOT sustained in this VM: %.0f Hz achieved, "
+               "%ld grid points skipped (late wake-ups; TCG on a shared host)\n", o->name,
+               d->cfg.rate_hz, hz, lg->skipped);
+      }
+    } else if (ok) {
+      snprintf(why, sizeof why, "LOCKSTEP, %ld ticks x %d motors, 0 lost replies", lg->ticks,
+               d->cfg.n_motors);
+    }
   } else if (!strcmp(o->name, "malformed")) {
     ok = lg->inject_rc == 0 && check_clean(d, why, sizeof why) &&
          (long)t.rx_badlen == o->expect_badlen && (long)t.rx_unknown == o->expect_unknown &&
@@ -323,9 +432,16 @@ static int run(const opts *o) {
   if (rtc_can_init(&d, &o->cfg, &rtc_can_socketcan_ops, NULL, msg, sizeof msg) != RTC_CAN_OK) {
     return result(o->name, 0, msg);
   }
-  run_log lg = {0};
+  if (o->fifo > 0) {
+    struct sched_param sp = {.sched_priority = o->fifo};
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) || mlockall(MCL_CURRENT | MCL_FUTURE)) {
+      return result(o->name, 0, "SCHED_FIFO or mlockall failed");
+    }
+  }
+  static run_log lg;
   stream(&d, o, &lg);
   print_stats(o->name, &d, &lg);
+  print_jitter(o->name, &lg, (long)(1e6 / o->cfg.rate_hz));
   int rc = judge(o, &d, &lg);
   rtc_can_close(&d);
   return rc;
@@ -438,8 +554,25 @@ static int check_dump(const opts *o) {
   return judge_dump(o, dm);
 }
 
+/* sched fifo:PRIO|idle -- PROGRAM ARGS: exec PROGRAM under that policy;
+ * sched POLICY --pid PID: set it for a running task. */
+static int sched_exec(int argc, char **argv) {
+  if (argc < 5 || (strcmp(argv[3], "--") && strcmp(argv[3], "--pid"))) return 2;
+  struct sched_param sp = {0};
+  int pol = SCHED_IDLE;
+  if (!strncmp(argv[2], "fifo:", 5)) { pol = SCHED_FIFO; sp.sched_priority = atoi(argv[2] + 5); }
+  else if (strcmp(argv[2], "idle")) return 2;
+  const pid_t pid = strcmp(argv[3], "--pid") ? 0 : (pid_t)atoi(argv[4]);
+  if (sched_setscheduler(pid, pol, &sp)) { perror("can_vmtest sched"); return 1; }
+  if (pid) return 0;
+  execv(argv[4], &argv[4]);
+  perror("can_vmtest sched: execv");
+  return 127;
+}
+
 int main(int argc, char **argv) {
   static opts o;
+  if (argc > 1 && !strcmp(argv[1], "sched")) return sched_exec(argc, argv);
   rtc_can_cfg_default(&o.cfg);
   o.seconds = 1.0;
   o.inject_at = 0.5;

@@ -16,10 +16,25 @@ for i in 0 1 2 3; do
   ip link add dev vcan$i type vcan && ip link set up vcan$i || echo "VMTEST FAIL setup vcan$i"
 done
 
-# 1 kHz pacing, the driver's default 3-tick miss limit, and lockstep: after
-# each tick wait (up to LOCKSTEP_MS) for the replies, because TCG cannot carry
-# 20k frames/s in real time (see the achieved rate in the INFO lines).
-PACE="--rate 1000 --miss-ticks 3 --lockstep-ms $LOCKSTEP_MS"
+# Priorities (one vCPU: see run_vm_test.sh). The emulated boards stand for
+# separate microcontrollers, so they run above the driver (SCHED_FIFO 60 > 50)
+# and answer every frame at once; ksoftirqd (FIFO 95) must never wait behind
+# them, or frame delivery stalls; candump (FIFO 40) runs whenever the driver
+# sleeps. Busybox has no chrt: "can_vmtest sched" sets the policies.
+SCHED="/bin/can_vmtest sched"
+for t in /proc/[0-9]*; do
+  case "$(cat $t/comm 2>/dev/null)" in
+    ksoftirqd/*) $SCHED fifo:95 --pid ${t#/proc/} || echo "VMTEST FAIL setup ksoftirqd priority" ;;
+  esac
+done
+EMU="$SCHED fifo:60 -- /bin/mit_motor_emu"
+CANDUMP="$SCHED fifo:40 -- /usr/bin/candump"
+
+# The cases run in REAL TIME: absolute 1 ms deadlines, no waiting for replies,
+# the driver's 3-tick miss limit; ticks that the VM wakes late are skipped and
+# counted (the achieved rate is printed). Zero + enable wait for every motor's
+# answer, then WARMUP lockstep ticks let TCG translate the code paths once.
+REALTIME="--rate 1000 --miss-ticks 3 --lockstep-ms 0 --fifo 50"
 BUSES="--bus vcan0:1,2,3 --bus vcan1:4,5,6 --bus vcan2:7,8 --bus vcan3:9,10"
 DUMP="vcan0,001:7FF,002:7FF,003:7FF vcan1,004:7FF,005:7FF,006:7FF vcan2,007:7FF,008:7FF vcan3,009:7FF,00A:7FF"
 
@@ -48,11 +63,11 @@ settle() {
 run_case() {
   name=$1; emu1=$2; check=$3; shift 4
   rm -f /tmp/ready?
-  mit_motor_emu --if vcan0 --ids 1,2,3 --ready-file /tmp/ready0 > /tmp/emu0.log & e0=$!
-  mit_motor_emu --if vcan1 --ids 4,5,6 --ready-file /tmp/ready1 $emu1 > /tmp/emu1.log & e1=$!
-  mit_motor_emu --if vcan2 --ids 7,8 --ready-file /tmp/ready2 > /tmp/emu2.log & e2=$!
-  mit_motor_emu --if vcan3 --ids 9,10 --ready-file /tmp/ready3 > /tmp/emu3.log & e3=$!
-  candump -L -r 8388608 $DUMP > /tmp/dump_$name.log & d=$!
+  $EMU --if vcan0 --ids 1,2,3 --ready-file /tmp/ready0 > /tmp/emu0.log & e0=$!
+  $EMU --if vcan1 --ids 4,5,6 --ready-file /tmp/ready1 $emu1 > /tmp/emu1.log & e1=$!
+  $EMU --if vcan2 --ids 7,8 --ready-file /tmp/ready2 > /tmp/emu2.log & e2=$!
+  $EMU --if vcan3 --ids 9,10 --ready-file /tmp/ready3 > /tmp/emu3.log & e3=$!
+  $CANDUMP -L -r 8388608 $DUMP > /tmp/dump_$name.log & d=$!
   wait_ready
   sleep 2
   can_vmtest run $name $BUSES "$@"
@@ -63,25 +78,25 @@ run_case() {
   can_vmtest check-dump $name /tmp/dump_$name.log $BUSES $check
 }
 
-run_case stream "" "" -- --seconds $STREAM_SECONDS $PACE
-run_case silent "--silent-id 5 --silent-after 300" "--expect-safe" -- \
-  --seconds 1 $PACE --silent-id 5
-run_case malformed "" "" -- --seconds 1 $PACE \
+run_case stream "" "" -- --seconds $STREAM_SECONDS --warmup 200 $REALTIME
+# Motor 5 answers FE, FC and 48 warm-up commands, then 50 real-time ones.
+run_case silent "--silent-id 5 --silent-after 100" "--expect-safe" -- \
+  --seconds 2 --warmup 48 $REALTIME --silent-id 5
+run_case malformed "" "" -- --seconds 2 --warmup 48 $REALTIME \
   --inject-at 0.3 --expect-badlen 3 --expect-unknown 3 --expect-malformed 1 \
   -- /bin/sh /inject_malformed.sh
-run_case busoff "" "--expect-safe" -- --seconds 1 $PACE \
+run_case busoff "" "--expect-safe" -- --seconds 2 --warmup 48 $REALTIME \
   --inject-at 0.3 -- /usr/bin/cansend vcan1 20000040#0000000000000000
 # 5. The MuJoCo robot with sim_bridge as the CAN motors, controlled by rt_control over
-# vcan in lockstep (LCM carries STATE: IMU, ankle F/T; joints go over CAN): stand, then
-# step in place from half time. TCG runs floats ~12x slower, so it is short.
+# vcan in lockstep (LCM carries STATE: IMU, ankle F/T; joints go over CAN): stand 2 s,
+# then step in place (0.4 s steps) until ROBOT_SECONDS. TCG runs floats ~12x slower.
+IFS4=vcan0,vcan1,vcan2,vcan3
 if [ -n "$SIM_BRIDGE" ]; then
   ip link set lo up; ip link set lo multicast on
   ip route add 224.0.0.0/4 dev lo || echo "VMTEST INFO route add failed"
   URL="udpm://239.255.76.67:7801?ttl=0"
-  IFS4=vcan0,vcan1,vcan2,vcan3
-  half=$(awk "BEGIN{print $ROBOT_SECONDS/2}")
-  candump -L -r 8388608 vcan0,001:7FF vcan1,004:7FF > /tmp/dump_robot.log & d=$!
-  $RT_CONTROL --lockstep --motors can --can-if $IFS4 --mode stand --walk-at $half \
+  $CANDUMP -L -r 8388608 vcan0,001:7FF vcan1,004:7FF > /tmp/dump_robot.log & d=$!
+  $RT_CONTROL --lockstep --motors can --can-if $IFS4 --mode stand --walk-at 2 \
     --lcm-url $URL --prefix VM_ --timeout-ms 60000 --telemetry-every 100 > /tmp/rtc.log 2>&1 & c=$!
   sleep 1
   t0=$(date +%s)
@@ -89,18 +104,56 @@ if [ -n "$SIM_BRIDGE" ]; then
     --lcm-url $URL --prefix VM_ --timeout-ms 60000 --gt-every 0 > /tmp/sim.log 2>&1; src=$?
   t1=$(date +%s)
   sleep 1; kill $c; wait $c; crc=$?
-  kill $d; wait $d
+  settle /tmp/dump_robot.log; kill $d; wait $d
   sed 's/^/VMTEST INFO /' /tmp/sim.log /tmp/rtc.log
   zmin=$(sed -n 's/.*min_torso_z=\([0-9.]*\) m result=ok.*/\1/p' /tmp/sim.log)
   frames=$(wc -l < /tmp/dump_robot.log)
   steps=$(sed -n 's/.*stance switches in walk mode) \([0-9]*\).*/\1/p' /tmp/rtc.log)
-  echo "VMTEST INFO robot: ${ROBOT_SECONDS} s sim in $((t1 - t0)) s wall, min torso z ${zmin:-?} m, ${steps:-?} steps in place, $frames frames of motors 1 and 4 captured"
+  echo "VMTEST INFO robot: ${ROBOT_SECONDS} s sim (stand 2 s, then step in place) in $((t1 - t0)) s wall, min torso z ${zmin:-?} m, ${steps:-?} steps in place, $frames frames of motors 1 and 4 captured"
   if [ $src -eq 0 ] && [ -n "$zmin" ] && awk "BEGIN{exit !($zmin > 0.45)}" &&
      grep -q "CAN motors: faults 0x0" /tmp/rtc.log && grep -q "faults 0x0, mode 2" /tmp/rtc.log &&
-     [ "${steps:-0}" -ge 2 ] && [ "$frames" -gt $((ROBOT_SECONDS * 1000)) ]; then
-    echo "VMTEST PASS robot"
+     [ "${steps:-0}" -ge 10 ] && [ "$frames" -gt $((ROBOT_SECONDS * 1000)) ]; then
+    echo "VMTEST PASS robot: stood 2 s and took ${steps} steps in place over vcan"
   else
-    echo "VMTEST FAIL robot (sim_bridge exit $src, rt_control exit $crc)"
+    echo "VMTEST FAIL robot (sim_bridge exit $src, rt_control exit $crc, need >= 10 steps)"
+  fi
+fi
+
+# 6. The rt_control daemon in REAL TIME (--realtime, SCHED_FIFO 50, 1 kHz commanded)
+# with --motors can on the four emulated buses; a publisher (FIFO 45) gives it an
+# upright robot's STATE (IMU, ankle F/T) at 20 Hz. In a VM at 30-60 ticks/s the daemon
+# read only 40 of 1894 STATEs at 250 Hz, 44 of 160 at 20 Hz, and latched stale-sensor
+# (not understood yet; LCM side). This case checks the CAN path
+# (enable, streaming, replies, no CAN fault); the controller's own mode and faults
+# are printed (the emulated motors are not a robot).
+if [ -n "$STATE_PUB" ]; then
+  URL6="udpm://239.255.76.67:7802?ttl=0"
+  rm -f /tmp/ready?
+  $EMU --if vcan0 --ids 1,2,3 --ready-file /tmp/ready0 > /tmp/emu0.log & e0=$!
+  $EMU --if vcan1 --ids 4,5,6 --ready-file /tmp/ready1 > /tmp/emu1.log & e1=$!
+  $EMU --if vcan2 --ids 7,8 --ready-file /tmp/ready2 > /tmp/emu2.log & e2=$!
+  $EMU --if vcan3 --ids 9,10 --ready-file /tmp/ready3 > /tmp/emu3.log & e3=$!
+  $CANDUMP -L -r 8388608 $DUMP > /tmp/dump_daemon.log & d=$!
+  wait_ready
+  $SCHED fifo:45 -- $STATE_PUB --lcm-url $URL6 --prefix VMRT_ --rate 20 --seconds $((DAEMON_SECONDS + 3)) > /tmp/pub.log 2>&1 & p=$!
+  sleep 1
+  $RT_CONTROL --realtime --priority 50 --motors can --can-if $IFS4 --mode stand --stale-ms 500 \
+    --lcm-url $URL6 --prefix VMRT_ --telemetry-every 100 > /tmp/rtd.log 2>&1 & c=$!
+  sleep $DAEMON_SECONDS; kill $c; wait $c; crc=$?
+  settle /tmp/dump_daemon.log
+  kill $e0 $e1 $e2 $e3 $d; wait $e0 $e1 $e2 $e3 $d $p
+  sed 's/^/VMTEST INFO daemon /' /tmp/rtd.log /tmp/pub.log /tmp/emu0.log /tmp/emu1.log /tmp/emu2.log /tmp/emu3.log
+  ticks=$(sed -n 's/.*exit [0-9]*: ticks \([0-9]*\),.*/\1/p' /tmp/rtd.log)
+  tx=$(sed -n 's/.*vcan[0-9]: tx \([0-9]*\) .*/\1/p' /tmp/rtd.log | awk '{s+=$1} END{print s+0}')
+  rep=$(sed -n 's/.*replies \([0-9]*\) err.*/\1/p' /tmp/rtd.log | awk '{s+=$1} END{print s+0}')
+  out=$(sed -n 's/.*CAN motors: faults 0x0, zero-torque ticks [0-9]*, outstanding \([0-9]*\).*/\1/p' /tmp/rtd.log)
+  frames=$(wc -l < /tmp/dump_daemon.log)
+  echo "VMTEST INFO daemon: REAL TIME, 1000 Hz commanded, ${ticks:-?} ticks in ${DAEMON_SECONDS} s (about $(( ${ticks:-0} / DAEMON_SECONDS )) Hz), CAN tx $tx replies $rep outstanding at exit ${out:-?}, candump $frames command frames"
+  if [ $crc -eq 0 ] && [ -n "$out" ] && [ "$out" -le 10 ] && [ "${ticks:-0}" -ge 100 ] &&
+     [ "$rep" -ge $((tx - 10)) ] && [ "$frames" -ge "$tx" ]; then
+    echo "VMTEST PASS daemon: rt_control --realtime --motors can, $tx commands, $rep replies, CAN faults 0x0"
+  else
+    echo "VMTEST FAIL daemon (rt_control exit $crc; need >= 100 ticks, CAN faults 0x0, <= 10 replies outstanding, every command captured)"
   fi
 fi
 echo "VMTEST DONE"

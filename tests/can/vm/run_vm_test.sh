@@ -6,27 +6,32 @@
 # under TCG and parses the VMTEST lines from the serial console.
 #
 # usage: run_vm_test.sh --cache DIR --emu mit_motor_emu --vmtest can_vmtest
-#        [--stream-seconds S] [--lockstep-ms MS] [--timeout S]
-# TCG cannot carry 20k frames/s in real time on this machine, so the cases are
-# paced at 1 kHz but each tick first waits (up to --lockstep-ms) for the
-# replies of the last one: lockstep, with the driver's real 3-tick miss limit.
+#        [--stream-seconds S] [--timeout S]
+# Cases 1-4 run in real time at 1 kHz commanded (the VM's achieved rate is
+# printed; TCG on a shared host often cannot keep 1 kHz); case 5 (the MuJoCo
+# robot) runs in lockstep, case 6 (the daemon) in real time.
+# One vCPU: with -smp 2 the guest's TSC is unsynchronised under TCG, so it
+# falls back to the HPET (clock_gettime ~1.7 us instead of 0.07 us) and
+# cross-CPU wake-ups take milliseconds (measured, docs/benchmarks.md).
 # Exit: 0 all cases passed, 1 failure, 77 skipped (qemu cannot start at all).
 set -uo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-cache="" emu="" vmtest="" stream_seconds=5 timeout_s=840 lockstep_ms=500
-simb="" rtc="" models="" robot_seconds=4 # case 5 (the MuJoCo robot over vcan) when given
+cache="" emu="" vmtest="" stream_seconds=10 timeout_s=840
+simb="" rtc="" models="" robot_seconds=7 # case 5 (the MuJoCo robot over vcan) when given
+statepub="" daemon_seconds=5               # case 6 (the daemon in real time) when given
 while [ $# -gt 0 ]; do
   case "$1" in
     --cache) cache="$2"; shift 2 ;;
     --emu) emu="$2"; shift 2 ;;
     --vmtest) vmtest="$2"; shift 2 ;;
     --stream-seconds) stream_seconds="$2"; shift 2 ;;
-    --lockstep-ms) lockstep_ms="$2"; shift 2 ;;
     --timeout) timeout_s="$2"; shift 2 ;;
     --sim-bridge) simb="$2"; shift 2 ;;
     --rt-control) rtc="$2"; shift 2 ;;
     --models) models="$2"; shift 2 ;;
     --robot-seconds) robot_seconds="$2"; shift 2 ;;
+    --state-pub) statepub="$2"; shift 2 ;;
+    --daemon-seconds) daemon_seconds="$2"; shift 2 ;;
     *) echo "run_vm_test: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -127,7 +132,8 @@ build_initrd() {
   inputs=("$emu" "$vmtest" "$here/guest_init.sh" "$here/inject_malformed.sh" "$0"
           /bin/busybox /usr/bin/candump /usr/bin/cansend "$kdir"/modules/*.ko)
   [ -n "$simb" ] && inputs+=("$simb" "$rtc" "$models"/*.xml)
-  key="$( (sha256sum "${inputs[@]}" | cut -c1-64; echo "$stream_seconds $lockstep_ms $robot_seconds") | sha256sum | cut -c1-16)"
+  [ -n "$statepub" ] && inputs+=("$statepub")
+  key="$( (sha256sum "${inputs[@]}" | cut -c1-64; echo "$stream_seconds $robot_seconds $daemon_seconds") | sha256sum | cut -c1-16)"
   initrd="$cache/initrd-$key.cpio.gz"
   [ -f "$initrd" ] && { say "reusing cached $(basename "$initrd")"; return; }
   local root="$cache/initrd-root.tmp"
@@ -137,11 +143,15 @@ build_initrd() {
   cp "$emu" "$root/bin/mit_motor_emu"; cp "$vmtest" "$root/bin/can_vmtest"
   copy_with_libs "$root" /usr/bin/candump /usr/bin/cansend
   cp "$here/guest_init.sh" "$root/init"; cp "$here/inject_malformed.sh" "$root/inject_malformed.sh"
-  printf 'STREAM_SECONDS=%s\nLOCKSTEP_MS=%s\n' "$stream_seconds" "$lockstep_ms" >"$root/vmtest.conf"
+  printf 'STREAM_SECONDS=%s\n' "$stream_seconds" >"$root/vmtest.conf"
   if [ -n "$simb" ]; then # case 5: dynamic programs, so their shared libraries too
     copy_with_libs "$root" "$simb" "$rtc"
     mkdir -p "$root/models"; cp "$models"/*.xml "$root/models/"
     printf 'SIM_BRIDGE=%s\nRT_CONTROL=%s\nROBOT_SECONDS=%s\n' "$simb" "$rtc" "$robot_seconds" >>"$root/vmtest.conf"
+  fi
+  if [ -n "$statepub" ]; then # case 6 runs rt_control too
+    copy_with_libs "$root" "$statepub" "$rtc"
+    printf 'STATE_PUB=%s\nRT_CONTROL=%s\nDAEMON_SECONDS=%s\n' "$statepub" "$rtc" "$daemon_seconds" >>"$root/vmtest.conf"
   fi
   chmod +x "$root/init"
   rm -f "$cache"/initrd-*.cpio.gz
@@ -164,7 +174,7 @@ build_initrd
 log="$cache/vm-console.log"
 say "booting $(cat "$kdir/package") under TCG (timeout ${timeout_s}s)"
 start=$(date +%s)
-timeout --kill-after=10 "$timeout_s" "$qemu" -accel tcg -m 512 -smp 2 \
+timeout --kill-after=10 "$timeout_s" "$qemu" -accel tcg -m 512 -smp 1 \
   -nographic -no-reboot -kernel "$kdir/vmlinuz" -initrd "$initrd" \
   -append "console=ttyS0 quiet panic=-1" </dev/null >"$log" 2>&1
 rc=$?
@@ -182,6 +192,6 @@ failed=$(tr -d '\r' <"$log" | grep -c '^VMTEST FAIL ')
 grep -q 'VMTEST DONE' "$log" || fail "the VM did not finish its cases (qemu exit $rc); console log: $log"
 say "VM run took ${elapsed}s"
 echo "can_vm: $pass passed, $failed failed"
-want=8; [ -n "$simb" ] && want=9
+want=8; [ -n "$simb" ] && want=$((want + 1)); [ -n "$statepub" ] && want=$((want + 1))
 [ "$failed" -eq 0 ] && [ "$pass" -eq $want ] || fail "expected $want PASS lines and no FAIL"
 exit 0
