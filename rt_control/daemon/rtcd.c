@@ -322,10 +322,13 @@ int rtcd_run_realtime(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks) {
     rtcd_hist_add(&d->latency, lat);
     if (rtcd_poll(d, 0) < 0) return -1;
     rtcd_tick(d, lat);
-    if (rtcd_now_ns() > deadline + d->cfg.period_ns) {
+    const int64_t now = rtcd_now_ns();
+    if (now > deadline + d->cfg.period_ns) {
       d->deadline_misses++;
-      /* Skip the periods we lost instead of bursting to catch up. */
-      clock_gettime(CLOCK_MONOTONIC, &next);
+      /* Skip the periods we lost instead of bursting to catch up, but stay on the
+       * original grid (a reset to "now" would drift the phase by each miss's lateness). */
+      const int64_t lost = (now - deadline) / d->cfg.period_ns; /* >= 1; next tick: first grid point after now */
+      ts_add_ns(&next, lost * d->cfg.period_ns);
     }
   }
   return 0;
