@@ -50,13 +50,19 @@ endif()
 # Closed loop through the real processes (sim_bridge + the rt_control daemon over LCM, in
 # lockstep, with IMU/encoder noise): the EKF's forward velocity error must be below the
 # baseline's while stepping in place and walking at 0.5 m/s, and within the 0.03 m/s goal
-# while walking (velocity_accuracy.py --check states the criteria). Port 7820.
+# while walking (velocity_accuracy.py --check states the criteria). Ports 7820-7821.
 if(TARGET sim_bridge AND TARGET rt_control AND TARGET scn_logger)
-  set(_est_scen ${COSMOS_SOURCE_DIR}/rt_control/estimator/bench/scenarios/est_ci_walk.json)
-  set(_est_out ${CMAKE_CURRENT_BINARY_DIR}/closed_loop)
-  add_test(NAME estimator.closed_loop_beats_baseline
-    COMMAND sh -c "/usr/bin/python3 '${COSMOS_SOURCE_DIR}/tools/scenario/run_scenario.py' '${_est_scen}' --out '${_est_out}' --build '${CMAKE_BINARY_DIR}' --port 7820 --no-video --no-figures --quiet && /usr/bin/python3 '${COSMOS_SOURCE_DIR}/rt_control/estimator/bench/velocity_accuracy.py' '${_est_scen}' '${_est_out}' --build '${CMAKE_BINARY_DIR}' --check")
-  set_tests_properties(estimator.closed_loop_beats_baseline PROPERTIES TIMEOUT 180)
+  # name scenario port: each run checked by velocity_accuracy.py --check.
+  function(estimator_closed_loop name scen port)
+    set(_out ${CMAKE_CURRENT_BINARY_DIR}/${name})
+    add_test(NAME estimator.${name}
+      COMMAND sh -c "/usr/bin/python3 '${COSMOS_SOURCE_DIR}/tools/scenario/run_scenario.py' '${scen}' --out '${_out}' --build '${CMAKE_BINARY_DIR}' --port ${port} --no-video --no-figures --quiet && /usr/bin/python3 '${COSMOS_SOURCE_DIR}/rt_control/estimator/bench/velocity_accuracy.py' '${scen}' '${_out}' --build '${CMAKE_BINARY_DIR}' --check")
+    set_tests_properties(estimator.${name} PROPERTIES TIMEOUT 240)
+  endfunction()
+  estimator_closed_loop(closed_loop_beats_baseline
+    ${COSMOS_SOURCE_DIR}/rt_control/estimator/bench/scenarios/est_ci_walk.json 7820)
+  # Case 1 (0 -> 1 m/s -> 0, 20 s): the same criteria at 1 m/s.
+  estimator_closed_loop(closed_loop_beats_baseline_1mps ${COSMOS_SOURCE_DIR}/scenarios/level_walk.json 7821)
 else()
   message(WARNING "tests/estimator: sim_bridge/rt_control/scn_logger missing: closed-loop estimator test NOT built")
 endif()
