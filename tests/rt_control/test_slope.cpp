@@ -127,15 +127,18 @@ TEST(SlopeTest, StepsInPlaceOnFiveDegrees) {
   EXPECT_NEAR(h->controller()->slope.est, 5.0 * kDeg, 0.5 * kDeg) << "measured while stepping";
 }
 
-TEST(SlopeTest, WalksUpFiveDegreesAtTwentyCentimetresPerSecond) {
-  auto h = on_slope(5.0, true);  // velocity from the InEKF
-  std::vector<rtc_test::Stats> st;
-  h->run({{RTC_MODE_STAND, 1.0, 0.0}, {RTC_MODE_WALK, 2.0, 0.0}, {RTC_MODE_WALK, 8.0, 0.2}}, &st);
-  expect_upright(st[2], "walk up 5 deg");
-  EXPECT_GT(st[2].vx_mean, 0.15) << "mean forward speed over 8 s incl. the 1 s ramp";
-  EXPECT_LT(st[2].vx_mean, 0.25);
-  EXPECT_NEAR(torso_height(*h, 5.0), 0.547, 0.01) << "climbed with the floor";
-  EXPECT_NEAR(h->controller()->slope.est, 5.0 * kDeg, 0.3 * kDeg) << "measured while walking";
+TEST(SlopeTest, WalksUpFiveDegreesAtTwentyAndFortyCentimetresPerSecond) {
+  for (double v : {0.2, 0.4}) {
+    auto h = on_slope(5.0, true);  // velocity from the InEKF
+    std::vector<rtc_test::Stats> st;
+    h->run({{RTC_MODE_STAND, 1.0, 0.0}, {RTC_MODE_WALK, 2.0, 0.0}, {RTC_MODE_WALK, 10.0, v}}, &st);
+    expect_upright(st[2], v < 0.3 ? "walk up 5 deg at 0.2 m/s" : "walk up 5 deg at 0.4 m/s");
+    // Mean over 10 s incl. the ramp at v_accel_max (1-2 s).
+    EXPECT_GT(st[2].vx_mean, 0.8 * v) << v;
+    EXPECT_LT(st[2].vx_mean, 1.1 * v) << v;
+    EXPECT_NEAR(torso_height(*h, 5.0), 0.547, 0.01) << "climbed with the floor, " << v;
+    EXPECT_NEAR(h->controller()->slope.est, 5.0 * kDeg, 0.3 * kDeg) << "measured while walking";
+  }
 }
 
 }  // namespace

@@ -105,8 +105,10 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
   }
   double bvz;
   body_height(c, &g, &bvz);
-  const double vst[3] = {-g.body_vx, 0, -bvz};
-  const double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - bvz};
+  double vst[3] = {-g.body_vx, 0, -bvz};
+  double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - bvz};
+  rtc_slope_shear(c, vst); /* the shear is linear: the rates shear with the positions */
+  rtc_slope_shear(c, vsw);
   double q5[5], qd5[5];
   rtc_leg_targets(c, st, pst, vst, 0, q5, qd5);
   for (int k = 0; k < 5; ++k) t->q[5 * st + k] = q5[k], t->qd[5 * st + k] = qd5[k];
