@@ -148,6 +148,9 @@ static void summary(const rtcd *d, int rc) {
           rc, (long long)d->ticks, (long long)d->deadline_misses, (long long)d->rx_state,
           (long long)d->rx_repeats, (long long)d->rx_req, (long long)d->rx_gt,
           (long long)d->rx_dropped, d->ctl.faults, d->ctl.mode);
+  if (d->cfg.lockstep)
+    fprintf(stderr, "rt_control: lockstep commands resent for repeated states %lld\n",
+            (long long)d->cmd_resends);
   fprintf(stderr, "rt_control: steps taken (stance switches in walk mode) %lld\n",
           (long long)d->stance_switches);
   fprintf(stderr, "rt_control: compute p50 %lld us p99 %lld us max %.1f us (bin upper edges)\n",

@@ -44,6 +44,9 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *u) {
   d->rx_state++;
   if (d->have_state && m.seq == d->last_seq) { /* lockstep re-send of the same state */
     d->rx_repeats++;
+    /* Lockstep: the simulator resends while it waits, so our answer to this seq was lost
+     * (CONVENTIONS: answer a repeated seq again with the same command). */
+    if (d->cfg.lockstep && d->ticked_seq == m.seq) d->resend_cmd = 1;
     return;
   }
   d->state = m;
@@ -338,6 +341,11 @@ int rtcd_run_lockstep(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks, i
   int64_t last_rx = rtcd_now_ns();
   while (!*stop && (max_ticks <= 0 || d->ticks < max_ticks)) {
     if (rtcd_poll(d, 10) < 0) return -1;
+    if (d->resend_cmd && !d->new_state) {
+      d->cmd_resends++;
+      publish_cmd(d); /* same state and output as the last tick: the same bytes */
+    }
+    d->resend_cmd = 0;
     if (d->new_state) {
       rtcd_tick(d, 0);
       last_rx = rtcd_now_ns();

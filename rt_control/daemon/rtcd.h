@@ -60,7 +60,9 @@ typedef struct {
   int64_t state_rx_us;             /* monotonic arrival time of the last STATE */
   int64_t last_seq, ticked_seq;    /* newest STATE seq; the seq last answered */
   int have_state, new_state;
+  int resend_cmd;      /* lockstep: a repeated STATE asks for the last CMD again */
   int64_t ticks, deadline_misses, rx_dropped, rx_state, rx_req, rx_gt, rx_repeats;
+  int64_t cmd_resends; /* lockstep CMDs republished for repeated STATEs */
   int64_t stance_switches;         /* walk-mode changes of out.stance (steps taken) */
   int32_t last_compute_ns, last_latency_ns;
   rtcd_hist compute, latency;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <vector>
 
 #include "alloc_counter.h"
 
@@ -102,6 +103,43 @@ TEST_F(DaemonTest, LockstepAnswersEachSeqOnceAndIgnoresRepeats) {
   EXPECT_EQ(d.rx_repeats, 1);
   EXPECT_EQ(d.ticks, ticks);
   EXPECT_EQ(d.ticked_seq, 7);
+}
+
+// CONVENTIONS.md "Resend": a repeated STATE means our CMD was lost; answer it again with
+// the same bytes, without ticking twice. Without this, one lost datagram stalls a run.
+struct CmdSeen {
+  int64_t seq = -1;
+  int count = 0;
+  std::vector<unsigned char> first, last;
+};
+static void on_cmd(const lcm_recv_buf_t* rb, const char*, void* u) {
+  auto* c = static_cast<CmdSeen*>(u);
+  cosmos_joint_cmd_t m;
+  if (cosmos_joint_cmd_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0 || m.seq != c->seq)
+    return;
+  const auto* p = static_cast<const unsigned char*>(rb->data);
+  c->last.assign(p, p + rb->data_size);
+  if (c->count++ == 0) c->first = c->last;
+}
+
+TEST_F(DaemonTest, LockstepAnswersARepeatedSeqAgainWithTheSameCommand) {
+  CmdSeen seen;
+  seen.seq = 9;
+  lcm_subscription_t* sub = lcm_subscribe(d.lcm, "RTCTEST_CMD", on_cmd, &seen);
+  ASSERT_NE(sub, nullptr);
+  ASSERT_TRUE(lockstep_tick(9));
+  for (int i = 0; i < 20 && seen.count < 1; ++i) rtcd_poll(&d, 20);
+  ASSERT_EQ(seen.count, 1);
+  const int64_t ticks = d.ticks, resends = d.cmd_resends;
+  publish_state(9);  // the bridge re-sends: it did not get our answer
+  volatile sig_atomic_t stop = 0;
+  EXPECT_EQ(rtcd_run_lockstep(&d, &stop, d.ticks + 1, 100), -2);  // no new seq: times out
+  for (int i = 0; i < 20 && seen.count < 2; ++i) rtcd_poll(&d, 20);
+  lcm_unsubscribe(d.lcm, sub);
+  EXPECT_EQ(d.ticks, ticks) << "a repeat must not step the controller again";
+  EXPECT_EQ(d.cmd_resends, resends + 1);
+  ASSERT_EQ(seen.count, 2);
+  EXPECT_EQ(seen.first, seen.last) << "the resent command must be byte-identical";
 }
 
 TEST_F(DaemonTest, MalformedAndWrongFingerprintMessagesAreDroppedAndCounted) {
