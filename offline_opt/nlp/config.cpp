@@ -58,7 +58,7 @@ void get(const json& j, const std::string& k, T* v, const std::string& where) {
 const std::set<std::string> kFormKeys = {
     "steps", "nodes_per_step", "transcription", "step_time_range", "clearance_m",
     "friction_mu", "torso_x_range", "torso_y_range", "torso_z_range", "swing_pitch_range",
-    "torso_pitch_max", "torso_roll_yaw_max", "foot_separation_min", "impact_force_max",
+    "torso_pitch_max", "torso_roll_yaw_max", "foot_separation_min", "start_stance_tol_m", "impact_force_max",
     "stance_force_max", "cop_in_sole", "stability_criterion", "objective", "periodicity"};
 
 void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
@@ -78,6 +78,7 @@ void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "torso_pitch_max", &f->torso_pitch_max, w);
   get(j, "torso_roll_yaw_max", &f->torso_roll_yaw_max, w);
   get(j, "foot_separation_min", &f->foot_separation_min, w);
+  get(j, "start_stance_tol_m", &f->start_stance_tol_m, w);
   get(j, "impact_force_max", &f->impact_force_max, w);
   get(j, "stance_force_max", &f->stance_force_max, w);
   get(j, "cop_in_sole", &f->cop_in_sole, w);
@@ -103,6 +104,8 @@ void check_form(const FormulationOptions& f, const std::string& w) {
     throw Bad{w + ".torso_pitch_max must be in (0, 1.5)"};
   if (!(f.torso_roll_yaw_max > 0 && f.torso_roll_yaw_max < 1.5))
     throw Bad{w + ".torso_roll_yaw_max must be in (0, 1.5)"};
+  if (!(f.start_stance_tol_m > 0 && f.start_stance_tol_m <= 1))
+    throw Bad{w + ".start_stance_tol_m must be in (0, 1]"};
   if (!(f.torso_z_range[0] > 0)) throw Bad{w + ".torso_z_range must be above the ground"};
   if (!(f.impact_force_max > 0)) throw Bad{w + ".impact_force_max must be positive"};
   if (!(f.stance_force_max > 0)) throw Bad{w + ".stance_force_max must be positive"};

@@ -147,14 +147,22 @@ auto touchdown_fn(const dyn::RobotModel* m, dyn::SiteId sw, Ground g) {
   };
 }
 
-// A sole on the ground and flat (4). In: q (16).
-auto foot_down_fn(const dyn::RobotModel* m, dyn::SiteId s, Ground g) {
-  return [m, s, g](const auto* x, auto* y) {
+// The first swing sole at the start of the motion (a normal walk's start): on the ground
+// and flat (4), its offset from the stance sole along the slope plus v ts (0 when it is
+// one step length behind), and its lateral distance from the stance sole.
+// In: q, ts (17). Out: 6.
+auto start_fn(const dyn::RobotModel* m, dyn::SiteId st, dyn::SiteId sw, Ground g, double v) {
+  const double side = (sw == dyn::kLSole) ? 1.0 : -1.0;
+  return [m, st, sw, g, v, side](const auto* x, auto* y) {
     using S = std::decay_t<decltype(*x)>;
     dyn::Kinematics<S> k;
     dyn::forward_kinematics(*m, load16(x), k);
-    y[0] = dot3(g.n, dyn::site_position_k(*m, k, s));
-    flat_residuals(g, dyn::site_rotation_k(*m, k, s), y + 1);
+    const dyn::Vec3<S> psw = dyn::site_position_k(*m, k, sw);
+    const dyn::Vec3<S> d = psw - dyn::site_position_k(*m, k, st);
+    y[0] = dot3(g.n, psw);
+    flat_residuals(g, dyn::site_rotation_k(*m, k, sw), y + 1);
+    y[4] = dot3(g.t, d) + v * x[kN];
+    y[5] = side * d(1);
   };
 }
 
@@ -571,9 +579,18 @@ void GaitProblem::add_task_constraints() {
   const Ground g = ground_of(g_.slope_deg);
   const FormulationOptions& f = g_.f;
   {
+    // Without this the first swing sole may start anywhere on the ground, and at slow
+    // speeds the solver starts (and keeps) the feet staggered 0.4 m apart (README).
     const StepIndex& s0 = st_[0];
-    auto start = make_block_set<16, 4>(names::kStart, foot_down_fn(&m_, sole(!s0.left_stance), g));
-    start->add_eq(cols_of<16>({{s0.q, kN}}), foot_down_fn(&m_, sole(!s0.left_stance), g), 0.05);
+    const dyn::SiteId st = sole(s0.left_stance), sw = sole(!s0.left_stance);
+    dyn::Kinematics<double> k0;
+    dyn::forward_kinematics(m_, V16::Zero().eval(), k0);
+    const double spacing = 2 * std::abs(k0.p[dyn::kLHipRoll].y());  // hip centres' width
+    const double tol = f.start_stance_tol_m;
+    auto fn = start_fn(&m_, st, sw, g, g_.speed_mps);
+    auto start = make_block_set<17, 6>(names::kStart, fn);
+    start->add(cols_of<17>({{s0.q, kN}, {s0.ts, 1}}), fn, {0, 0, 0, 0, -tol, spacing - tol},
+               {0, 0, 0, 0, tol, spacing + tol}, {0.05, 0.05, 0.05, 0.05, 0.05, 0.05});
     p_.add_constraint(std::move(start));
   }
   auto speed = std::make_unique<LinearSet>(names::kSpeed);

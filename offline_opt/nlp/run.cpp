@@ -25,6 +25,23 @@ std::string write_file_atomic(const std::string& path, const std::string& conten
   return "";
 }
 
+namespace {
+// The multipliers a trajectory JSON stores next to "x" (files from before 2026-12-13 have
+// none): true and *r filled when all three are there with the sizes of p.
+bool load_multipliers(const nlohmann::json& j, const Problem& p, SolveResult* r) {
+  auto get = [&](const char* key, int n, Eigen::VectorXd* v) {
+    if (!j.contains(key) || !j[key].is_array() || j[key].size() != size_t(n)) return false;
+    const std::vector<double> a = j[key].get<std::vector<double>>();
+    *v = Eigen::Map<const Eigen::VectorXd>(a.data(), n);
+    return true;
+  };
+  if (get("z_l", p.n(), &r->z_l) && get("z_u", p.n(), &r->z_u) && get("lambda", p.m(), &r->lambda))
+    return true;
+  r->lambda.resize(0);
+  return false;
+}
+}  // namespace
+
 std::vector<GaitOutcome> run_all(
     const Config& cfg, const dyn::RobotModel& m, const RobotExtras& ex,
     const std::function<void(const std::vector<GaitOutcome>&)>& after_each) {
@@ -46,6 +63,7 @@ std::vector<GaitOutcome> run_all(
     char label[128];
     std::snprintf(label, sizeof label, "[%zu/%zu %s]", i + 1, cfg.gaits.size(), o.spec.name.c_str());
     so.progress_label = label;
+    SolveResult stored;  // a warm_start_from solution with its multipliers, if it has them
     const bool same_shape = prev && prev->converged && prev->result.x.size() == gp.nlp().n() &&
                             prev->result.lambda.size() == gp.nlp().m();
     if (o.spec.warm_start == "previous" && same_shape) {
@@ -60,6 +78,7 @@ std::vector<GaitOutcome> run_all(
         const std::vector<double> xv = j["x"].get<std::vector<double>>();
         gp.nlp().set_initial_guess(Eigen::Map<const Eigen::VectorXd>(xv.data(), xv.size()));
         o.warm = true;
+        so.warm_start = load_multipliers(j, gp.nlp(), &stored);
       } else {
         std::fprintf(stderr, "%s warm_start_from %s unusable (no x of size %d): cold start\n",
                      label, o.spec.warm_start_from.c_str(), gp.nlp().n());
@@ -74,7 +93,8 @@ std::vector<GaitOutcome> run_all(
       gp.nlp().initial_guess(o.result.x.data());
       o.result.max_violation = gp.nlp().max_violation(o.result.x.data(), &o.result.worst_set);
     } else {
-      o.result = solve(gp.nlp(), so, (o.warm && so.warm_start) ? &prev->result : nullptr);
+      const SolveResult* warm = stored.lambda.size() ? &stored : same_shape ? &prev->result : nullptr;
+      o.result = solve(gp.nlp(), so, (o.warm && so.warm_start) ? warm : nullptr);
     }
     o.converged = o.result.success && o.result.max_violation <= kMaxViolation;
     // Ipopt 3.11 tests constr_viol_tol on the user-scaled rows: if the unscaled check
@@ -185,6 +205,9 @@ std::string trajectory_json(const GaitOutcome& o) {
   }
   j["nodes"] = nodes;
   j["x"] = vec(o.result.x);  // the full solution vector (for re-analysis and warm starts)
+  j["z_l"] = vec(o.result.z_l);  // bound and constraint multipliers (exact warm starts)
+  j["z_u"] = vec(o.result.z_u);
+  j["lambda"] = vec(o.result.lambda);
   nlohmann::json steps = nlohmann::json::array();
   for (const auto& s : o.solution.steps)
     steps.push_back({{"step_time_s", s.step_time_s}, {"ke_start", s.ke_start},

@@ -1,12 +1,14 @@
 #!/usr/bin/python3
 """PNG analogues of the paper's Figs. 3-6 from an offline_opt output directory.
 
-usage: /usr/bin/python3 offline_opt/scripts/plot_gaits.py DIR [GAIT] [--ablations ABLDIR]
+usage: /usr/bin/python3 offline_opt/scripts/plot_gaits.py DIR [GAIT] [--ablations ABLDIR] [--library]
   DIR/report.json and DIR/<gait>.json are written by `offline_opt CONFIG --out DIR`.
   GAIT defaults to the first gait of the report. With --ablations, Fig. 6 overlays the
   ablation gaits of ABLDIR (a: criterion, b: no criterion, c: b + periodicity) on a
   time axis rescaled to [0, 1] per step, as in the paper.
-Writes DIR/fig3_foot.png, fig4_cog.png, fig5_joints.png, fig6_energy.png.
+Writes DIR/fig3_foot.png, fig4_cog.png, fig5_joints.png, fig6_energy.png; with --library
+also DIR/library_feet.png: both soles' x (and the CoG x) over time for every gait of the
+report, to see at a glance that the feet alternate (no staggered stance).
 """
 import json
 import os
@@ -117,18 +119,46 @@ def fig6(d, gait, abl, out):
     f.savefig(os.path.join(out, "fig6_energy.png"), dpi=110)
 
 
+def library_feet(d, rep, out):
+    gaits = [g["name"] for g in rep["gaits"]]
+    cols = 4
+    rows = (len(gaits) + cols - 1) // cols
+    f, axs = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.2 * rows), squeeze=False)
+    for ax, name in zip(axs.flat, gaits):
+        nodes = load(d, name)["nodes"]
+        t = col(nodes, "t")
+        ax.plot(t, col(nodes, "lsole", 0), "b", label="left sole")
+        ax.plot(t, col(nodes, "rsole", 0), "r", label="right sole")
+        ax.plot(t, col(nodes, "com", 0), "k--", lw=0.8, label="CoG")
+        step_lines(ax, nodes)
+        ax.set_title(name, fontsize=9)
+        ax.tick_params(labelsize=7)
+    for ax in list(axs.flat)[len(gaits):]:
+        ax.axis("off")
+    axs[0][0].legend(fontsize=6)
+    f.supxlabel("t (s)")
+    f.supylabel("x (m)")
+    f.tight_layout()
+    f.savefig(os.path.join(out, "library_feet.png"), dpi=100)
+    plt.close(f)
+
+
 def main(argv):
     if len(argv) < 2:
         print(__doc__, file=sys.stderr)
         return 2
     d = argv[1]
     abl = None
+    lib = False
     rest = []
     i = 2
     while i < len(argv):
         if argv[i] == "--ablations" and i + 1 < len(argv):
             abl = argv[i + 1]
             i += 2
+        elif argv[i] == "--library":
+            lib = True
+            i += 1
         else:
             rest.append(argv[i])
             i += 1
@@ -143,6 +173,9 @@ def main(argv):
     fig4(nodes, d)
     fig5(nodes, d)
     fig6(d, gait, abl, d)
+    if lib:
+        library_feet(d, rep, d)
+        print("plot_gaits: wrote library_feet.png in " + d)
     print("plot_gaits: wrote fig3_foot.png fig4_cog.png fig5_joints.png fig6_energy.png in " + d)
     return 0
 

@@ -65,6 +65,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "not implemented"},
         BadCase{R"("gaits": [{"speed_mps": 0, "warm_start_from": "/no/such.json"}])", "file not found"},
         BadCase{R"("mu_strategy": "fast", "gaits": [{"speed_mps": 0}])", "mu_strategy"},
+        BadCase{R"("formulation": {"start_stance_tol_m": 0}, "gaits": [{"speed_mps": 0}])",
+                "start_stance_tol_m must be in (0, 1]"},
         BadCase{R"("hessian": "magic", "gaits": [{"speed_mps": 0}])", "hessian"},
         BadCase{R"("gaits": [{"speed_mps": 0}], )", "not valid JSON"}));
 
