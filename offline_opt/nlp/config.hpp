@@ -24,8 +24,9 @@ struct FormulationOptions {
   double torso_roll_yaw_max = 0.2;   // not in the paper, rad
   double foot_separation_min = 0.1;  // lateral swing-stance sole distance, m (not in paper)
   // The first swing sole starts v t_s behind the stance sole and one hip width beside it,
-  // each within this tolerance, m (not in the paper; README "The start of the motion").
-  double start_stance_tol_m = 0.05;
+  // and every swing sole lands v t_s ahead of the stance sole, each within this
+  // tolerance, m (not in the paper; README "The start of the motion").
+  double start_stance_tol_m = 0.02;
   double impact_force_max = 300;     // Table I (bounds on the impulse components, N s)
   double stance_force_max = 1000;    // N
   bool cop_in_sole = true;           // deviation: CoP inside the sole box

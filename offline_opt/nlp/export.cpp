@@ -42,9 +42,8 @@ std::pair<double, double> com_swing_x(const GaitProblem& gp, const Eigen::Vector
 
 // The controller replays the exported left-stance step mirrored for right stance, which is
 // only right if the solution's right-stance steps look the same in the sagittal plane.
-// The stored slow level gaits (0-0.4 m/s) are not: their feet stay staggered (right sole
-// 0.2-0.4 m ahead of the left), so the CoM sits ~0.17 m ahead of the left sole but ~0.15 m
-// behind the right one. Returns the largest |difference| (m) between the exported step and
+// Before the start / foot-placement rows (README) the slow level gaits were not: their
+// feet stayed staggered 0.2-0.4 m apart. Returns the largest |difference| (m) between the exported step and
 // the right-stance step before it, over CoM x and swing-sole x at 11 phases (0 if none).
 double mirror_asymmetry_m(const GaitProblem& gp, const Eigen::VectorXd& x, int s) {
   if (s < 1) return 0;

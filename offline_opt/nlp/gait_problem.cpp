@@ -166,6 +166,18 @@ auto start_fn(const dyn::RobotModel* m, dyn::SiteId st, dyn::SiteId sw, Ground g
   };
 }
 
+// Where the swing sole lands (end of a step): its offset from the stance sole along the
+// slope minus v ts (0 when it lands one step length ahead). In: q_end, ts (17). Out: 1.
+auto placement_fn(const dyn::RobotModel* m, dyn::SiteId st, dyn::SiteId sw, Ground g, double v) {
+  return [m, st, sw, g, v](const auto* x, auto* y) {
+    using S = std::decay_t<decltype(*x)>;
+    dyn::Kinematics<S> k;
+    dyn::forward_kinematics(*m, load16(x), k);
+    y[0] = dot3(g.t, dyn::Vec3<S>(dyn::site_position_k(*m, k, sw) - dyn::site_position_k(*m, k, st))) -
+           v * x[kN];
+  };
+}
+
 // Swing path at a node: sole height above ground (eq. 6 at mid step), toe-up pitch
 // sine (eq. 8), lateral distance from the stance sole; torso minus stance sole (eq. 7).
 // In: q (16). Out: 6.
@@ -616,6 +628,13 @@ void GaitProblem::add_task_constraints() {
       path->add(cols_of<16>({{si.q + kN * k, kN}}), path_fn(&m_, st, sw, g), lb, ub, sc);
     }
     p_.add_constraint(std::move(path));
+    // The swing sole lands one step length (v ts) ahead of the stance sole, within tol:
+    // with the start above, every step goes from v ts behind to v ts ahead (README).
+    auto pl_fn = placement_fn(&m_, st, sw, g, g_.speed_mps);
+    auto place = make_block_set<17, 1>(names::kPlacement + std::string("/step") + std::to_string(s), pl_fn);
+    place->add(cols_of<17>({{si.q + kN * (N_ - 1), kN}, {si.ts, 1}}), pl_fn, {-f.start_stance_tol_m},
+               {f.start_stance_tol_m}, {0.05});
+    p_.add_constraint(std::move(place));
     // eq. (10): mean torso sagittal speed = target, as (x_end - x_0) - v ts = 0.
     speed->add_row({{si.q + kN * (N_ - 1) + dyn::kBaseX, 1.0}, {si.q + dyn::kBaseX, -1.0},
                     {si.ts, -g_.speed_mps}},

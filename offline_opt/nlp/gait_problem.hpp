@@ -40,6 +40,7 @@ inline const char* const kContinuity = "position_continuity";
 inline const char* const kTouchdown = "touchdown";         // eq. (11) + foot on ground
 inline const char* const kStart = "initial_swing_foot";
 inline const char* const kPath = "swing_and_torso_path";   // eqs. (6)-(8), (7)
+inline const char* const kPlacement = "foot_placement";     // landing one step ahead
 inline const char* const kWrench = "stance_wrench";        // friction + CoP
 inline const char* const kImpactCone = "impact_friction";  // eq. (12)
 inline const char* const kSpeed = "mean_speed";            // eq. (10)

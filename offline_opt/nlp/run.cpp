@@ -64,6 +64,7 @@ std::vector<GaitOutcome> run_all(
     std::snprintf(label, sizeof label, "[%zu/%zu %s]", i + 1, cfg.gaits.size(), o.spec.name.c_str());
     so.progress_label = label;
     SolveResult stored;  // a warm_start_from solution with its multipliers, if it has them
+    SolveResult recorded;  // the status, iterations and time its own run recorded
     const bool same_shape = prev && prev->converged && prev->result.x.size() == gp.nlp().n() &&
                             prev->result.lambda.size() == gp.nlp().m();
     if (o.spec.warm_start == "previous" && same_shape) {
@@ -79,6 +80,9 @@ std::vector<GaitOutcome> run_all(
         gp.nlp().set_initial_guess(Eigen::Map<const Eigen::VectorXd>(xv.data(), xv.size()));
         o.warm = true;
         so.warm_start = load_multipliers(j, gp.nlp(), &stored);
+        recorded.status = j.value("status", std::string());
+        recorded.iterations = j.value("iterations", 0);
+        recorded.solve_time_s = j.value("solve_time_s", 0.0);
       } else {
         std::fprintf(stderr, "%s warm_start_from %s unusable (no x of size %d): cold start\n",
                      label, o.spec.warm_start_from.c_str(), gp.nlp().n());
@@ -92,6 +96,14 @@ std::vector<GaitOutcome> run_all(
       o.result.x.resize(gp.nlp().n());
       gp.nlp().initial_guess(o.result.x.data());
       o.result.max_violation = gp.nlp().max_violation(o.result.x.data(), &o.result.worst_set);
+      // A solution its run recorded as Solve_Succeeded counts as converged (and can be
+      // exported) only if it is still feasible, unscaled, under the current formulation.
+      if (recorded.status == "Solve_Succeeded") {
+        o.result.status = recorded.status + " (stored, re-evaluated)";
+        o.result.success = true;
+        o.result.iterations = recorded.iterations;
+        o.result.solve_time_s = recorded.solve_time_s;
+      }
     } else {
       const SolveResult* warm = stored.lambda.size() ? &stored : same_shape ? &prev->result : nullptr;
       o.result = solve(gp.nlp(), so, (o.warm && so.warm_start) ? warm : nullptr);
@@ -99,7 +111,7 @@ std::vector<GaitOutcome> run_all(
     o.converged = o.result.success && o.result.max_violation <= kMaxViolation;
     // Ipopt 3.11 tests constr_viol_tol on the user-scaled rows: if the unscaled check
     // fails, polish from the solution (primal + dual) with a 100x tighter tolerance.
-    for (int pass = 0; pass < 2 && o.result.success && !o.converged; ++pass) {
+    for (int pass = 0; pass < 2 && !cfg.evaluate_only && o.result.success && !o.converged; ++pass) {
       SolverOptions po = so;
       po.constr_viol_tol = so.constr_viol_tol * std::pow(0.01, pass + 1);
       po.warm_start = true;
@@ -180,6 +192,10 @@ std::string trajectory_json(const GaitOutcome& o) {
   nlohmann::json j;
   j["name"] = o.spec.name;
   j["converged"] = o.converged;
+  j["status"] = o.result.status;  // what the run recorded (evaluate_only re-export reads it)
+  j["iterations"] = o.result.iterations;
+  j["solve_time_s"] = o.result.solve_time_s;
+  j["max_constraint_violation"] = o.result.max_violation;
   auto vec = [](const auto& v) {
     std::vector<double> r(v.data(), v.data() + v.size());
     return r;

@@ -32,3 +32,14 @@ add_test(NAME offline_opt_cli_solves_small_step
           -DHEADER=${CMAKE_CURRENT_BINARY_DIR}/small_gaitlib.h
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
 set_tests_properties(offline_opt_cli_solves_small_step PROPERTIES TIMEOUT 600)
+
+# Regenerates one library gait from its stored solution and compares the export with the
+# stored solution and the committed header (tests/offline_opt/test_gaitlib_regen.cpp).
+if(TARGET cosmos_gaitlib_writer)
+  set(_nlp ${COSMOS_SOURCE_DIR}/offline_opt/nlp)
+  add_executable(test_gaitlib_regen test_gaitlib_regen.cpp ${_nlp}/run.cpp ${_nlp}/export.cpp)
+  target_link_libraries(test_gaitlib_regen PRIVATE cosmos_opt_nlp cosmos_gaitlib_writer rtc_gaitlib
+    GTest::gtest_main)
+  target_compile_definitions(test_gaitlib_regen PRIVATE COSMOS_SRC="${COSMOS_SOURCE_DIR}")
+  gtest_discover_tests(test_gaitlib_regen DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()
