@@ -64,7 +64,8 @@ int main(int argc, char** argv) {
   double stand = 10, step = 10, walk = 0, v = 0.2;
   std::string csv;
   bool use_est = false, shadow = false, case1 = false;
-  double push[3] = {0, 0, 0};  // N for 0.1 s, 5 s into stepping in place
+  double push[3] = {0, 0, 0};  // N for 0.1 s, push_at s into stepping in place
+  double push_at = 5.0;
   double mass_scale = 1.0;     // the simulated robot's masses vs the controller's model
   double slope_deg = 0;        // floor tilt about y, + = uphill along +x (as sim_bridge --slope)
   rtc_params p;
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--mass-scale") && has) mass_scale = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--slope") && has) slope_deg = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--push-y") && has) push[1] = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--push-at") && has) push_at = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--estimator-shadow")) shadow = true;
     else if (!std::strcmp(argv[i], "--set") && has && set_param(&p, argv[i + 1])) ++i;
     else {
@@ -108,7 +110,7 @@ int main(int argc, char** argv) {
   h.verbose = true;
   std::vector<rtc_test::Phase> ph = {{RTC_MODE_STAND, stand, 0}, {RTC_MODE_WALK, step, 0}};
   for (int i = 0; i < 3; ++i) ph[1].push[i] = push[i];
-  ph[1].push_at = 5.0;
+  ph[1].push_at = push_at;
   ph[1].push_for = 0.1;
   if (walk > 0) ph.push_back({RTC_MODE_WALK, walk, v});
   if (case1) {  // scenarios/level_walk.json: stand 1 s, then its profile for 19 s

@@ -11,9 +11,17 @@ extern "C" {
 
 namespace {
 
+// The library is sorted by slope, then speed: the level entries come first.
+int fastest_level() {
+  int i = 0;
+  while (i + 1 < RTC_GAIT_COUNT && rtc_gaitlib_gaits[i + 1].slope == 0) ++i;
+  return i;
+}
+
 TEST(GaitLookupTest, IsExactAtLibraryGridPoints) {
   for (int i = 0; i < RTC_GAIT_COUNT; ++i) {
     const rtc_gait& g = rtc_gaitlib_gaits[i];
+    if (g.slope != 0) continue;  // the level lookup serves the zero-slope entries only
     for (int k = 0; k < RTC_GAIT_NPHASE; ++k) {
       rtc_gait_sample s;
       rtc_gait_lookup(g.target_speed, (double)k / (RTC_GAIT_NPHASE - 1), &s);
@@ -28,7 +36,7 @@ TEST(GaitLookupTest, IsExactAtLibraryGridPoints) {
 }
 
 TEST(GaitLookupTest, IsContinuousInPhaseAndSpeed) {
-  const double vmax = rtc_gaitlib_gaits[RTC_GAIT_COUNT - 1].target_speed;
+  const double vmax = rtc_gaitlib_gaits[fastest_level()].target_speed;
   const double eps = 1e-7;
   for (double v = 0; v <= vmax; v += vmax / 37) {
     for (double ph = 0; ph < 1 - eps; ph += 1.0 / 113) {
@@ -56,7 +64,7 @@ TEST(GaitLookupTest, InterpolatesLinearlyBetweenLibrarySpeeds) {
 TEST(GaitLookupTest, ClampsSpeedAndPhaseOutsideTheLibrary) {
   rtc_gait_sample a, b;
   rtc_gait_lookup(100.0, 2.0, &a);
-  rtc_gait_lookup(rtc_gaitlib_gaits[RTC_GAIT_COUNT - 1].target_speed, 1.0, &b);
+  rtc_gait_lookup(rtc_gaitlib_gaits[fastest_level()].target_speed, 1.0, &b);
   EXPECT_DOUBLE_EQ(a.swing_x, b.swing_x);
   rtc_gait_lookup(-5.0, NAN, &a);
   EXPECT_DOUBLE_EQ(a.swing_x, rtc_gaitlib_gaits[0].swing_x[0]);
@@ -68,7 +76,9 @@ TEST(GaitLibraryTest, EveryGaitIsLabelledBootstrapOrConvergedOptimised) {
     if (std::string(p.name).rfind("bootstrap", 0) == 0 || std::string(RTC_GAITLIB_IPOPT_VERSION).empty()) {
       EXPECT_STREQ(p.status, "bootstrap_not_optimised") << p.name;
     } else {
-      EXPECT_STREQ(p.status, "Solve_Succeeded") << p.name;
+      // "Solve_Succeeded", or "Solve_Succeeded (stored, re-evaluated)" when the export
+      // re-checked a stored converged solution against the current constraints.
+      EXPECT_EQ(std::string(p.status).rfind("Solve_Succeeded", 0), 0u) << p.name << ": " << p.status;
       EXPECT_LE(p.max_constraint_violation, 1e-6) << p.name;
     }
   }
