@@ -124,7 +124,9 @@ rtcd DaemonCanTest::d;
 TEST_F(DaemonCanTest, LcmBackendPublishesCmdAndOpensNoBus) {
   Init(RTCD_MOTORS_LCM);
   for (int k = 0; k < 5; ++k) Tick(k);
-  rtcd_poll(&d, 50);
+  // LCM delivers on its own receive thread: wait up to 1 s for the loopback, not one poll
+  // (one 50 ms poll counted only 3 of 5 on a loaded machine).
+  for (int i = 0; i < 20 && n_cmd_ < 5; ++i) rtcd_poll(&d, 50);
   EXPECT_TRUE(bus_.buses.empty());
   EXPECT_GE(n_cmd_, 4);
   EXPECT_EQ(n_status_, 0);
@@ -135,7 +137,7 @@ TEST_F(DaemonCanTest, CanBackendSendsFramesUsesTheRepliesAndPublishesNoCmd) {
   Init(RTCD_MOTORS_CAN);
   ASSERT_EQ(bus_.buses.size(), 4u);
   for (int k = 0; k < 50; ++k) Tick(k);
-  rtcd_poll(&d, 50);
+  for (int i = 0; i < 20 && n_status_ < 20; ++i) rtcd_poll(&d, 50);
   EXPECT_EQ(n_cmd_, 0);
   EXPECT_GE(n_status_, 20);  // one per tick; the LCM receive queue (30) may drop a burst
   EXPECT_EQ(d.mot.faults, 0u);
