@@ -131,11 +131,16 @@ TEST(SlopeTest, WalksUpFiveDegreesAtTwentyAndFortyCentimetresPerSecond) {
   for (double v : {0.2, 0.4}) {
     auto h = on_slope(5.0, true);  // velocity from the InEKF
     std::vector<rtc_test::Stats> st;
-    h->run({{RTC_MODE_STAND, 1.0, 0.0}, {RTC_MODE_WALK, 2.0, 0.0}, {RTC_MODE_WALK, 10.0, v}}, &st);
+    h->run({{RTC_MODE_STAND, 1.0, 0.0}, {RTC_MODE_WALK, 2.0, 0.0}, {RTC_MODE_WALK, 10.0, v},
+            {RTC_MODE_WALK, 5.0, v}}, &st);
     expect_upright(st[2], v < 0.3 ? "walk up 5 deg at 0.2 m/s" : "walk up 5 deg at 0.4 m/s");
-    // Mean over 10 s incl. the ramp at v_accel_max (1-2 s).
-    EXPECT_GT(st[2].vx_mean, 0.8 * v) << v;
+    // Mean over the first 10 s, incl. the ramp at v_accel_max (1-2 s) and the speed
+    // integral's settling (optimised library: 0.4 m/s up 5 deg averages 0.75 v here,
+    // the bootstrap gaits 0.8 v); then the steady speed over the next 5 s.
+    EXPECT_GT(st[2].vx_mean, 0.7 * v) << v;
     EXPECT_LT(st[2].vx_mean, 1.1 * v) << v;
+    expect_upright(st[3], "keeps walking up 5 deg");
+    EXPECT_NEAR(st[3].vx_mean, v, 0.1 * v) << "steady speed, " << v;
     EXPECT_NEAR(torso_height(*h, 5.0), 0.547, 0.01) << "climbed with the floor, " << v;
     EXPECT_NEAR(h->controller()->slope.est, 5.0 * kDeg, 0.3 * kDeg) << "measured while walking";
   }

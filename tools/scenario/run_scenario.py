@@ -159,12 +159,14 @@ def progress(follower, prefix, gt_type, state, duration, t_wall0, quiet):
     for _ts, ch, data in follower.poll():
         if ch == prefix + "GROUND_TRUTH":
             last = data
-    if last is None or quiet:
+    if last is None:
         return
     g = gt_type.decode(last)
+    state["t"] = g.sim_time
+    if quiet:
+        return
     h = g.base_pos[2] - g.base_pos[0] * math.tan(g.slope)
     wall = time.monotonic() - t_wall0
-    state["t"] = g.sim_time
     print(f"\r  sim {g.sim_time:6.2f}/{duration:.1f} s  wall {wall:6.1f} s  "
           f"vx {g.com_vel[0]:+.2f} m/s  torso z {h:.3f} m   ", end="", file=sys.stderr, flush=True)
 
@@ -225,9 +227,18 @@ def run_processes(s, a, out, url, prefix):
         if not a.quiet:
             print(file=sys.stderr)
         rc = procs.p["sim_bridge"].returncode
-        time.sleep(0.3)  # the logger's 100 ms flush
         if rc != 0:
             raise RunError(f"sim_bridge exit {rc}: see {out}/sim_bridge.log")
+        # On a loaded machine the logger can lag the simulator by seconds: wait until the
+        # log holds the last ground truth, so the analysis never sees a truncated run.
+        t_end, deadline = s["duration_s"] - 0.01, time.monotonic() + 30.0
+        while state.get("t", -1.0) < t_end and time.monotonic() < deadline:
+            time.sleep(0.2)
+            progress(follower, prefix, gt_type, state, s["duration_s"], t0, True)
+        if state.get("t", -1.0) < t_end:
+            raise RunError(f"the LCM log ends at {state.get('t', -1.0):.3f} s of "
+                           f"{s['duration_s']} s: scn_logger fell behind ({out}/run.lcmlog)")
+        time.sleep(0.3)  # the logger's 100 ms flush
         return wall
     finally:
         procs.stop_all()
