@@ -283,6 +283,9 @@ def _add_optimiser(s, top, v, sim_sh, block, series):
     ob_blk["rms_sim_minus_optimiser"] = {
         k: _rms(np.concatenate(sim_sh[k][1:n]), np.concatenate(osh[k][1:n])) for k in
         ("cog_vx", "cog_z", "knee_qd", "knee_tau")}
+    ob_blk["mean_sim_minus_optimiser"] = {
+        k: float(np.mean(np.concatenate(sim_sh[k][1:n])) - np.mean(np.concatenate(osh[k][1:n])))
+        for k in ("cog_vx", "cog_z", "knee_qd", "knee_tau")}
     block["optimiser"] = ob_blk
     series["opt"] = o
     series["opt_bounds"] = ob
