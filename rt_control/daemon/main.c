@@ -209,6 +209,10 @@ int main(int argc, char **argv) {
     fprintf(stderr, "rt_control: --can-if needs --motors can\n");
     return 1;
   }
+  /* Before init: LCM's receive thread, created in rtcd_init, inherits SCHED_FIFO and the
+   * CPU set (set afterwards, only the main thread had them, and STATE reached it up to
+   * 95 ms late under load), and init's memory is locked as well. */
+  if (!o.c.lockstep && setup_realtime(&o) != 0) return 2;
   if (rtcd_init(&d, &o.c, err, sizeof err) != 0) {
     fprintf(stderr, "rt_control: %s\n", err);
     return 2;
@@ -218,7 +222,6 @@ int main(int argc, char **argv) {
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
-  if (!o.c.lockstep && setup_realtime(&o) != 0) return 2;
   int rc = o.c.lockstep ? rtcd_run_lockstep(&d, &g_stop, o.max_ticks, o.timeout_ms)
                         : rtcd_run_realtime(&d, &g_stop, o.max_ticks);
   rtcd_send_damping(&d, 10);
