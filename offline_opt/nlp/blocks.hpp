@@ -2,10 +2,22 @@
 // decision variables (any columns) and writes NY rows; its function is written
 // once as a generic callable  f(const S* x, S* y)  and differentiated exactly
 // with the dynamics library's forward-mode dual numbers (cosmos/dyn/autodiff.hpp).
+//
+// Second derivatives (Ipopt's exact Hessian) come from second-order forward mode
+// (cosmos/dyn/hessian.hpp) on the block's nonlinear inputs. Two template parameters say
+// where the block is cheaper than a dense NX x NX Hessian, and the unit tests check the
+// claims against finite differences of the exact Jacobian:
+//   K: f is affine in inputs [K, NX) for fixed inputs [0, K) (e.g. the impulse in the
+//      impact map); their mixed second derivatives with [0, K) are exact differences of
+//      first-order duals, and among themselves they have none.
+//   G: inputs [0, K) form K / G groups of G consecutive inputs with no mixed second
+//      derivatives between groups (e.g. KE(end) - KE(start)): one Dual2<G> pass per group.
 #pragma once
 
 #include <cosmos/dyn/autodiff.hpp>
+#include <cosmos/dyn/hessian.hpp>
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <stdexcept>
@@ -15,8 +27,10 @@
 
 namespace cosmos::opt {
 
-template <int NX, int NY, class F>
+template <int NX, int NY, class F, int G = NX, int K = NX>
 class BlockSet : public ConstraintSet {
+  static_assert(K >= 1 && K <= NX && G >= 1 && K % G == 0, "bad Hessian partition");
+
  public:
   using Cols = std::array<int, NX>;
   using Rows = std::array<double, NY>;
@@ -25,6 +39,9 @@ class BlockSet : public ConstraintSet {
 
   // Adds one block reading x[cols] with row bounds [lb, ub] and row scales.
   void add(const Cols& cols, F f, const Rows& lb, const Rows& ub, const Rows& scale) {
+    for (int i = 0; i < NX; ++i)  // the Hessian pattern assumes distinct inputs
+      for (int j = 0; j < i; ++j)
+        if (cols[i] == cols[j]) throw std::logic_error(name_ + ": a block reads a column twice");
     blocks_.push_back({cols, std::move(f), lb, ub, scale});
     rows_ += NY;
   }
@@ -70,6 +87,44 @@ class BlockSet : public ConstraintSet {
     }
   }
 
+  // Per block: each group's dense lower triangle, then tail x head (see the file comment).
+  bool hessian_structure(std::vector<Nz>* nz) const override {
+    for (const auto& b : blocks_) {
+      for (int g0 = 0; g0 < K; g0 += G)
+        for (int i = 0; i < G; ++i)
+          for (int j = 0; j <= i; ++j) nz->push_back({b.cols[g0 + i], b.cols[g0 + j]});
+      for (int t = K; t < NX; ++t)
+        for (int i = 0; i < K; ++i) nz->push_back({b.cols[t], b.cols[i]});
+    }
+    return true;
+  }
+  void hessian(const double* x, const double* lambda, double* vals) const override {
+    constexpr int kH = G * (G + 1) / 2;
+    double in[NX], out[NY], hp[kH];
+    constexpr int kPerBlock = (K / G) * kH + (NX - K) * K;
+    for (const auto& b : blocks_) {
+      if (std::all_of(lambda, lambda + NY, [](double v) { return v == 0; })) {
+        vals = std::fill_n(vals, kPerBlock, 0.0);  // no weight: skip the AD pass
+        lambda += NY;
+        continue;
+      }
+      for (int i = 0; i < NX; ++i) in[i] = x[b.cols[i]];
+      for (int g0 = 0; g0 < K; g0 += G) {
+        auto group = [&](const auto* xs, auto* y) {
+          using S = std::decay_t<decltype(*xs)>;
+          S full[NX];
+          for (int i = 0; i < NX; ++i) full[i] = S(in[i]);
+          for (int i = 0; i < G; ++i) full[g0 + i] = xs[i];
+          b.f(static_cast<const S*>(full), y);
+        };
+        dyn::value_and_weighted_hessian<G, NY>(group, in + g0, lambda, out, hp);
+        vals = std::copy(hp, hp + kH, vals);
+      }
+      if constexpr (K < NX) vals = tail_cross(b, in, lambda, vals);
+      lambda += NY;
+    }
+  }
+
  protected:
   struct Block {
     Cols cols;
@@ -77,12 +132,42 @@ class BlockSet : public ConstraintSet {
     Rows lb, ub, scale;
   };
   std::vector<Block> blocks_;
+
+ private:
+  // d/dhead of dL/dtail_t, with dL/dtail_t(head) = L(head, e_t) - L(head, 0) exactly since
+  // f is affine in the tail: first-order duals over the head, one pass per tail input.
+  double* tail_cross(const Block& b, const double* in, const double* lambda, double* vals) const {
+    double jac[NY * K], base[K], out[NY];
+    auto grad_of_L = [&](int t, double* grad) {  // t = -1: tail all zero
+      auto head = [&](const auto* xs, auto* y) {
+        using S = std::decay_t<decltype(*xs)>;
+        S full[NX];
+        for (int i = 0; i < K; ++i) full[i] = xs[i];
+        for (int i = K; i < NX; ++i) full[i] = S(i == t ? 1.0 : 0.0);
+        b.f(static_cast<const S*>(full), y);
+      };
+      dyn::value_and_jacobian<K, NY>(head, in, out, jac);
+      for (int i = 0; i < K; ++i) {
+        double s = 0;
+        for (int r = 0; r < NY; ++r) s += lambda[r] * jac[r * K + i];
+        grad[i] = s;
+      }
+    };
+    grad_of_L(-1, base);
+    for (int t = K; t < NX; ++t) {
+      grad_of_L(t, vals);
+      for (int i = 0; i < K; ++i) vals[i] -= base[i];
+      vals += K;
+    }
+    return vals;
+  }
 };
 
-// Builds a BlockSet whose function type is deduced from a prototype callable.
-template <int NX, int NY, class F>
-std::unique_ptr<BlockSet<NX, NY, F>> make_block_set(const std::string& name, const F&) {
-  return std::make_unique<BlockSet<NX, NY, F>>(name);
+// Builds a BlockSet whose function type is deduced from a prototype callable
+// (G, K: the Hessian partition, see the file comment).
+template <int NX, int NY, int G = NX, int K = NX, class F>
+std::unique_ptr<BlockSet<NX, NY, F, G, K>> make_block_set(const std::string& name, const F&) {
+  return std::make_unique<BlockSet<NX, NY, F, G, K>>(name);
 }
 
 // Concatenates column index ranges into one fixed-size array.

@@ -2,9 +2,12 @@
 
 #include <cosmos/dyn/rbd.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "blocks.hpp"
+
+#include <cosmos/dyn/hessian.hpp>
 
 namespace cosmos::opt {
 namespace {
@@ -204,22 +207,17 @@ auto com_vx_fn(const dyn::RobotModel* m) {
 
 // The dynamics blocks with a cheaper exact Jacobian: eq. (2) is linear in qdd, u and
 // lam (columns: D(q), -B, -J^T), so dual numbers are needed only along q and qd.
+// (Also affine in the tail [32, 64) for the generic Hessian; the override is faster.)
 template <class F>
-class DynamicsSet : public BlockSet<64, 16, F> {
+class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
  public:
   DynamicsSet(std::string name, const dyn::RobotModel* m, dyn::SiteId st)
-      : BlockSet<64, 16, F>(std::move(name)), m_(m), st_(st) {}
+      : BlockSet<64, 16, F, 32, 32>(std::move(name)), m_(m), st_(st) {}
   void jacobian(const double* x, double* vals) const override {
     double in[64], out[16], Jqv[16 * 32];
     for (const auto& b : this->blocks_) {
       for (int i = 0; i < 64; ++i) in[i] = x[b.cols[i]];
-      auto partial = [&](const auto* xs, auto* y) {
-        using S = std::decay_t<decltype(*xs)>;
-        S full[64];
-        for (int i = 0; i < 32; ++i) full[i] = xs[i];
-        for (int i = 32; i < 64; ++i) full[i] = S(in[i]);
-        b.f(static_cast<const S*>(full), y);
-      };
+      const auto partial = over_q_qd(b, in);
       dyn::value_and_jacobian<32, 16>(partial, in, out, Jqv);
       const dyn::VecN<double> q = load16(static_cast<const double*>(in));
       dyn::MatN<double> M;
@@ -237,8 +235,72 @@ class DynamicsSet : public BlockSet<64, 16, F> {
       vals += 64 * 16;
     }
   }
+  // Second derivatives: Dual2 over (q, qd) only (one pass: at -O3 it costs less than
+  // the 32 first-order passes of exact differences in qd, measured). q̈ and λ meet q only
+  // through D(q) q̈ and J(q)^T λ: mixed terms d/dq (D λ_dyn) and d/dq (J λ_dyn); u is
+  // linear.
+  bool hessian_structure(std::vector<Nz>* nz) const override {
+    for (const auto& b : this->blocks_) {
+      for (int i = 0; i < 32; ++i)
+        for (int j = 0; j <= i; ++j) nz->push_back({b.cols[i], b.cols[j]});
+      for (int c : kMixedCols())
+        for (int i = 0; i < kN; ++i) nz->push_back({b.cols[c], b.cols[i]});
+    }
+    return true;
+  }
+  void hessian(const double* x, const double* lambda, double* vals) const override {
+    double in[64], out[16];
+    for (const auto& b : this->blocks_) {
+      if (std::all_of(lambda, lambda + 16, [](double v) { return v == 0; })) {
+        vals = std::fill_n(vals, 32 * 33 / 2 + 22 * kN, 0.0);  // no weight: skip
+        lambda += 16;
+        continue;
+      }
+      for (int i = 0; i < 64; ++i) in[i] = x[b.cols[i]];
+      const auto partial = over_q_qd(b, in);
+      dyn::value_and_weighted_hessian<32, 16>(partial, in, lambda, out, vals);
+      vals += 32 * 33 / 2;
+      using D = dyn::Dual<kN>;
+      dyn::VecN<D> q;
+      for (int i = 0; i < kN; ++i) q(i) = D::variable(in[i], i);
+      dyn::MatN<D> M;
+      dyn::mass_matrix(*m_, q, M);
+      dyn::Mat6N<D> J;
+      dyn::site_jacobian6(*m_, q, st_, J);
+      for (int c = 0; c < kN; ++c, vals += kN)  // d/dq_i sum_r lam_r D_rc
+        for (int i = 0; i < kN; ++i) {
+          double s = 0;
+          for (int r = 0; r < kN; ++r) s += lambda[r] * M(r, c).d[i];
+          vals[i] = s;
+        }
+      for (int c = 0; c < 6; ++c, vals += kN)  // d/dq_i of -sum_r lam_r J_cr
+        for (int i = 0; i < kN; ++i) {
+          double s = 0;
+          for (int r = 0; r < kN; ++r) s -= lambda[r] * J(c, r).d[i];
+          vals[i] = s;
+        }
+      lambda += 16;
+    }
+  }
 
  private:
+  // The block's function of (q, qd) alone, q̈, u, λ held at in[32..64).
+  template <class B>
+  static auto over_q_qd(const B& b, const double* in) {
+    return [&b, in](const auto* xs, auto* y) {
+      using S = std::decay_t<decltype(*xs)>;
+      S full[64];
+      for (int i = 0; i < 32; ++i) full[i] = xs[i];
+      for (int i = 32; i < 64; ++i) full[i] = S(in[i]);
+      b.f(static_cast<const S*>(full), y);
+    };
+  }
+  static std::array<int, 22> kMixedCols() {  // q̈ (32..47) then λ (58..63)
+    std::array<int, 22> c{};
+    for (int i = 0; i < 16; ++i) c[i] = 32 + i;
+    for (int i = 0; i < 6; ++i) c[16 + i] = 58 + i;
+    return c;
+  }
   const dyn::RobotModel* m_;
   dyn::SiteId st_;
 };
@@ -278,6 +340,14 @@ class LglDefectSet : public ConstraintSet {
       }
   }
   void row_scale(double* s) const override { std::fill(s, s + rows_, scale_); }
+  // Bilinear in (ts, dy): one entry -1/2 per row.
+  bool hessian_structure(std::vector<Nz>* nz) const override {
+    for (int r = 0; r < rows_; ++r) nz->push_back({dy_ + r, ts_});
+    return true;
+  }
+  void hessian(const double*, const double* lambda, double* v) const override {
+    for (int r = 0; r < rows_; ++r) v[r] = -0.5 * lambda[r];
+  }
 
  private:
   Eigen::MatrixXd D_;
@@ -326,8 +396,76 @@ class NodeQuadratureCost : public CostTerm {
       }
     }
   }
+  // Per node (x = its q, qd; r = the reference node's; c = w ts w_k / 2, d = e - ref):
+  // d2/dx2 c d^2 = 2c (g gᵀ + d He), g = de/dx - dref/dx; and ts x (x, r) entries w w_k d g.
+  bool hessian_structure(std::vector<Nz>* nz) const override {
+    const int ref = gp_->step(0).q, refd = gp_->step(0).qd;
+    for (int s = 0; s < gp_->steps(); ++s)
+      for (int k = 0; k < gp_->nodes(); ++k) {
+        if (rel_ && s == 0 && k == 0) continue;  // e - ref == 0 identically
+        const auto a = node_cols(s, k);
+        for (int i = 0; i < 2 * kN; ++i) {
+          for (int j = 0; j <= i; ++j) nz->push_back({a[i], a[j]});
+          nz->push_back({a[i], gp_->step(s).ts});
+          if (rel_) {
+            for (int j = 0; j < 2 * kN; ++j) nz->push_back({a[i], j < kN ? ref + j : refd + j - kN});
+            nz->push_back({i < kN ? ref + i : refd + i - kN, gp_->step(s).ts});
+          }
+        }
+      }
+    if (rel_)  // the reference node's own block (sum of -2 c d Href and +2 c g_r g_rᵀ)
+      for (int i = 0; i < 2 * kN; ++i)
+        for (int j = 0; j <= i; ++j) {
+          auto col = [&](int t) { return t < kN ? ref + t : refd + t - kN; };
+          nz->push_back({col(i), col(j)});
+        }
+    return true;
+  }
+  void hessian(const double* x, double factor, double* v) const override {
+    constexpr int kH = 2 * kN * (2 * kN + 1) / 2;
+    double ref = target_, gref[2 * kN] = {}, href[kH] = {}, in[2 * kN], e, he[kH];
+    const double one = 1.0;
+    if (rel_) {
+      node_in(x, 0, 0, in);
+      dyn::value_and_weighted_hessian<2 * kN, 1>(f_, in, &one, &ref, href);
+      dyn::value_and_jacobian<2 * kN, 1>(f_, in, &ref, gref);
+    }
+    double ref_h = 0, ref_gg[kH] = {};  // accumulated coefficients of Href and g_r g_rᵀ
+    for (int s = 0; s < gp_->steps(); ++s)
+      for (int k = 0; k < gp_->nodes(); ++k) {
+        if (rel_ && s == 0 && k == 0) continue;
+        node_in(x, s, k, in);
+        double ge[2 * kN];
+        dyn::value_and_weighted_hessian<2 * kN, 1>(f_, in, &one, &e, he);
+        dyn::value_and_jacobian<2 * kN, 1>(f_, in, &e, ge);
+        const double wk = gp_->lgl().w(k), c = factor * w_ * 0.5 * x[gp_->step(s).ts] * wk;
+        const double d = e - ref, cts = factor * w_ * wk * d;
+        for (int i = 0, t = 0; i < 2 * kN; ++i) {
+          for (int j = 0; j <= i; ++j, ++t) *v++ = 2 * c * (ge[i] * ge[j] + d * he[t]);
+          *v++ = cts * ge[i];
+          if (rel_) {
+            for (int j = 0; j < 2 * kN; ++j) *v++ = -2 * c * ge[i] * gref[j];
+            *v++ = -cts * gref[i];
+          }
+        }
+        ref_h += -2 * c * d;
+        for (int t = 0, i = 0; i < 2 * kN; ++i)
+          for (int j = 0; j <= i; ++j, ++t) ref_gg[t] += 2 * c * gref[i] * gref[j];
+      }
+    if (rel_)
+      for (int t = 0; t < kH; ++t) *v++ = ref_gg[t] + ref_h * href[t];
+  }
 
  private:
+  std::array<int, 2 * kN> node_cols(int s, int k) const {
+    std::array<int, 2 * kN> a;
+    for (int i = 0; i < kN; ++i) a[i] = gp_->step(s).q + kN * k + i, a[kN + i] = gp_->step(s).qd + kN * k + i;
+    return a;
+  }
+  void node_in(const double* x, int s, int k, double* in) const {
+    const auto a = node_cols(s, k);
+    for (int i = 0; i < 2 * kN; ++i) in[i] = x[a[i]];
+  }
   void node(const double* x, int s, int k, double* e, double* J) const {
     double in[2 * kN];
     const StepIndex& si = gp_->step(s);
@@ -366,6 +504,16 @@ class TorqueRegularizer : public CostTerm {
           const int c = gp_->step(s).u + kU * k + j;
           grad[c] += 2 * w_ * gp_->lgl().w(k) * x[c];
         }
+  }
+  bool hessian_structure(std::vector<Nz>* nz) const override {
+    for (int s = 0; s < gp_->steps(); ++s)
+      for (int c = 0; c < gp_->nodes() * kU; ++c) nz->push_back({gp_->step(s).u + c, gp_->step(s).u + c});
+    return true;
+  }
+  void hessian(const double*, double factor, double* v) const override {
+    for (int s = 0; s < gp_->steps(); ++s)
+      for (int k = 0; k < gp_->nodes(); ++k)
+        for (int j = 0; j < kU; ++j) *v++ = 2 * factor * w_ * gp_->lgl().w(k);
   }
 
  private:
@@ -490,11 +638,11 @@ void GaitProblem::add_contact() {
       for (int k = 0; k < N_; ++k)
         pin->add_eq(cols_of<16>({{si.q + kN * k, kN}}), pin_abs_fn(&m_, st, g, Vec3::Zero()), 0.05);
       p_.add_constraint(std::move(pin));
-      auto v0 = make_block_set<32, 6>(names::kStanceVel0, sole_velocity_fn(&m_, st));
+      auto v0 = make_block_set<32, 6, 16, 16>(names::kStanceVel0, sole_velocity_fn(&m_, st));
       v0->add_eq(cols_of<32>({{si.q, kN}, {si.qd, kN}}), sole_velocity_fn(&m_, st), 0.1);
       p_.add_constraint(std::move(v0));
     } else {
-      auto pin = make_block_set<32, 6>(names::kStancePin + p, pin_rel_fn(&m_, st, g));
+      auto pin = make_block_set<32, 6, 16>(names::kStancePin + p, pin_rel_fn(&m_, st, g));
       for (int k = 1; k < N_; ++k)
         pin->add_eq(cols_of<32>({{si.q + kN * k, kN}, {si.q, kN}}), pin_rel_fn(&m_, st, g), 0.05);
       p_.add_constraint(std::move(pin));
@@ -532,7 +680,7 @@ void GaitProblem::add_impacts() {
     const dyn::SiteId land = sole(!si.left_stance);
     const std::string p = "/step" + std::to_string(s);
     const int qe = si.q + kN * (N_ - 1), qde = si.qd + kN * (N_ - 1);
-    auto imp = make_block_set<54, 22>(names::kImpact + p, impact_fn(&m_, land));
+    auto imp = make_block_set<54, 22, 16, 16>(names::kImpact + p, impact_fn(&m_, land));
     imp->add_eq(cols_of<54>({{qe, kN}, {qde, kN}, {si.qd_plus, kN}, {si.imp, 6}}),
                 impact_fn(&m_, land), 1.0);
     p_.add_constraint(std::move(imp));
@@ -552,7 +700,7 @@ void GaitProblem::add_impacts() {
       }
     }
     p_.add_constraint(std::move(cone));
-    auto td = make_block_set<32, 7>(names::kTouchdown + p, touchdown_fn(&m_, land, g));
+    auto td = make_block_set<32, 7, 16, 16>(names::kTouchdown + p, touchdown_fn(&m_, land, g));
     std::array<double, 7> lb{}, ub{}, sc;
     sc.fill(0.1);
     lb[6] = -kInf;  // v_n <= 0
@@ -604,7 +752,7 @@ void GaitProblem::add_task_constraints() {
                     {si.ts, -g_.speed_mps}},
                    0.0, 0.0, 0.1);
     if (f.stability_criterion) {
-      auto cr = make_block_set<64, 1>(names::kCriterion + std::string("/step") + std::to_string(s),
+      auto cr = make_block_set<64, 1, 32>(names::kCriterion + std::string("/step") + std::to_string(s),
                                       criterion_fn(&m_));
       cr->add(cols_of<64>({{si.q, kN}, {si.qd, kN}, {si.q + kN * (N_ - 1), kN}, {si.qd_plus, kN}}),
               criterion_fn(&m_), {-kInf}, {0.0}, {1.0});

@@ -6,6 +6,8 @@
 #include <IpoptConfig.h>
 
 #include <chrono>
+#include <ctime>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -39,17 +41,37 @@ const char* status_name(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
+double cpu_s(clockid_t clock) {
+  timespec ts;
+  clock_gettime(clock, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Adds the thread CPU time of its scope to *acc, s (CPU: the machine is shared, and
+// the evaluations run on Ipopt's calling thread).
+class Timer {
+ public:
+  explicit Timer(double* acc) : acc_(acc), t0_(cpu_s(CLOCK_THREAD_CPUTIME_ID)) {}
+  ~Timer() { *acc_ += cpu_s(CLOCK_THREAD_CPUTIME_ID) - t0_; }
+
+ private:
+  double* acc_;
+  double t0_;
+};
+
 class Tnlp : public Ipopt::TNLP {
  public:
   Tnlp(const Problem& p, const SolverOptions& o, const SolveResult* warm, SolveResult* out)
-      : p_(p), o_(o), warm_(warm), out_(out) {}
+      : p_(p), o_(o), warm_(warm), out_(out),
+        exact_(o.hessian == "exact" || o.derivative_test == "second-order" ||
+               o.derivative_test == "only-second-order") {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
                     IndexStyleEnum& style) override {
     n = p_.n();
     m = p_.m();
     nnz_jac = p_.nnz();
-    nnz_h = 0;
+    nnz_h = exact_ ? p_.hess_nnz() : 0;
     style = C_STYLE;
     return true;
   }
@@ -85,24 +107,42 @@ class Tnlp : public Ipopt::TNLP {
     return true;
   }
 
+  // Each evaluation adds its CPU time to out_->first_order_eval_s (the benchmark's split).
   bool eval_f(Index, const Number* x, bool, Number& f) override {
+    const Timer t(&out_->first_order_eval_s);
     f = p_.cost(x);
     return std::isfinite(f);
   }
   bool eval_grad_f(Index, const Number* x, bool, Number* g) override {
+    const Timer t(&out_->first_order_eval_s);
     p_.cost_gradient(x, g);
     return true;
   }
   bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
+    const Timer t(&out_->first_order_eval_s);
     p_.constraints(x, g);
     return true;
   }
   bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* r, Index* c,
                   Number* v) override {
+    const Timer t(&out_->first_order_eval_s);
     if (!v) {
       p_.jac_pattern(r, c);
     } else {
       p_.jac_values(x, v);
+    }
+    return true;
+  }
+
+  // Lower triangle of obj_factor f + lambda . g (only with hessian_approximation exact).
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda,
+              bool, Index, Index* r, Index* c, Number* v) override {
+    if (!exact_) return false;
+    const Timer t(&out_->hessian_eval_s);
+    if (!v) {
+      p_.hess_pattern(r, c);
+    } else {
+      p_.hess_values(x, obj_factor, lambda, v);
     }
     return true;
   }
@@ -133,6 +173,7 @@ class Tnlp : public Ipopt::TNLP {
   const SolverOptions& o_;
   const SolveResult* warm_;
   SolveResult* out_;
+  bool exact_;
 };
 
 }  // namespace
@@ -151,15 +192,30 @@ SolveResult solve(const Problem& p, const SolverOptions& o, const SolveResult* w
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto& opt = *app->Options();
   opt.SetIntegerValue("print_level", o.print_level);
+  if ((o.hessian == "exact" || o.derivative_test.find("second") != std::string::npos) &&
+      !p.has_hessian()) {
+    res.status = "No_Exact_Hessian: " + p.hessian_missing();
+    return res;
+  }
   opt.SetStringValue("hessian_approximation", o.hessian);
   opt.SetIntegerValue("limited_memory_max_history", o.lbfgs_memory);
   opt.SetIntegerValue("max_iter", o.max_iter);
   opt.SetNumericValue("tol", o.tol);
   opt.SetNumericValue("constr_viol_tol", o.constr_viol_tol);
   opt.SetNumericValue("max_cpu_time", o.max_cpu_time);
-  opt.SetStringValue("nlp_scaling_method", "user-scaling");
+  opt.SetStringValue("nlp_scaling_method", o.nlp_scaling);
   opt.SetStringValue("mu_strategy", o.mu_strategy);
   opt.SetStringValue("linear_solver", "mumps");
+  if (o.bound_push > 0) {
+    opt.SetNumericValue("bound_push", o.bound_push);
+    opt.SetNumericValue("bound_frac", o.bound_push);
+  }
+  if (o.bound_relax_factor >= 0 || o.hessian == "exact")
+    opt.SetNumericValue("bound_relax_factor", o.bound_relax_factor >= 0 ? o.bound_relax_factor : 1e-10);
+  if (o.mumps_pivtol > 0) opt.SetNumericValue("mumps_pivtol", o.mumps_pivtol);
+  if (o.mumps_mem_percent > 0) opt.SetIntegerValue("mumps_mem_percent", o.mumps_mem_percent);
+  if (!o.mu_oracle.empty()) opt.SetStringValue("mu_oracle", o.mu_oracle);
+  if (o.mu_init > 0) opt.SetNumericValue("mu_init", o.mu_init);
   opt.SetStringValue("sb", "yes");
   if (o.timing_statistics) opt.SetStringValue("print_timing_statistics", "yes");
   std::string dt_file;
@@ -186,7 +242,9 @@ SolveResult solve(const Problem& p, const SolverOptions& o, const SolveResult* w
     return res;
   }
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = cpu_s(CLOCK_PROCESS_CPUTIME_ID);
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
+  res.solve_cpu_s = cpu_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
   res.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.status = status_name(st);

@@ -11,7 +11,7 @@
 namespace cosmos::opt {
 
 struct SolverOptions {
-  std::string hessian = "limited-memory";  // or "exact" (needs a Hessian: not provided)
+  std::string hessian = "limited-memory";  // or "exact" (Problem::has_hessian() needed)
   int max_iter = 3000;
   double tol = 1e-6;                 // Ipopt tol (scaled)
   double constr_viol_tol = 1e-7;     // unscaled-ish; we re-check unscaled afterwards
@@ -19,12 +19,24 @@ struct SolverOptions {
   bool progress = true;              // one line per iteration on stderr
   std::string progress_label;        // prefix for progress lines
   bool timing_statistics = false;    // print_timing_statistics
-  std::string derivative_test;       // "", "first-order"
+  std::string derivative_test;       // "", "first-order", "second-order"
   double derivative_test_tol = 1e-4;
   bool warm_start = false;           // use the multipliers below
   double max_cpu_time = 1e6;         // s
   int lbfgs_memory = 6;
   std::string mu_strategy = "adaptive";
+  // Tuning knobs for the benchmark (0 / "" = Ipopt's default).
+  std::string nlp_scaling = "user-scaling";  // or "gradient-based", "none"
+  std::string mu_oracle;             // "quality-function", "probing", "loqo"
+  double mu_init = 0;
+  double bound_push = 0;             // also bound_frac
+  double mumps_pivtol = 0;
+  // Ipopt relaxes every bound by this factor (x max(1, |bound|), in scaled units), so a
+  // row with scale 100 at its bound may end 1e-6 over it unscaled, and a polish pass does
+  // not remove that. < 0 = auto: 1e-10 with the exact Hessian (its solves end on such
+  // bounds), Ipopt's 1e-8 otherwise (keeps the L-BFGS results as they were).
+  double bound_relax_factor = -1;
+  int mumps_mem_percent = 0;
 };
 
 struct SolveResult {
@@ -37,6 +49,9 @@ struct SolveResult {
   std::string worst_set;     // the constraint set with max_violation
   Eigen::VectorXd x, z_l, z_u, lambda;
   int derivative_test_errors = -1;  // only when derivative_test is set: parsed count
+  double solve_cpu_s = 0;         // process CPU s of the solve (all threads: BLAS may add some)
+  double first_order_eval_s = 0;  // CPU s in f, grad f, g, Jacobian evaluations
+  double hessian_eval_s = 0;      // CPU s in exact-Hessian evaluations
 };
 
 // Solves p from its initial guess (and from warm multipliers if opts.warm_start).

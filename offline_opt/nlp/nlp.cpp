@@ -12,6 +12,10 @@ void ConstraintSet::bounds(double* lb, double* ub) const {
 }
 
 void ConstraintSet::row_scale(double* s) const { std::fill(s, s + rows_, 1.0); }
+bool ConstraintSet::hessian_structure(std::vector<Nz>*) const { return false; }
+void ConstraintSet::hessian(const double*, const double*, double*) const {}
+bool CostTerm::hessian_structure(std::vector<Nz>*) const { return false; }
+void CostTerm::hessian(const double*, double, double*) const {}
 
 int LinearSet::add_row(const std::vector<std::pair<int, double>>& terms, double lb,
                        double ub, double scale) {
@@ -92,7 +96,83 @@ void Problem::finalize() {
     }
     m_ += c->rows();
   }
+  finalize_hessian();
   final_ = true;
+}
+
+void Problem::finalize_hessian() {
+  hess_rows_.clear();
+  hess_cols_.clear();
+  hess_slot_.clear();
+  hess_missing_.clear();
+  std::vector<std::vector<Nz>> per_set;
+  auto collect = [&](const std::string& name, bool ok, std::vector<Nz>&& nz) {
+    if (!ok && hess_missing_.empty()) hess_missing_ = name;
+    for (auto& [r, c] : nz) {
+      if (r < 0 || r >= n_ || c < 0 || c >= n_)
+        throw std::logic_error(name + ": Hessian entry out of range");
+      if (r < c) std::swap(r, c);
+    }
+    per_set.push_back(std::move(nz));
+  };
+  for (const auto& c : cons_) {
+    std::vector<Nz> nz;
+    const bool ok = c->hessian_structure(&nz);
+    collect(c->name(), ok, std::move(nz));
+  }
+  for (const auto& c : costs_) {
+    std::vector<Nz> nz;
+    const bool ok = c->hessian_structure(&nz);
+    collect(c->name(), ok, std::move(nz));
+  }
+  has_hess_ = hess_missing_.empty();
+  if (!has_hess_) return;
+  std::vector<Nz> all;
+  size_t most = 0;
+  for (const auto& s : per_set) {
+    all.insert(all.end(), s.begin(), s.end());
+    most = std::max(most, s.size());
+  }
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  for (const auto& [r, c] : all) hess_rows_.push_back(r), hess_cols_.push_back(c);
+  for (const auto& s : per_set) {
+    std::vector<int> slot;
+    slot.reserve(s.size());
+    for (const Nz& e : s)
+      slot.push_back(static_cast<int>(std::lower_bound(all.begin(), all.end(), e) - all.begin()));
+    hess_slot_.push_back(std::move(slot));
+  }
+  hess_scratch_.assign(most, 0.0);
+}
+
+void Problem::hess_pattern(int* rows, int* cols) const {
+  std::copy(hess_rows_.begin(), hess_rows_.end(), rows);
+  std::copy(hess_cols_.begin(), hess_cols_.end(), cols);
+}
+
+void Problem::hess_values(const double* x, double obj_factor, const double* lambda,
+                          double* vals) const {
+  if (!has_hess_) throw std::logic_error("hess_values: no exact Hessian (" + hess_missing_ + ")");
+  std::fill(vals, vals + hess_rows_.size(), 0.0);
+  double* scratch = hess_scratch_.data();
+  auto scatter = [&](size_t set) {
+    const std::vector<int>& slot = hess_slot_[set];
+    for (size_t e = 0; e < slot.size(); ++e) vals[slot[e]] += scratch[e];
+  };
+  for (size_t i = 0; i < cons_.size(); ++i) {
+    const double* l = lambda + row_off_[i];
+    // A set whose multipliers are all 0 adds nothing (Ipopt's checker asks row by row).
+    if (hess_slot_[i].empty() || std::all_of(l, l + cons_[i]->rows(), [](double v) { return v == 0; }))
+      continue;
+    cons_[i]->hessian(x, l, scratch);
+    scatter(i);
+  }
+  for (size_t i = 0; i < costs_.size(); ++i) {
+    if (hess_slot_[cons_.size() + i].empty() || obj_factor == 0) continue;
+    costs_[i]->hessian(x, obj_factor, scratch);
+    scatter(cons_.size() + i);
+  }
 }
 
 void Problem::var_bounds(double* lb, double* ub) const {

@@ -43,6 +43,13 @@ class ConstraintSet {
   virtual void jacobian(const double* x, double* vals) const = 0;
   // Typical magnitude of each row's residual (Ipopt sees g / scale). Default 1.
   virtual void row_scale(double* s) const;
+  // Second derivatives, for Ipopt's exact Hessian. hessian_structure appends the fixed
+  // pattern of d^2 (lambda . g) / dx^2 as global (row, col) pairs (either triangle; each
+  // pair once per set) and returns true; the default returns false: "not provided", and
+  // then the whole problem has no exact Hessian.
+  virtual bool hessian_structure(std::vector<Nz>* nz) const;
+  // The values in structure order, for multipliers lambda[0..rows_).
+  virtual void hessian(const double* x, const double* lambda, double* vals) const;
 
  protected:
   std::string name_;
@@ -57,6 +64,10 @@ class CostTerm {
   virtual double value(const double* x) const = 0;
   // Adds d value / dx into grad (full length).
   virtual void add_gradient(const double* x, double* grad) const = 0;
+  // As ConstraintSet: pattern of d^2 value / dx^2 (global pairs); false = not provided.
+  virtual bool hessian_structure(std::vector<Nz>* nz) const;
+  // factor * d^2 value / dx^2 in structure order.
+  virtual void hessian(const double* x, double factor, double* vals) const;
 
  private:
   std::string name_;
@@ -74,6 +85,7 @@ class LinearSet : public ConstraintSet {
   void structure(std::vector<Nz>* nz) const override;
   void jacobian(const double* x, double* vals) const override;
   void row_scale(double* s) const override;
+  bool hessian_structure(std::vector<Nz>*) const override { return true; }  // linear: none
 
  private:
   std::vector<std::vector<std::pair<int, double>>> rows_terms_;
@@ -112,6 +124,17 @@ class Problem {
   void jac_pattern(int* rows, int* cols) const;
   void jac_values(const double* x, double* vals) const;
 
+  // Exact Hessian of the Lagrangian  obj_factor f + lambda . g  (lower triangle, the
+  // union of every set's pattern, duplicates merged). has_hessian() is false if any set
+  // or cost term does not provide one; then hess_nnz() is 0.
+  bool has_hessian() const { return has_hess_; }
+  // Name of the first set or cost term without second derivatives ("" if none).
+  const std::string& hessian_missing() const { return hess_missing_; }
+  int hess_nnz() const { return static_cast<int>(hess_rows_.size()); }
+  void hess_pattern(int* rows, int* cols) const;  // rows[i] >= cols[i]
+  void hess_values(const double* x, double obj_factor, const double* lambda,
+                   double* vals) const;
+
   // Largest unscaled bound violation of g(x) and of x; sets *worst to the name
   // of the constraint set (or "bounds:<var set>") that has it.
   double max_violation(const double* x, std::string* worst) const;
@@ -122,6 +145,13 @@ class Problem {
   std::vector<std::unique_ptr<CostTerm>> costs_;
   std::vector<int> row_off_, nz_off_;
   std::vector<int> jac_rows_, jac_cols_;
+  // Hessian: merged pattern; per set (constraints, then costs) where its entries go.
+  void finalize_hessian();
+  bool has_hess_ = false;
+  std::string hess_missing_;
+  std::vector<int> hess_rows_, hess_cols_;
+  std::vector<std::vector<int>> hess_slot_;  // set -> slot of each of its entries
+  mutable std::vector<double> hess_scratch_;
   int n_ = 0, m_ = 0;
   bool final_ = false;
 };

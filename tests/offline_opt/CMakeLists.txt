@@ -11,6 +11,13 @@ target_compile_definitions(test_offline_opt PRIVATE
 include(GoogleTest)
 gtest_discover_tests(test_offline_opt DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# Exact Hessian (eval_h). Own binary for a longer timeout: Ipopt's second-order checker
+# asks for the Hessian once per (variable, constraint) pair, ~1 min CPU even on 1 step.
+add_executable(test_offline_opt_hessian test_gait_hessian.cpp)
+target_link_libraries(test_offline_opt_hessian PRIVATE cosmos_opt_nlp GTest::gtest_main)
+target_compile_definitions(test_offline_opt_hessian PRIVATE COSMOS_OPT_MODEL="${COSMOS_MODEL_DIR}/cosmos_opt.xml")
+gtest_discover_tests(test_offline_opt_hessian DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
 # The command line: bad input gives one line on stderr and exit code 2.
 set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs)
 foreach(case unknown_key inverted_bounds speed_out_of_range missing_model negative_step_time even_nodes)
@@ -32,3 +39,7 @@ add_test(NAME offline_opt_cli_solves_small_step
           -DHEADER=${CMAKE_CURRENT_BINARY_DIR}/small_gaitlib.h
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
 set_tests_properties(offline_opt_cli_solves_small_step PROPERTIES TIMEOUT 600)
+
+# Benchmark (prints figures, not a test): exact vs L-BFGS Hessian, docs/benchmarks.md.
+add_executable(bench_hessian bench_hessian.cpp)
+target_link_libraries(bench_hessian PRIVATE cosmos_opt_nlp)

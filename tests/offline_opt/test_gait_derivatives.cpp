@@ -6,46 +6,17 @@
 #include <random>
 
 #include "gait_problem.hpp"
+#include "gait_test_util.hpp"
 #include "ipopt_adapter.hpp"
 
 using namespace cosmos::opt;
 
 namespace {
 
-struct Robot {
-  cosmos::dyn::RobotModel m;
-  RobotExtras ex;
-  Robot() {
-    std::string err;
-    if (!load_robot(COSMOS_OPT_MODEL, &m, &ex, &err)) throw std::runtime_error(err);
-  }
-};
-const Robot& robot() {
-  static Robot r;
-  return r;
-}
-
-GaitSpec tiny(int steps, const std::string& objective, bool periodic, double slope) {
-  GaitSpec g;
-  g.name = "tiny";
-  g.speed_mps = 0.4;
-  g.slope_deg = slope;
-  g.f.steps = steps;
-  g.f.nodes_per_step = 3;
-  g.f.objective = objective;
-  g.f.periodicity = periodic;
-  return g;
-}
-
+using testutil::robot;
+using testutil::tiny;
 Eigen::VectorXd perturbed_guess(const Problem& p, unsigned seed) {
-  Eigen::VectorXd x(p.n());
-  p.initial_guess(x.data());
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> d(-1, 1);
-  Eigen::VectorXd s(p.n());
-  p.var_scale(s.data());
-  for (int i = 0; i < p.n(); ++i) x(i) += 0.02 * s(i) * d(rng);
-  return x;
+  return testutil::perturbed_guess(p, seed, 0.02);
 }
 
 // Largest |J - J_fd| / (1 + |J|) per set, for entries of the fixed pattern.

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "cosmos/dyn/dual.hpp"
+#include "cosmos/dyn/dual2.hpp"  // its fused kernels must be declared before the templates below
 
 #include <Eigen/Core>
 
