@@ -51,7 +51,7 @@ struct Config {
   std::string model;         // cosmos_opt.xml (16 coordinates), resolved path
   std::string sim_model;     // cosmos.xml (hash + header robot parameters), resolved path
   std::string header_out;    // "" = do not write a gait-library header; else path
-  std::string hessian = "limited-memory";
+  std::string hessian = "exact";  // measured better than "limited-memory" (docs/benchmarks.md: 0.20x iterations, 0.61x CPU cold)
   int max_iter = 3000;
   int lbfgs_memory = 6;                 // limited_memory_max_history
   std::string mu_strategy = "adaptive"; // or "monotone"
