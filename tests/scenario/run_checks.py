@@ -90,9 +90,18 @@ def main():
         return 0 if frames >= 60 else 1
     if check in ("interrupt", "interrupt_realtime"):
         rt = ["--realtime"] if check == "interrupt_realtime" else []
+        log = os.path.join(out, "run.lcmlog")
+        if os.path.exists(log):
+            os.remove(log)
         p = subprocess.Popen([sys.executable, runner, scen, "--out", out, "--build", build, "--port",
                               str(port), "--no-video", "--quiet"] + rt, stderr=subprocess.PIPE, text=True)
-        time.sleep(3.0)
+        # Mid-run = once the log has data. A fixed 3 s wait missed the whole run on a quiet
+        # machine (lockstep Case 1 took < 3 s there: runner exit 0).
+        t_end = time.monotonic() + 60
+        while time.monotonic() < t_end and p.poll() is None and not (
+                os.path.exists(log) and os.path.getsize(log) > 0):
+            time.sleep(0.05)
+        time.sleep(0.3)
         p.send_signal(signal.SIGINT)
         _o, err = p.communicate(timeout=30)
         print(err.strip())
