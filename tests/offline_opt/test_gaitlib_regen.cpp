@@ -2,10 +2,9 @@
 // committed one": one library gait is re-solved through the real program path
 // (config -> GaitProblem -> Ipopt -> export), warm-started from its stored solution
 // (offline_opt/results/library/<gait>.json, x and multipliers), and its exported step
-// is compared with (1) the stored solution's export (= what the candidate header
-// offline_opt/results/library/cosmos_gaitlib_candidate.h holds) and (2) the committed
-// header's gait of the same name, when the committed header holds optimised gaits (it
-// still holds the bootstrap gaits: then (2) is skipped, saying so).
+// is compared with (1) the stored solution's export and (2) the committed header's gait
+// of the same name, when the committed header holds optimised gaits (if it holds
+// another generator's gaits, (2) is skipped, saying so).
 //
 // The re-solve runs Ipopt from the stored primal-dual point with the library's options
 // but a 10x looser optimality tolerance (kRegenTol): at the restart Ipopt's dual
