@@ -178,6 +178,25 @@ class Tnlp : public Ipopt::TNLP {
 
 }  // namespace
 
+SolveResult polish(Problem& p, const SolverOptions& opts, SolveResult res, double max_violation,
+                   const std::function<void(int pass, const SolveResult&)>& on_pass) {
+  for (int pass = 0; pass < 2 && res.success && res.max_violation > max_violation; ++pass) {
+    SolverOptions po = opts;
+    po.constr_viol_tol = opts.constr_viol_tol * std::pow(0.01, pass + 1);
+    po.warm_start = true;
+    p.set_initial_guess(res.x);
+    SolveResult next = solve(p, po, &res);
+    if (on_pass) on_pass(pass + 1, next);
+    next.iterations += res.iterations;
+    next.solve_time_s += res.solve_time_s;
+    next.solve_cpu_s += res.solve_cpu_s;
+    next.first_order_eval_s += res.first_order_eval_s;
+    next.hessian_eval_s += res.hessian_eval_s;
+    res = std::move(next);
+  }
+  return res;
+}
+
 std::string ipopt_version() {
 #ifdef IPOPT_VERSION
   return IPOPT_VERSION;

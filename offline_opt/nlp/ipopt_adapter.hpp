@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,13 @@ struct SolveResult {
 // Solves p from its initial guess (and from warm multipliers if opts.warm_start).
 SolveResult solve(const Problem& p, const SolverOptions& opts,
                   const SolveResult* warm = nullptr);
+
+// Ipopt 3.11 tests constr_viol_tol on the user-scaled rows, so a successful solve can
+// still be over max_violation unscaled. Re-solves p from res (primal + dual) with a 100x,
+// then 10^4x tighter constr_viol_tol while that holds; iterations, times and evaluation
+// CPU add up in the result. on_pass (may be empty) sees each pass's own result.
+SolveResult polish(Problem& p, const SolverOptions& opts, SolveResult res, double max_violation,
+                   const std::function<void(int pass, const SolveResult&)>& on_pass = {});
 
 // Ipopt's version string, e.g. "3.11.9".
 std::string ipopt_version();

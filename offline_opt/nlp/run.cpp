@@ -109,20 +109,13 @@ std::vector<GaitOutcome> run_all(
       o.result = solve(gp.nlp(), so, (o.warm && so.warm_start) ? warm : nullptr);
     }
     o.converged = o.result.success && o.result.max_violation <= kMaxViolation;
-    // Ipopt 3.11 tests constr_viol_tol on the user-scaled rows: if the unscaled check
-    // fails, polish from the solution (primal + dual) with a 100x tighter tolerance.
-    for (int pass = 0; pass < 2 && !cfg.evaluate_only && o.result.success && !o.converged; ++pass) {
-      SolverOptions po = so;
-      po.constr_viol_tol = so.constr_viol_tol * std::pow(0.01, pass + 1);
-      po.warm_start = true;
-      gp.nlp().set_initial_guess(o.result.x);
-      const SolveResult first = o.result;
-      o.result = solve(gp.nlp(), po, &first);
-      o.result.iterations += first.iterations;
-      o.result.solve_time_s += first.solve_time_s;
+    if (!cfg.evaluate_only && !o.converged) {  // unscaled check failed: polish (adapter)
+      o.result = polish(gp.nlp(), so, std::move(o.result), kMaxViolation,
+                        [&](int pass, const SolveResult& r) {
+                          std::fprintf(stderr, "%s polish pass %d: %s, violation %.2e\n", label,
+                                       pass, r.status.c_str(), r.max_violation);
+                        });
       o.converged = o.result.success && o.result.max_violation <= kMaxViolation;
-      std::fprintf(stderr, "%s polish pass %d: %s, violation %.2e\n", label, pass + 1,
-                   o.result.status.c_str(), o.result.max_violation);
     }
     if (o.result.x.size() == gp.nlp().n()) {
       o.solution = analyse(gp, o.result.x);

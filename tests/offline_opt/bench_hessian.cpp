@@ -173,25 +173,12 @@ int main(int argc, char** argv) {
       o.timing_statistics = print_level > 0;
       it->set(&o);
       SolveResult res = solve(gp.nlp(), o);
-      // As offline_opt does (run.cpp): Ipopt 3.11 tests constr_viol_tol on the scaled rows,
-      // so a solution over 1e-6 unscaled is polished from itself (primal + dual) with a
-      // 100x tighter tolerance; its iterations and times count.
-      for (int pass = 0; pass < 2 && res.success && res.max_violation > 1e-6; ++pass) {
-        SolverOptions po = o;
-        po.constr_viol_tol = o.constr_viol_tol * std::pow(0.01, pass + 1);
-        po.warm_start = true;
-        gp.nlp().set_initial_guess(res.x);
-        const SolveResult pr = solve(gp.nlp(), po, &res);
-        std::printf("%-20s   polish %d: %s, %d iterations, viol %.1e\n", it->name, pass + 1,
+      // As offline_opt does (run.cpp): a solution over 1e-6 unscaled is polished from itself
+      // (ipopt_adapter's polish); its iterations and times count.
+      res = polish(gp.nlp(), o, std::move(res), 1e-6, [&](int pass, const SolveResult& pr) {
+        std::printf("%-20s   polish %d: %s, %d iterations, viol %.1e\n", it->name, pass,
                     pr.status.c_str(), pr.iterations, pr.max_violation);
-        SolveResult sum = pr;
-        sum.iterations += res.iterations;
-        sum.solve_time_s += res.solve_time_s;
-        sum.solve_cpu_s += res.solve_cpu_s;
-        sum.first_order_eval_s += res.first_order_eval_s;
-        sum.hessian_eval_s += res.hessian_eval_s;
-        res = sum;
-      }
+      });
       double speed = 0;
       if (res.x.size() == gp.nlp().n()) speed = analyse(gp, res.x).achieved_speed_mps;
       std::printf("%-20s %-26s %6d %9.2f %9.2f %9.2f %9.2f %9.2f %9.1e %9.4f\n", it->name, res.status.c_str(),
