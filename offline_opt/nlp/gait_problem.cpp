@@ -36,6 +36,36 @@ struct Ground {
   Vec3 t, l, n;
 };
 
+// Hessian passes (blocks.hpp). Every function of the robot's state below is a torso part
+// plus one part per leg (the legs meet only through the torso: no leg-leg second
+// derivatives), and none is curved in the base position (the kinematics is affine in it).
+// So one Dual2 pass per leg over the torso's orientation and that leg's joints is exact.
+// q of a node starts at block input `off`.
+constexpr int kLegFirst[2] = {dyn::kLHipRoll, dyn::kRHipRoll};  // [0] left, [1] right
+std::array<int, 8> orient_and_leg(int off, bool left) {
+  std::array<int, 8> a{};
+  for (int i = 0; i < 3; ++i) a[i] = off + dyn::kBaseYaw + i;
+  for (int j = 0; j < 5; ++j) a[3 + j] = off + kLegFirst[left ? 0 : 1] + j;
+  return a;
+}
+// Both legs' passes for a q at `off`.
+std::vector<std::array<int, 8>> per_leg(int off) {
+  return {orient_and_leg(off, true), orient_and_leg(off, false)};
+}
+// Passes over (q, qd) of one node (q at off, qd at off + 16): the torso's orientation,
+// the base velocities [first_base_qd, 6) and one leg's joints and joint rates.
+template <int P>
+std::array<int, P> state_pass(int off, bool left, int first_base_qd) {
+  static_assert(P >= 16, "");
+  std::array<int, P> a{};
+  int k = 0;
+  for (int i : orient_and_leg(off, left)) a[k++] = i;
+  for (int i = first_base_qd; i < 6; ++i) a[k++] = off + kN + i;
+  for (int j = 0; j < 5; ++j) a[k++] = off + kN + kLegFirst[left ? 0 : 1] + j;
+  if (k != P) throw std::logic_error("state_pass: size mismatch");
+  return a;
+}
+
 // Flat-foot orientation residuals of a sole rotation R relative to the ground:
 // pitch (n . x), roll (n . y), yaw (l . x). Zero when the sole lies flat, facing +x.
 template <class S>
@@ -232,7 +262,8 @@ template <class F>
 class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
  public:
   DynamicsSet(std::string name, const dyn::RobotModel* m, dyn::SiteId st)
-      : BlockSet<64, 16, F, 32, 32>(std::move(name)), m_(m), st_(st) {}
+      : BlockSet<64, 16, F, 32, 32>(std::move(name)), m_(m), st_(st),
+        plan_({state_pass<16>(0, true, 3), state_pass<16>(0, false, 3)}) {}
   void jacobian(const double* x, double* vals) const override {
     double in[64], out[16], Jqv[16 * 32];
     for (const auto& b : this->blocks_) {
@@ -255,31 +286,30 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
       vals += 64 * 16;
     }
   }
-  // Second derivatives: Dual2 over (q, qd) only (one pass: at -O3 it costs less than
-  // the 32 first-order passes of exact differences in qd, measured). q̈ and λ meet q only
+  // Second derivatives over (q, qd): one Dual2<16> pass per leg (state_pass): the base
+  // position and, by Galilean invariance, the base's linear velocity do not enter
+  // eq. (2) at all, and the legs meet only through the torso. q̈ and λ meet q only
   // through D(q) q̈ and J(q)^T λ: mixed terms d/dq (D λ_dyn) and d/dq (J λ_dyn); u is
   // linear.
   bool hessian_structure(std::vector<Nz>* nz) const override {
     for (const auto& b : this->blocks_) {
-      for (int i = 0; i < 32; ++i)
-        for (int j = 0; j <= i; ++j) nz->push_back({b.cols[i], b.cols[j]});
+      for (const auto& [i, j] : plan_.pairs()) nz->push_back({b.cols[i], b.cols[j]});
       for (int c : kMixedCols())
         for (int i = 0; i < kN; ++i) nz->push_back({b.cols[c], b.cols[i]});
     }
     return true;
   }
   void hessian(const double* x, const double* lambda, double* vals) const override {
-    double in[64], out[16];
+    double in[64];
+    const int per_block = static_cast<int>(plan_.pairs().size()) + 22 * kN;
     for (const auto& b : this->blocks_) {
       if (std::all_of(lambda, lambda + 16, [](double v) { return v == 0; })) {
-        vals = std::fill_n(vals, 32 * 33 / 2 + 22 * kN, 0.0);  // no weight: skip
+        vals = std::fill_n(vals, per_block, 0.0);  // no weight: skip
         lambda += 16;
         continue;
       }
       for (int i = 0; i < 64; ++i) in[i] = x[b.cols[i]];
-      const auto partial = over_q_qd(b, in);
-      dyn::value_and_weighted_hessian<32, 16>(partial, in, lambda, out, vals);
-      vals += 32 * 33 / 2;
+      vals = plan_.template values<64, 16>(b.f, in, lambda, vals);
       using D = dyn::Dual<kN>;
       dyn::VecN<D> q;
       for (int i = 0; i < kN; ++i) q(i) = D::variable(in[i], i);
@@ -323,6 +353,7 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
   }
   const dyn::RobotModel* m_;
   dyn::SiteId st_;
+  HessianPlan<16> plan_;
 };
 
 // ---- LGL collocation defects: sum_i D_ki y_i - (ts/2) dy_k = 0, 16 rows per node ----
@@ -375,15 +406,62 @@ class LglDefectSet : public ConstraintSet {
   double scale_;
 };
 
+// ---- second derivatives of one node's scalar phi(q, qd), packed lower over [q, qd] ----
+// Generic: one Dual2<32> pass.
+template <class F>
+struct DenseNodeHessian {
+  F f;
+  void operator()(const double* in, double* he) const {
+    const double one = 1.0;
+    double e;
+    dyn::value_and_weighted_hessian<2 * kN, 1>(f, in, &one, &e, he);
+  }
+};
+// The total energy KE + V(q) (energy_fn) without a Dual2<32> pass: KE = ½ q̇ᵀ D(q) q̇, so
+// d²/dq̇² = D(q) and d²/dq̇ dq = d(D(q) q̇)/dq (first-order duals over q); only d²/dq²
+// needs second order, and there the per-leg passes apply (V is affine in the base
+// position too). About 5x cheaper (bench_hessian).
+template <class F>
+struct EnergyNodeHessian {
+  F f;
+  const dyn::RobotModel* m;
+  HessianPlan<8> plan = HessianPlan<8>(per_leg(0));
+  void operator()(const double* in, double* he) const {
+    constexpr int kH = 2 * kN * (2 * kN + 1) / 2;
+    auto at = [](int i, int j) { return i * (i + 1) / 2 + j; };  // i >= j
+    std::fill_n(he, kH, 0.0);
+    double v[2 * 36];  // two passes of 8 inputs: at most 2 x 36 pairs
+    const double one = 1.0;
+    plan.template values<2 * kN, 1>(f, in, &one, v);
+    for (size_t e = 0; e < plan.pairs().size(); ++e)
+      he[at(plan.pairs()[e].first, plan.pairs()[e].second)] = v[e];
+    using D = dyn::Dual<kN>;
+    dyn::VecN<D> q;
+    for (int i = 0; i < kN; ++i) q(i) = D::variable(in[i], i);
+    dyn::MatN<D> M;
+    dyn::mass_matrix(*m, q, M);
+    const double* qd = in + kN;
+    for (int r = 0; r < kN; ++r) {
+      for (int j = 0; j < kN; ++j) {
+        double s = 0;
+        for (int c = 0; c < kN; ++c) s += M(r, c).d[j] * qd[c];
+        he[at(kN + r, j)] = s;
+      }
+      for (int c = 0; c <= r; ++c) he[at(kN + r, kN + c)] = M(r, c).v;
+    }
+  }
+};
+
 // ---- costs over all nodes: sum_s (ts_s/2) sum_k w_k phi(x_sk)  ----
 // phi = weight (e_sk - e_ref)^2 for the energy objective (e_ref = e at the first node),
 // phi = weight (e_sk - target)^2 for the speed MSE (no reference).
-template <class F>
+template <class F, class H = DenseNodeHessian<F>>
 class NodeQuadratureCost : public CostTerm {
  public:
-  NodeQuadratureCost(std::string name, F f, const GaitProblem* gp, double weight, bool relative,
-                     double target)
-      : CostTerm(std::move(name)), f_(f), gp_(gp), w_(weight), rel_(relative), target_(target) {}
+  NodeQuadratureCost(std::string name, F f, H h, const GaitProblem* gp, double weight,
+                     bool relative, double target)
+      : CostTerm(std::move(name)), f_(f), h_(std::move(h)), gp_(gp), w_(weight), rel_(relative),
+        target_(target) {}
 
   double value(const double* x) const override {
     double ref = target_, e;
@@ -447,7 +525,7 @@ class NodeQuadratureCost : public CostTerm {
     const double one = 1.0;
     if (rel_) {
       node_in(x, 0, 0, in);
-      dyn::value_and_weighted_hessian<2 * kN, 1>(f_, in, &one, &ref, href);
+      h_(in, href);
       dyn::value_and_jacobian<2 * kN, 1>(f_, in, &ref, gref);
     }
     double ref_h = 0, ref_gg[kH] = {};  // accumulated coefficients of Href and g_r g_rᵀ
@@ -456,7 +534,7 @@ class NodeQuadratureCost : public CostTerm {
         if (rel_ && s == 0 && k == 0) continue;
         node_in(x, s, k, in);
         double ge[2 * kN];
-        dyn::value_and_weighted_hessian<2 * kN, 1>(f_, in, &one, &e, he);
+        h_(in, he);
         dyn::value_and_jacobian<2 * kN, 1>(f_, in, &e, ge);
         const double wk = gp_->lgl().w(k), c = factor * w_ * 0.5 * x[gp_->step(s).ts] * wk;
         const double d = e - ref, cts = factor * w_ * wk * d;
@@ -496,6 +574,7 @@ class NodeQuadratureCost : public CostTerm {
       f_(static_cast<const double*>(in), e);
   }
   F f_;
+  H h_;
   const GaitProblem* gp_;
   double w_;
   bool rel_;
@@ -654,15 +733,18 @@ void GaitProblem::add_contact() {
     const dyn::SiteId st = sole(si.left_stance);
     const std::string p = "/step" + std::to_string(s);
     if (s == 0) {
-      auto pin = make_block_set<16, 6>(names::kStancePin + p, pin_abs_fn(&m_, st, g, Vec3::Zero()));
+      auto pin = make_block_set<16, 6, 8>(names::kStancePin + p, pin_abs_fn(&m_, st, g, Vec3::Zero()));
+      pin->set_passes({orient_and_leg(0, si.left_stance)});
       for (int k = 0; k < N_; ++k)
         pin->add_eq(cols_of<16>({{si.q + kN * k, kN}}), pin_abs_fn(&m_, st, g, Vec3::Zero()), 0.05);
       p_.add_constraint(std::move(pin));
-      auto v0 = make_block_set<32, 6, 16, 16>(names::kStanceVel0, sole_velocity_fn(&m_, st));
+      auto v0 = make_block_set<32, 6, 8, 16>(names::kStanceVel0, sole_velocity_fn(&m_, st));
+      v0->set_passes({orient_and_leg(0, si.left_stance)});
       v0->add_eq(cols_of<32>({{si.q, kN}, {si.qd, kN}}), sole_velocity_fn(&m_, st), 0.1);
       p_.add_constraint(std::move(v0));
     } else {
-      auto pin = make_block_set<32, 6, 16>(names::kStancePin + p, pin_rel_fn(&m_, st, g));
+      auto pin = make_block_set<32, 6, 8>(names::kStancePin + p, pin_rel_fn(&m_, st, g));
+      pin->set_passes({orient_and_leg(0, si.left_stance), orient_and_leg(kN, si.left_stance)});
       for (int k = 1; k < N_; ++k)
         pin->add_eq(cols_of<32>({{si.q + kN * k, kN}, {si.q, kN}}), pin_rel_fn(&m_, st, g), 0.05);
       p_.add_constraint(std::move(pin));
@@ -700,7 +782,8 @@ void GaitProblem::add_impacts() {
     const dyn::SiteId land = sole(!si.left_stance);
     const std::string p = "/step" + std::to_string(s);
     const int qe = si.q + kN * (N_ - 1), qde = si.qd + kN * (N_ - 1);
-    auto imp = make_block_set<54, 22, 16, 16>(names::kImpact + p, impact_fn(&m_, land));
+    auto imp = make_block_set<54, 22, 8, 16>(names::kImpact + p, impact_fn(&m_, land));
+    imp->set_passes(per_leg(0));
     imp->add_eq(cols_of<54>({{qe, kN}, {qde, kN}, {si.qd_plus, kN}, {si.imp, 6}}),
                 impact_fn(&m_, land), 1.0);
     p_.add_constraint(std::move(imp));
@@ -720,7 +803,8 @@ void GaitProblem::add_impacts() {
       }
     }
     p_.add_constraint(std::move(cone));
-    auto td = make_block_set<32, 7, 16, 16>(names::kTouchdown + p, touchdown_fn(&m_, land, g));
+    auto td = make_block_set<32, 7, 8, 16>(names::kTouchdown + p, touchdown_fn(&m_, land, g));
+    td->set_passes({orient_and_leg(0, !si.left_stance)});
     std::array<double, 7> lb{}, ub{}, sc;
     sc.fill(0.1);
     lb[6] = -kInf;  // v_n <= 0
@@ -748,7 +832,8 @@ void GaitProblem::add_task_constraints() {
     const double spacing = 2 * std::abs(k0.p[dyn::kLHipRoll].y());  // hip centres' width
     const double tol = f.start_stance_tol_m;
     auto fn = start_fn(&m_, st, sw, g, g_.speed_mps);
-    auto start = make_block_set<17, 6>(names::kStart, fn);
+    auto start = make_block_set<17, 6, 8>(names::kStart, fn);
+    start->set_passes(per_leg(0));
     start->add(cols_of<17>({{s0.q, kN}, {s0.ts, 1}}), fn, {0, 0, 0, 0, -tol, spacing - tol},
                {0, 0, 0, 0, tol, spacing + tol}, {0.05, 0.05, 0.05, 0.05, 0.05, 0.05});
     p_.add_constraint(std::move(start));
@@ -757,8 +842,9 @@ void GaitProblem::add_task_constraints() {
   for (int s = 0; s < steps(); ++s) {
     const StepIndex& si = st_[s];
     const dyn::SiteId st = sole(si.left_stance), sw = sole(!si.left_stance);
-    auto path = make_block_set<16, 6>(names::kPath + std::string("/step") + std::to_string(s),
-                                      path_fn(&m_, st, sw, g));
+    auto path = make_block_set<16, 6, 8>(names::kPath + std::string("/step") + std::to_string(s),
+                                         path_fn(&m_, st, sw, g));
+    path->set_passes(per_leg(0));
     for (int k = 0; k < N_; ++k) {
       const bool interior = (k > 0 && k < N_ - 1);
       std::array<double, 6> lb{}, ub{}, sc{0.05, 0.05, 0.05, 0.05, 0.05, 0.05};
@@ -779,7 +865,8 @@ void GaitProblem::add_task_constraints() {
     // The swing sole lands one step length (v ts) ahead of the stance sole, within tol:
     // with the start above, every step goes from v ts behind to v ts ahead (README).
     auto pl_fn = placement_fn(&m_, st, sw, g, g_.speed_mps);
-    auto place = make_block_set<17, 1>(names::kPlacement + std::string("/step") + std::to_string(s), pl_fn);
+    auto place = make_block_set<17, 1, 8>(names::kPlacement + std::string("/step") + std::to_string(s), pl_fn);
+    place->set_passes(per_leg(0));
     place->add(cols_of<17>({{si.q + kN * (N_ - 1), kN}, {si.ts, 1}}), pl_fn, {-f.start_stance_tol_m},
                {f.start_stance_tol_m}, {0.05});
     p_.add_constraint(std::move(place));
@@ -788,8 +875,10 @@ void GaitProblem::add_task_constraints() {
                     {si.ts, -g_.speed_mps}},
                    0.0, 0.0, 0.1);
     if (f.stability_criterion) {
-      auto cr = make_block_set<64, 1, 32>(names::kCriterion + std::string("/step") + std::to_string(s),
+      auto cr = make_block_set<64, 1, 19>(names::kCriterion + std::string("/step") + std::to_string(s),
                                       criterion_fn(&m_));
+      cr->set_passes({state_pass<19>(0, true, 0), state_pass<19>(0, false, 0),
+                      state_pass<19>(2 * kN, true, 0), state_pass<19>(2 * kN, false, 0)});
       cr->add(cols_of<64>({{si.q, kN}, {si.qd, kN}, {si.q + kN * (N_ - 1), kN}, {si.qd_plus, kN}}),
               criterion_fn(&m_), {-kInf}, {0.0}, {1.0});
       p_.add_constraint(std::move(cr));
@@ -815,11 +904,15 @@ void GaitProblem::add_task_constraints() {
 void GaitProblem::add_costs() {
   const Ground g = ground_of(g_.slope_deg);
   if (g_.f.objective == "energy") {
-    p_.add_cost(std::make_unique<NodeQuadratureCost<decltype(energy_fn(&m_, g))>>(
-        "energy_change", energy_fn(&m_, g), this, 0.01, true, 0.0));
+    using E = decltype(energy_fn(&m_, g));
+    p_.add_cost(std::make_unique<NodeQuadratureCost<E, EnergyNodeHessian<E>>>(
+        "energy_change", energy_fn(&m_, g), EnergyNodeHessian<E>{energy_fn(&m_, g), &m_}, this,
+        0.01, true, 0.0));
   } else {
-    p_.add_cost(std::make_unique<NodeQuadratureCost<decltype(com_vx_fn(&m_))>>(
-        "speed_mse", com_vx_fn(&m_), this, 1.0, false, g_.speed_mps));
+    using C = decltype(com_vx_fn(&m_));
+    p_.add_cost(std::make_unique<NodeQuadratureCost<C>>(
+        "speed_mse", com_vx_fn(&m_), DenseNodeHessian<C>{com_vx_fn(&m_)}, this, 1.0, false,
+        g_.speed_mps));
   }
   p_.add_cost(std::make_unique<TorqueRegularizer>(this, 1e-5));
 }

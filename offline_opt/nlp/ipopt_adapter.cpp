@@ -205,6 +205,28 @@ std::string ipopt_version() {
 #endif
 }
 
+namespace {
+// One option from its text, typed by Ipopt's registry (false: unknown or a bad value).
+bool set_option(Ipopt::IpoptApplication& app, const std::string& name, const std::string& value) {
+  const Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = app.RegOptions()->GetOption(name);
+  if (!Ipopt::IsValid(reg)) return false;
+  char* end = nullptr;
+  switch (reg->Type()) {
+    case Ipopt::OT_Integer: {
+      const long i = std::strtol(value.c_str(), &end, 10);
+      return !value.empty() && *end == '\0' &&
+             app.Options()->SetIntegerValue(name, static_cast<Ipopt::Index>(i));
+    }
+    case Ipopt::OT_Number: {
+      const double d = std::strtod(value.c_str(), &end);
+      return !value.empty() && *end == '\0' && app.Options()->SetNumericValue(name, d);
+    }
+    default:
+      return app.Options()->SetStringValue(name, value);
+  }
+}
+}  // namespace
+
 SolveResult solve(const Problem& p, const SolverOptions& o, const SolveResult* warm) {
   SolveResult res;
   Ipopt::SmartPtr<Ipopt::TNLP> nlp = new Tnlp(p, o, warm, &res);
@@ -256,6 +278,11 @@ SolveResult solve(const Problem& p, const SolverOptions& o, const SolveResult* w
     opt.SetNumericValue("warm_start_mult_bound_push", 1e-9);
     opt.SetNumericValue("mu_init", 1e-6);
   }
+  for (const auto& [name, value] : o.ipopt_options)
+    if (!set_option(*app, name, value)) {
+      res.status = "Invalid_Option: " + name;
+      return res;
+    }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     res.status = "Invalid_Option";
     return res;

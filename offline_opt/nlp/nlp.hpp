@@ -111,6 +111,7 @@ class Problem {
   const std::vector<VarSet>& var_sets() const { return vars_; }
   const std::vector<std::unique_ptr<ConstraintSet>>& constraint_sets() const { return cons_; }
   int row_offset(size_t set) const { return row_off_[set]; }
+  const std::vector<std::unique_ptr<CostTerm>>& cost_terms() const { return costs_; }
 
   void var_bounds(double* lb, double* ub) const;
   void initial_guess(double* x) const;

@@ -5,6 +5,7 @@
 //
 //   bench_hessian CONFIG.json [--warm SOLUTION.json] [--repeat N] [--variants a,b,...]
 //                 [--print IPOPT_PRINT_LEVEL]   (> 0 also prints Ipopt's timing statistics)
+//                 [--ipopt NAME=VALUE]...        (any Ipopt option, added to every variant)
 //
 // CONFIG: its first gait and formulation are used. SOLUTION: a trajectory JSON with
 // "x" (e.g. offline_opt/results/library/level_0.90.json) for the warm variants.
@@ -88,7 +89,7 @@ void print_eval_costs(const Problem& p, const Eigen::VectorXd& x) {
   const double tg = time_it(5, [&] { p.constraints(x.data(), g.data()); p.cost(x.data()); });
   const double tj = time_it(5, [&] { p.jac_values(x.data(), jac.data()); p.cost_gradient(x.data(), grad.data()); });
   const double th = time_it(5, [&] { p.hess_values(x.data(), 1.0, lam.data(), hes.data()); });
-  // Per constraint set: where the Hessian time goes (top 6).
+  // Per constraint set and cost term: where the Hessian time goes (all > 0.05 ms).
   std::vector<std::pair<double, std::string>> per;
   std::vector<double> scratch(p.hess_nnz() + 100000);
   for (size_t i = 0; i < p.constraint_sets().size(); ++i) {
@@ -96,8 +97,10 @@ void print_eval_costs(const Problem& p, const Eigen::VectorXd& x) {
     per.push_back({time_it(3, [&] { c.hessian(x.data(), lam.data() + p.row_offset(i), scratch.data()); }),
                    c.name()});
   }
+  for (const auto& c : p.cost_terms())
+    per.push_back({time_it(3, [&] { c->hessian(x.data(), 1.0, scratch.data()); }), "cost:" + c->name()});
   std::sort(per.rbegin(), per.rend());
-  for (size_t i = 0; i < per.size() && i < 6; ++i)
+  for (size_t i = 0; i < per.size() && per[i].first > 5e-5; ++i)
     std::printf("  Hessian of %-34s %8.2f ms\n", per[i].second.c_str(), per[i].first * 1e3);
   std::printf("problem: n %d, m %d, Jacobian nnz %d, Hessian nnz (lower) %d\n", p.n(), p.m(),
               p.nnz(), p.hess_nnz());
@@ -109,17 +112,24 @@ void print_eval_costs(const Problem& p, const Eigen::VectorXd& x) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: bench_hessian CONFIG.json [--warm SOLUTION.json] [--repeat N] [--variants a,b] [--print IPOPT_PRINT_LEVEL]\n");
+    std::fprintf(stderr, "usage: bench_hessian CONFIG.json [--warm SOLUTION.json] [--repeat N] [--variants a,b] [--print IPOPT_PRINT_LEVEL] [--ipopt NAME=VALUE]...\n");
     return 2;
   }
   std::string warm_path, names = "lbfgs,exact";
   int repeat = 1, print_level = 0;
+  std::vector<std::pair<std::string, std::string>> extra;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--warm") warm_path = argv[i + 1];
     else if (a == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
     else if (a == "--variants") names = argv[i + 1];
     else if (a == "--print") print_level = std::atoi(argv[i + 1]);
+    else if (a == "--ipopt") {
+      const std::string kv = argv[i + 1];
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) { std::fprintf(stderr, "bench_hessian: --ipopt wants NAME=VALUE, got %s\n", kv.c_str()); return 2; }
+      extra.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
+    }
     else { std::fprintf(stderr, "bench_hessian: unknown option %s\n", a.c_str()); return 2; }
   }
   Config cfg;
@@ -171,6 +181,7 @@ int main(int argc, char** argv) {
       o.progress = false;
       o.print_level = print_level;
       o.timing_statistics = print_level > 0;
+      o.ipopt_options = extra;
       it->set(&o);
       SolveResult res = solve(gp.nlp(), o);
       // As offline_opt does (run.cpp): a solution over 1e-6 unscaled is polished from itself
