@@ -122,7 +122,7 @@ std::string resolve(const std::string& p, const std::string& base) {
 
 void parse_all(const json& j, const std::string& base, Config* c) {
   only_keys(j, {"model", "sim_model", "header_out", "hessian", "max_iter", "tol",
-                "max_cpu_time_s", "timing_statistics", "lbfgs_memory", "mu_strategy", "print_level", "accuracy_check", "evaluate_only",
+                "max_cpu_time_s", "timing_statistics", "lbfgs_memory", "mu_strategy", "print_level", "accuracy_check", "evaluate_only", "ipopt_options",
                 "formulation", "gaits"},
             "config");
   if (!j.contains("model")) throw Bad{"config: missing key 'model'"};
@@ -155,6 +155,21 @@ void parse_all(const json& j, const std::string& base, Config* c) {
   get(j, "print_level", &c->print_level, "config");
   get(j, "accuracy_check", &c->accuracy_check, "config");
   get(j, "evaluate_only", &c->evaluate_only, "config");
+  if (j.contains("ipopt_options")) {
+    const json& o = j["ipopt_options"];
+    if (!o.is_object()) throw Bad{"config.ipopt_options must be an object of option: value"};
+    for (const auto& [name, v] : o.items()) {
+      if (v.is_string()) c->ipopt_options.push_back({name, v.get<std::string>()});
+      else if (v.is_number_integer()) c->ipopt_options.push_back({name, std::to_string(v.get<long>())});
+      else if (v.is_number()) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
+        c->ipopt_options.push_back({name, buf});
+      } else {
+        throw Bad{"config.ipopt_options." + name + " must be a string or a number"};
+      }
+    }
+  }
   FormulationOptions base_f;
   if (j.contains("formulation")) {
     only_keys(j["formulation"], kFormKeys, "config.formulation");
@@ -193,8 +208,9 @@ void parse_all(const json& j, const std::string& base, Config* c) {
       if (!fs::exists(s.warm_start_from))
         throw Bad{w + ".warm_start_from: file not found: " + s.warm_start_from};
     }
-    if (s.warm_start != "previous" && s.warm_start != "none")
-      throw Bad{w + ".warm_start must be \"previous\" or \"none\""};
+    if (s.warm_start != "previous" && s.warm_start != "none" &&
+        (s.warm_start == s.name || !names.count(s.warm_start)))
+      throw Bad{w + ".warm_start must be \"previous\", \"none\" or the name of an earlier gait"};
     c->gaits.push_back(s);
   }
 }

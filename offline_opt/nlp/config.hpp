@@ -41,7 +41,7 @@ struct GaitSpec {
   double slope_deg = 0;   // ground inclination, uphill in +x
   FormulationOptions f;
   bool export_gait = true;
-  std::string warm_start = "previous";  // "previous" or "none"
+  std::string warm_start = "previous";  // "previous", "none" or an earlier gait's name
   std::string warm_start_from;          // trajectory JSON of an earlier run ("x"), primal only
 };
 
@@ -61,6 +61,9 @@ struct Config {
   int print_level = 0;
   bool accuracy_check = false;   // forward-integrate each step's torques
   bool evaluate_only = false;    // no solve: analyse each gait's warm_start_from solution
+  // Any further Ipopt option, name -> value as text ("ipopt_options": {"name": value});
+  // applied after all of the above. main() checks them against Ipopt before solving.
+  std::vector<std::pair<std::string, std::string>> ipopt_options;
   std::vector<GaitSpec> gaits;
 };
 

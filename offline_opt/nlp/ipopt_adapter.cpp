@@ -197,14 +197,6 @@ SolveResult polish(Problem& p, const SolverOptions& opts, SolveResult res, doubl
   return res;
 }
 
-std::string ipopt_version() {
-#ifdef IPOPT_VERSION
-  return IPOPT_VERSION;
-#else
-  return "unknown";
-#endif
-}
-
 namespace {
 // One option from its text, typed by Ipopt's registry (false: unknown or a bad value).
 bool set_option(Ipopt::IpoptApplication& app, const std::string& name, const std::string& value) {
@@ -226,6 +218,28 @@ bool set_option(Ipopt::IpoptApplication& app, const std::string& name, const std
   }
 }
 }  // namespace
+
+bool check_ipopt_options(const std::vector<std::pair<std::string, std::string>>& options,
+                         std::string* err) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Jnlst()->DeleteAllJournals();  // its complaints would go to stdout
+  for (const auto& [name, value] : options)
+    if (!set_option(*app, name, value)) {
+      *err = "ipopt_options." + name + " = \"" + value + "\" is not a valid Ipopt " +
+             ipopt_version() + " option or value";
+      return false;
+    }
+  return true;
+}
+
+std::string ipopt_version() {
+#ifdef IPOPT_VERSION
+  return IPOPT_VERSION;
+#else
+  return "unknown";
+#endif
+}
 
 SolveResult solve(const Problem& p, const SolverOptions& o, const SolveResult* warm) {
   SolveResult res;

@@ -70,6 +70,11 @@ SolveResult solve(const Problem& p, const SolverOptions& opts,
 SolveResult polish(Problem& p, const SolverOptions& opts, SolveResult res, double max_violation,
                    const std::function<void(int pass, const SolveResult&)>& on_pass = {});
 
+// Checks option names, types and values against Ipopt's registry without solving:
+// false and *err = one line naming the first bad option.
+bool check_ipopt_options(const std::vector<std::pair<std::string, std::string>>& options,
+                         std::string* err);
+
 // Ipopt's version string, e.g. "3.11.9".
 std::string ipopt_version();
 

@@ -42,6 +42,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
     return 2;
   }
+  if (!check_ipopt_options(cfg.ipopt_options, &err)) {
+    std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
+    return 2;
+  }
   cosmos::dyn::RobotModel model;
   RobotExtras ex;
   if (!load_robot(cfg.model, &model, &ex, &err)) {

@@ -60,14 +60,20 @@ std::vector<GaitOutcome> run_all(
     so.max_cpu_time = cfg.max_cpu_time_s;
     so.lbfgs_memory = cfg.lbfgs_memory;
     so.mu_strategy = cfg.mu_strategy;
+    so.ipopt_options = cfg.ipopt_options;
     char label[128];
     std::snprintf(label, sizeof label, "[%zu/%zu %s]", i + 1, cfg.gaits.size(), o.spec.name.c_str());
     so.progress_label = label;
     SolveResult stored;  // a warm_start_from solution with its multipliers, if it has them
     SolveResult recorded;  // the status, iterations and time its own run recorded
+    if (o.spec.warm_start != "previous" && o.spec.warm_start != "none") {  // by name
+      prev = nullptr;
+      for (const GaitOutcome& e : out)
+        if (e.spec.name == o.spec.warm_start) prev = &e;
+    }
     const bool same_shape = prev && prev->converged && prev->result.x.size() == gp.nlp().n() &&
                             prev->result.lambda.size() == gp.nlp().m();
-    if (o.spec.warm_start == "previous" && same_shape) {
+    if (o.spec.warm_start != "none" && same_shape) {
       gp.nlp().set_initial_guess(prev->result.x);
       so.warm_start = true;
       o.warm = true;

@@ -68,7 +68,26 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"("formulation": {"start_stance_tol_m": 0}, "gaits": [{"speed_mps": 0}])",
                 "start_stance_tol_m must be in (0, 1]"},
         BadCase{R"("hessian": "magic", "gaits": [{"speed_mps": 0}])", "hessian"},
+        BadCase{R"("gaits": [{"speed_mps": 0, "warm_start": "level_0.50"}, {"speed_mps": 0.5}])",
+                "name of an earlier gait"},
+        BadCase{R"("ipopt_options": {"tol": [1]}, "gaits": [{"speed_mps": 0}])",
+                "must be a string or a number"},
         BadCase{R"("gaits": [{"speed_mps": 0}], )", "not valid JSON"}));
+
+TEST(ConfigTest, WarmStartNamesAnEarlierGaitAndIpoptOptionsKeepTheirText) {
+  Config c;
+  std::string err;
+  ASSERT_TRUE(parse_config(R"({"model": ")" + std::string(COSMOS_OPT_MODEL) +
+                               R"(", "ipopt_options": {"mumps_pivot_order": 5, "bound_push": 0.001,
+                               "mu_oracle": "probing"}, "gaits": [{"speed_mps": 0},
+                               {"speed_mps": 0.5, "slope_deg": 5, "warm_start": "level_0.00"}]})",
+                           "/", &c, &err)) << err;
+  EXPECT_EQ(c.gaits[1].warm_start, "level_0.00");
+  ASSERT_EQ(c.ipopt_options.size(), 3u);
+  EXPECT_EQ(c.ipopt_options[0], (std::pair<std::string, std::string>{"bound_push", "0.001"}));
+  EXPECT_EQ(c.ipopt_options[1], (std::pair<std::string, std::string>{"mu_oracle", "probing"}));
+  EXPECT_EQ(c.ipopt_options[2], (std::pair<std::string, std::string>{"mumps_pivot_order", "5"}));
+}
 
 TEST(ConfigTest, RejectsMissingModelFile) {
   Config c;

@@ -69,6 +69,9 @@ Regen run_regen() {
   cfg.gaits = {spec};
   cfg.header_out.clear();
   cfg.evaluate_only = false;
+  // The stored library was solved with L-BFGS (library_from_results.json says so); the
+  // exact Hessian, library.json's default now, takes another path from the same point.
+  cfg.hessian = "limited-memory";
   cfg.tol = kRegenTol;
   cfg.max_iter = 200;
   static cosmos::dyn::RobotModel m;
