@@ -11,6 +11,8 @@ target_include_directories(cosmos_opt_nlp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosmos_opt_nlp PUBLIC cosmos_dyn cosmos_ipopt Eigen3::Eigen
   mujoco::mujoco nlohmann_json::nlohmann_json)
 target_compile_options(cosmos_opt_nlp PRIVATE -Wall -Wextra)
+find_package(Threads REQUIRED)  # Problem::set_threads (parallel Jacobian and Hessian)
+target_link_libraries(cosmos_opt_nlp PUBLIC Threads::Threads)
 # Ipopt 3.11 headers have many unused parameters.
 set_source_files_properties(ipopt_adapter.cpp PROPERTIES COMPILE_OPTIONS -Wno-unused-parameter)
 

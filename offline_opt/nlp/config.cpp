@@ -122,7 +122,7 @@ std::string resolve(const std::string& p, const std::string& base) {
 
 void parse_all(const json& j, const std::string& base, Config* c) {
   only_keys(j, {"model", "sim_model", "header_out", "hessian", "max_iter", "tol",
-                "max_cpu_time_s", "timing_statistics", "lbfgs_memory", "mu_strategy", "print_level", "accuracy_check", "evaluate_only", "ipopt_options",
+                "max_cpu_time_s", "timing_statistics", "lbfgs_memory", "mu_strategy", "print_level", "accuracy_check", "evaluate_only", "ipopt_options", "threads",
                 "formulation", "gaits"},
             "config");
   if (!j.contains("model")) throw Bad{"config: missing key 'model'"};
@@ -155,6 +155,8 @@ void parse_all(const json& j, const std::string& base, Config* c) {
   get(j, "print_level", &c->print_level, "config");
   get(j, "accuracy_check", &c->accuracy_check, "config");
   get(j, "evaluate_only", &c->evaluate_only, "config");
+  get(j, "threads", &c->threads, "config");
+  if (c->threads < 1 || c->threads > 64) throw Bad{"config.threads must be in 1..64"};
   if (j.contains("ipopt_options")) {
     const json& o = j["ipopt_options"];
     if (!o.is_object()) throw Bad{"config.ipopt_options must be an object of option: value"};

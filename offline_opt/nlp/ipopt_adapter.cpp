@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <cstdlib>
+#include <dlfcn.h>
 #include <unistd.h>
 
 namespace cosmos::opt {
@@ -47,12 +48,12 @@ double cpu_s(clockid_t clock) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-// Adds the thread CPU time of its scope to *acc, s (CPU: the machine is shared, and
-// the evaluations run on Ipopt's calling thread).
+// Adds the process CPU time of its scope to *acc, s (CPU: the machine is shared; process,
+// not thread: with Problem::set_threads the evaluations run on several threads).
 class Timer {
  public:
-  explicit Timer(double* acc) : acc_(acc), t0_(cpu_s(CLOCK_THREAD_CPUTIME_ID)) {}
-  ~Timer() { *acc_ += cpu_s(CLOCK_THREAD_CPUTIME_ID) - t0_; }
+  explicit Timer(double* acc) : acc_(acc), t0_(cpu_s(CLOCK_PROCESS_CPUTIME_ID)) {}
+  ~Timer() { *acc_ += cpu_s(CLOCK_PROCESS_CPUTIME_ID) - t0_; }
 
  private:
   double* acc_;
@@ -231,6 +232,11 @@ bool check_ipopt_options(const std::vector<std::pair<std::string, std::string>>&
       return false;
     }
   return true;
+}
+
+void set_blas_threads(int threads) {
+  using Fn = void (*)(int);
+  if (auto fn = reinterpret_cast<Fn>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) fn(threads);
 }
 
 std::string ipopt_version() {

@@ -75,6 +75,11 @@ SolveResult polish(Problem& p, const SolverOptions& opts, SolveResult res, doubl
 bool check_ipopt_options(const std::vector<std::pair<std::string, std::string>>& options,
                          std::string* err);
 
+// Threads of the BLAS under MUMPS, if it is OpenBLAS (found at run time; else no-op).
+// Its default is one per core, and its idle threads spin: on a shared or busy machine
+// 1 is faster (docs/benchmarks.md).
+void set_blas_threads(int threads);
+
 // Ipopt's version string, e.g. "3.11.9".
 std::string ipopt_version();
 

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
     return 2;
   }
+  set_blas_threads(cfg.threads);
   if (!check_ipopt_options(cfg.ipopt_options, &err)) {
     std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
     return 2;

@@ -1,10 +1,38 @@
 #include "nlp.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <ctime>
+#include <functional>
 #include <stdexcept>
+#include <thread>
 
 namespace cosmos::opt {
+
+namespace {
+double thread_cpu_s() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+// fn(0) .. fn(n - 1) on up to `threads` threads (this one included), items handed out
+// one at a time in index order.
+void parallel_for(int threads, size_t n, const std::function<void(size_t)>& fn) {
+  if (threads <= 1 || n <= 1) {
+    for (size_t i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < n;) fn(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads && size_t(t) < n; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
+}  // namespace
 
 void ConstraintSet::bounds(double* lb, double* ub) const {
   std::fill(lb, lb + rows_, 0.0);
@@ -155,24 +183,51 @@ void Problem::hess_values(const double* x, double obj_factor, const double* lamb
                           double* vals) const {
   if (!has_hess_) throw std::logic_error("hess_values: no exact Hessian (" + hess_missing_ + ")");
   std::fill(vals, vals + hess_rows_.size(), 0.0);
-  double* scratch = hess_scratch_.data();
-  auto scatter = [&](size_t set) {
-    const std::vector<int>& slot = hess_slot_[set];
-    for (size_t e = 0; e < slot.size(); ++e) vals[slot[e]] += scratch[e];
-  };
-  for (size_t i = 0; i < cons_.size(); ++i) {
+  const size_t nc = cons_.size(), items = nc + costs_.size();
+  // Item i (constraint sets, then cost terms): does it add anything at this point?
+  auto active = [&](size_t i) {
+    if (hess_slot_[i].empty()) return false;
+    if (i >= nc) return obj_factor != 0;
     const double* l = lambda + row_off_[i];
     // A set whose multipliers are all 0 adds nothing (Ipopt's checker asks row by row).
-    if (hess_slot_[i].empty() || std::all_of(l, l + cons_[i]->rows(), [](double v) { return v == 0; }))
-      continue;
-    cons_[i]->hessian(x, l, scratch);
-    scatter(i);
+    return !std::all_of(l, l + cons_[i]->rows(), [](double v) { return v == 0; });
+  };
+  auto compute = [&](size_t i, double* out) {
+    if (i < nc) cons_[i]->hessian(x, lambda + row_off_[i], out);
+    else costs_[i - nc]->hessian(x, obj_factor, out);
+  };
+  auto scatter = [&](size_t i, const double* part) {
+    const std::vector<int>& slot = hess_slot_[i];
+    for (size_t e = 0; e < slot.size(); ++e) vals[slot[e]] += part[e];
+  };
+  if (threads_ == 1) {
+    for (size_t i = 0; i < items; ++i)
+      if (active(i)) {
+        compute(i, hess_scratch_.data());
+        scatter(i, hess_scratch_.data());
+      }
+    return;
   }
-  for (size_t i = 0; i < costs_.size(); ++i) {
-    if (hess_slot_[cons_.size() + i].empty() || obj_factor == 0) continue;
-    costs_[i]->hessian(x, obj_factor, scratch);
-    scatter(cons_.size() + i);
+  // Parallel: every item into its own buffer (dearest first, by the last call's CPU
+  // time), then the same scatter in the same order as above.
+  if (hess_part_.size() != items) {
+    hess_part_.resize(items);
+    for (size_t i = 0; i < items; ++i) hess_part_[i].assign(hess_slot_[i].size(), 0.0);
+    hess_cost_.assign(items, 0.0);
   }
+  std::vector<size_t> order;
+  for (size_t i = 0; i < items; ++i)
+    if (active(i)) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return hess_cost_[a] > hess_cost_[b]; });
+  parallel_for(threads_, order.size(), [&](size_t k) {
+    const size_t i = order[k];
+    const double t0 = thread_cpu_s();
+    compute(i, hess_part_[i].data());
+    hess_cost_[i] = thread_cpu_s() - t0;
+  });
+  for (size_t i = 0; i < items; ++i)
+    if (active(i)) scatter(i, hess_part_[i].data());
 }
 
 void Problem::var_bounds(double* lb, double* ub) const {
@@ -223,7 +278,8 @@ void Problem::jac_pattern(int* rows, int* cols) const {
 }
 
 void Problem::jac_values(const double* x, double* vals) const {
-  for (size_t i = 0; i < cons_.size(); ++i) cons_[i]->jacobian(x, vals + nz_off_[i]);
+  // Each set writes its own range of vals: any order, any thread gives the same values.
+  parallel_for(threads_, cons_.size(), [&](size_t i) { cons_[i]->jacobian(x, vals + nz_off_[i]); });
 }
 
 double Problem::max_violation(const double* x, std::string* worst) const {

@@ -136,6 +136,12 @@ class Problem {
   void hess_values(const double* x, double obj_factor, const double* lambda,
                    double* vals) const;
 
+  // Threads for the Jacobian and Hessian evaluations (default 1). The sets are shared
+  // out dynamically, but each writes its own buffer and the sums are formed in a fixed
+  // order afterwards, so the values are bit-identical for any thread count.
+  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
+  int threads() const { return threads_; }
+
   // Largest unscaled bound violation of g(x) and of x; sets *worst to the name
   // of the constraint set (or "bounds:<var set>") that has it.
   double max_violation(const double* x, std::string* worst) const;
@@ -152,7 +158,10 @@ class Problem {
   std::string hess_missing_;
   std::vector<int> hess_rows_, hess_cols_;
   std::vector<std::vector<int>> hess_slot_;  // set -> slot of each of its entries
+  mutable std::vector<std::vector<double>> hess_part_;  // set -> its values (parallel runs)
   mutable std::vector<double> hess_scratch_;
+  mutable std::vector<double> hess_cost_;  // set -> CPU s of its last Hessian (scheduling)
+  int threads_ = 1;
   int n_ = 0, m_ = 0;
   bool final_ = false;
 };

@@ -51,6 +51,7 @@ std::vector<GaitOutcome> run_all(
     GaitOutcome o;
     o.spec = cfg.gaits[i];
     GaitProblem gp(m, ex, o.spec);
+    gp.nlp().set_threads(cfg.threads);
     SolverOptions so;
     so.hessian = cfg.hessian;
     so.max_iter = cfg.max_iter;

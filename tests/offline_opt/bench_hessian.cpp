@@ -6,6 +6,7 @@
 //   bench_hessian CONFIG.json [--warm SOLUTION.json] [--repeat N] [--variants a,b,...]
 //                 [--print IPOPT_PRINT_LEVEL]   (> 0 also prints Ipopt's timing statistics)
 //                 [--ipopt NAME=VALUE]...        (any Ipopt option, added to every variant)
+//                 [--threads N]                  (Problem::set_threads: parallel evaluations)
 //
 // CONFIG: its first gait and formulation are used. SOLUTION: a trajectory JSON with
 // "x" (e.g. offline_opt/results/library/level_0.90.json) for the warm variants.
@@ -116,7 +117,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::string warm_path, names = "lbfgs,exact";
-  int repeat = 1, print_level = 0;
+  int repeat = 1, print_level = 0, threads = 1;
   std::vector<std::pair<std::string, std::string>> extra;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -124,6 +125,7 @@ int main(int argc, char** argv) {
     else if (a == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
     else if (a == "--variants") names = argv[i + 1];
     else if (a == "--print") print_level = std::atoi(argv[i + 1]);
+    else if (a == "--threads") threads = std::max(1, std::atoi(argv[i + 1]));
     else if (a == "--ipopt") {
       const std::string kv = argv[i + 1];
       const auto eq = kv.find('=');
@@ -168,6 +170,7 @@ int main(int argc, char** argv) {
     std::vector<double> wall, e1, eh, it_n;  // wall: here CPU s of the solve
     for (int r = 0; r < repeat; ++r) {
       GaitProblem gp(model, ex, spec);
+      gp.nlp().set_threads(threads);
       if (it->warm) {
         if (xwarm.size() != gp.nlp().n()) { std::fprintf(stderr, "bench_hessian: warm x has %ld entries, problem n = %d\n", long(xwarm.size()), gp.nlp().n()); return 2; }
         gp.nlp().set_initial_guess(xwarm);

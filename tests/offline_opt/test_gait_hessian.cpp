@@ -141,6 +141,28 @@ TEST(GaitHessianTest, MatchesOnSlopeWithSpeedObjectiveAndPeriodicity) {
   expect_hessian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 13), 14);
 }
 
+TEST(GaitHessianTest, ThreadedEvaluationsAreBitIdenticalToSerial) {
+  GaitProblem gp(robot().m, robot().ex, tiny(3, "energy", false, 5.0));
+  Problem& p = gp.nlp();
+  const Eigen::VectorXd x = perturbed_guess(p, 17);
+  Eigen::VectorXd lam = Eigen::VectorXd::LinSpaced(p.m(), -1.0, 1.0);
+  auto values = [&](int threads) {
+    p.set_threads(threads);
+    std::vector<double> h(p.hess_nnz()), j(p.nnz());
+    for (int rep = 0; rep < 2; ++rep) {  // the second call runs in the learned order
+      p.hess_values(x.data(), 0.7, lam.data(), h.data());
+      p.jac_values(x.data(), j.data());
+    }
+    return std::make_pair(h, j);
+  };
+  const auto serial = values(1), two = values(2), four = values(4);
+  EXPECT_EQ(serial.first, two.first);
+  EXPECT_EQ(serial.first, four.first);
+  EXPECT_EQ(serial.second, two.second);
+  EXPECT_EQ(serial.second, four.second);
+  EXPECT_GT(Eigen::Map<const Eigen::VectorXd>(serial.first.data(), serial.first.size()).norm(), 0.0);
+}
+
 TEST(GaitHessianTest, IpoptSecondOrderDerivativeCheckerFindsNoErrors) {
   // One step: the checker evaluates the whole Hessian once per constraint row.
   GaitProblem gp(robot().m, robot().ex, tiny(1, "energy", false, 0.0));
