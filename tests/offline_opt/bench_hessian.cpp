@@ -107,6 +107,21 @@ void print_eval_costs(const Problem& p, const Eigen::VectorXd& x) {
               p.nnz(), p.hess_nnz());
   std::printf("one evaluation (median of 5, thread CPU): f+g %.2f ms, grad+Jacobian %.2f ms, Hessian %.2f ms\n",
               tg * 1e3, tj * 1e3, th * 1e3);
+  if (p.threads() > 1) {  // thread CPU misses the workers: wall clock here
+    std::vector<double> tw;
+    for (int r = 0; r < 5; ++r) {
+      const double t0 = now_s();
+      p.jac_values(x.data(), jac.data());
+      const double t1 = now_s();
+      p.hess_values(x.data(), 1.0, lam.data(), hes.data());
+      tw.push_back(now_s() - t1);
+      tw.push_back(t1 - t0);
+    }
+    std::vector<double> th_w, tj_w;
+    for (size_t i = 0; i < tw.size(); i += 2) th_w.push_back(tw[i]), tj_w.push_back(tw[i + 1]);
+    std::printf("with %d threads (median of 5, wall): Jacobian %.2f ms, Hessian %.2f ms\n", p.threads(),
+                median(tj_w) * 1e3, median(th_w) * 1e3);
+  }
 }
 
 }  // namespace
@@ -151,6 +166,7 @@ int main(int argc, char** argv) {
   }
   {
     GaitProblem gp(model, ex, spec);
+    gp.nlp().set_threads(threads);
     Eigen::VectorXd x0(gp.nlp().n());
     gp.nlp().initial_guess(x0.data());
     print_eval_costs(gp.nlp(), x0);

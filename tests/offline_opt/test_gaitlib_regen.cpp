@@ -176,3 +176,37 @@ TEST(GaitlibRegenTest, RegeneratedGaitMatchesTheCommittedHeader) {
     for (int j = 0; j < 10; ++j) c.q[i][j] = h.q[i][j], c.qd[i][j] = h.qd[i][j], c.tau[i][j] = h.tau[i][j];
   expect_same(r.regen, c);
 }
+
+// The committed header is exactly what offline_opt exports from the committed stored
+// solutions (library_from_results.json, evaluate_only: no solve), byte for byte but for
+// its creation time: the one committed generated file can be rebuilt from git.
+TEST(GaitlibRegenTest, CommittedHeaderIsWhatTheStoredLibraryExports) {
+  if (std::strncmp(RTC_GAITLIB_GENERATOR, "offline_opt", 11) != 0)
+    GTEST_SKIP() << "SKIPPED: the committed header comes from " << RTC_GAITLIB_GENERATOR;
+  const std::string src = COSMOS_SRC;
+  Config cfg;
+  std::string why;
+  ASSERT_TRUE(load_config(src + "/offline_opt/configs/library_from_results.json", &cfg, &why)) << why;
+  ASSERT_TRUE(cfg.evaluate_only);
+  cfg.header_out = ::testing::TempDir() + "/cosmos_gaitlib_reexport_test.h";
+  std::remove(cfg.header_out.c_str());
+  static cosmos::dyn::RobotModel m;
+  RobotExtras ex;
+  ASSERT_TRUE(load_robot(cfg.model, &m, &ex, &why)) << why;
+  const std::vector<GaitOutcome> out = run_all(cfg, m, ex);
+  for (const auto& o : out) ASSERT_TRUE(o.converged) << o.spec.name << ": " << o.result.status;
+  ASSERT_EQ(export_header(cfg, m, ex, out), "");
+  auto without_created = [](const std::string& path) {
+    std::ifstream in(path);
+    std::string line, text;
+    while (std::getline(in, line))
+      if (line.find("RTC_GAITLIB_CREATED_UTC") == std::string::npos) text += line + "\n";
+    return text;
+  };
+  const std::string fresh = without_created(cfg.header_out);
+  ASSERT_FALSE(fresh.empty());
+  // The options text names the config's own header_out: compare with the committed path.
+  EXPECT_TRUE(fresh == without_created(src + "/rt_control/gaitlib/cosmos_gaitlib.h"))
+      << "regenerate: (cd offline_opt/configs && ../../build/offline_opt/nlp/offline_opt "
+         "library_from_results.json --out /tmp/lib)";
+}

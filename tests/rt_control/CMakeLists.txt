@@ -45,8 +45,6 @@ add_executable(test_gaitlib_writer test_gaitlib_writer.cpp)
 target_compile_definitions(test_gaitlib_writer PRIVATE COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}"
   COSMOS_SOURCE_DIR="${COSMOS_SOURCE_DIR}" CMAKE_BIN="${CMAKE_COMMAND}")
 target_link_libraries(test_gaitlib_writer PRIVATE cosmos_bootstrap_gaits rtc_gaitlib GTest::gtest_main)
-target_compile_definitions(test_gaitlib_writer PRIVATE GAITLIB_MERGE_BIN="$<TARGET_FILE:gaitlib_merge>")
-add_dependencies(test_gaitlib_writer gaitlib_merge)
 add_test(NAME rt_control.test_gaitlib_writer COMMAND test_gaitlib_writer)
 
 # The daemon's motor backend (LCM or CAN) against the CAN driver's fake bus.

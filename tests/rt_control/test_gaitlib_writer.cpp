@@ -80,23 +80,6 @@ TEST_F(WriterTest, CommittedHeaderIsWhatTheGeneratorWritesForThisModel) {
       << "regenerate: build/tools/gaitlib_gen/gaitlib_gen";
 }
 
-// The committed header from gaitlib_merge (offline_opt's stored solutions + bootstrap slow
-// gaits) must be exactly what the tool writes from the files in git.
-TEST(MergedHeaderTest, CommittedHeaderIsWhatGaitlibMergeWritesFromTheStoredSolutions) {
-  if (std::string(RTC_GAITLIB_GENERATOR).rfind("gaitlib_merge", 0) != 0)
-    GTEST_SKIP() << "SKIPPED: the committed header comes from " << RTC_GAITLIB_GENERATOR
-                 << ", not from gaitlib_merge; nothing to reproduce here";
-  const std::string out = ::testing::TempDir() + "/cosmos_gaitlib_merged_test.h";
-  std::remove(out.c_str());
-  const std::string cmd = std::string(GAITLIB_MERGE_BIN) + " " + COSMOS_SOURCE_DIR +
-                          "/tools/gaitlib_gen/configs/library_stored_fast.json --out " + out +
-                          " > /dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  EXPECT_EQ(without_created(slurp(out)),
-            without_created(slurp(COSMOS_SOURCE_DIR "/rt_control/gaitlib/cosmos_gaitlib.h")))
-      << "regenerate: " << cmd;
-}
-
 TEST_F(WriterTest, EveryBootstrapGaitIsLabelledInTheProvenance) {
   ASSERT_EQ(cosmos::write_gaitlib_header(m, prov, gaits, path), "");
   std::string h = slurp(path);

@@ -10,9 +10,3 @@ target_link_libraries(cosmos_bootstrap_gaits PUBLIC cosmos_gaitlib_writer rtc_ki
 add_executable(gaitlib_gen gaitlib_gen_main.cpp)
 target_compile_definitions(gaitlib_gen PRIVATE COSMOS_SOURCE_DIR="${COSMOS_SOURCE_DIR}")
 target_link_libraries(gaitlib_gen PRIVATE cosmos_bootstrap_gaits)
-
-# Header from offline_opt's stored solutions (+ bootstrap slow gaits): reuses offline_opt's
-# own export (export.cpp) and NLP library, so it is defined with them.
-add_executable(gaitlib_merge gaitlib_merge_main.cpp ${COSMOS_SOURCE_DIR}/offline_opt/nlp/export.cpp)
-target_compile_definitions(gaitlib_merge PRIVATE COSMOS_SOURCE_DIR="${COSMOS_SOURCE_DIR}")
-target_link_libraries(gaitlib_merge PRIVATE cosmos_bootstrap_gaits cosmos_opt_nlp)
