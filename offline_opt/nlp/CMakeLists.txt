@@ -5,7 +5,7 @@ if(NOT TARGET nlohmann_json::nlohmann_json)
 endif()
 
 add_library(cosmos_opt_nlp STATIC
-  lgl.cpp nlp.cpp ipopt_adapter.cpp config.cpp robot.cpp
+  lgl.cpp transcription.cpp nlp.cpp ipopt_adapter.cpp config.cpp robot.cpp
   gait_problem.cpp guess.cpp solution.cpp)
 target_include_directories(cosmos_opt_nlp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosmos_opt_nlp PUBLIC cosmos_dyn cosmos_ipopt Eigen3::Eigen

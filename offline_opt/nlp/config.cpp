@@ -93,9 +93,8 @@ void check_form(const FormulationOptions& f, const std::string& w) {
     throw Bad{w + ".nodes_per_step must be in 3..41"};
   if (f.nodes_per_step % 2 == 0)
     throw Bad{w + ".nodes_per_step must be odd (tau = 0 must be a node for eq. 6)"};
-  if (f.transcription == "hermite-simpson")
-    throw Bad{w + ".transcription \"hermite-simpson\" is not implemented yet (use \"lgl\")"};
-  if (f.transcription != "lgl") throw Bad{w + ".transcription must be \"lgl\""};
+  if (f.transcription != "lgl" && f.transcription != "hermite-simpson")
+    throw Bad{w + ".transcription must be \"lgl\" or \"hermite-simpson\""};
   if (!(f.step_time_min > 0)) throw Bad{w + ".step_time_range must be positive"};
   if (f.step_time_max > 5) throw Bad{w + ".step_time_range above 5 s is not a walking step"};
   if (!(f.clearance_m >= 0 && f.clearance_m < 0.5)) throw Bad{w + ".clearance_m must be in [0, 0.5)"};

@@ -11,7 +11,7 @@ namespace cosmos::opt {
 // Options that a gait entry may override (the formulation's switches).
 struct FormulationOptions {
   int steps = 4;
-  int nodes_per_step = 9;            // LGL nodes per step (odd: tau = 0 is a node)
+  int nodes_per_step = 9;            // collocation nodes per step (odd: tau = 0 is a node)
   std::string transcription = "lgl";  // "lgl" or "hermite-simpson"
   double step_time_min = 0.3, step_time_max = 0.5;  // s (Table I)
   double clearance_m = 0.1;          // eq. (6), at half step

@@ -36,7 +36,7 @@ std::pair<double, double> com_swing_x(const GaitProblem& gp, const Eigen::Vector
   const dyn::SiteId st = si.left_stance ? dyn::kLSole : dyn::kRSole;
   const dyn::SiteId sw = si.left_stance ? dyn::kRSole : dyn::kLSole;
   const double x0 = dyn::site_position(m, V16(x.segment(si.q, kN)), st).x();
-  const V16 q = interpolate(gp, x, si.q, ph);
+  const V16 q = interpolate_q(gp, x, s, ph);
   return {dyn::com_position(m, q).x() - x0, dyn::site_position(m, q, sw).x() - x0};
 }
 
@@ -89,7 +89,7 @@ cosmos::GaitData gait_data(const GaitProblem& gp, const GaitOutcome& o, int samp
   const Eigen::Vector3d sole0 = dyn::site_position(m, V16(x.segment(si.q, kN)), dyn::kLSole);
   for (int i = 0; i < samples; ++i) {
     const double ph = double(i) / (samples - 1);
-    const V16 q = interpolate(gp, x, si.q, ph), qd = interpolate(gp, x, si.qd, ph);
+    const V16 q = interpolate_q(gp, x, s, ph), qd = interpolate_qd(gp, x, s, ph);
     const Eigen::Matrix<double, 10, 1> u = interpolate_u(gp, x, s, ph);
     const Eigen::Vector3d sw = dyn::site_position(m, q, dyn::kRSole) - sole0;
     const Eigen::Vector3d com = dyn::com_position(m, q) - sole0;

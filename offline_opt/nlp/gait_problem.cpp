@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "blocks.hpp"
+#include "hs_defect.hpp"
 
 #include <cosmos/dyn/hessian.hpp>
 
@@ -392,7 +393,7 @@ class NodeQuadratureCost : public CostTerm {
     for (int s = 0; s < gp_->steps(); ++s)
       for (int k = 0; k < gp_->nodes(); ++k) {
         node(x, s, k, &e, nullptr);
-        sum += 0.5 * x[gp_->step(s).ts] * gp_->lgl().w(k) * (e - ref) * (e - ref);
+        sum += 0.5 * x[gp_->step(s).ts] * gp_->transcription().w(k) * (e - ref) * (e - ref);
       }
     return w_ * sum;
   }
@@ -403,8 +404,8 @@ class NodeQuadratureCost : public CostTerm {
       const StepIndex& si = gp_->step(s);
       for (int k = 0; k < gp_->nodes(); ++k) {
         node(x, s, k, &e, J);
-        const double c = 0.5 * x[si.ts] * gp_->lgl().w(k), d = e - ref;
-        grad[si.ts] += w_ * 0.5 * gp_->lgl().w(k) * d * d;
+        const double c = 0.5 * x[si.ts] * gp_->transcription().w(k), d = e - ref;
+        grad[si.ts] += w_ * 0.5 * gp_->transcription().w(k) * d * d;
         for (int i = 0; i < kN; ++i) {
           grad[si.q + kN * k + i] += w_ * 2 * c * d * J[i];
           grad[si.qd + kN * k + i] += w_ * 2 * c * d * J[kN + i];
@@ -513,7 +514,7 @@ class TorqueRegularizer : public CostTerm {
       for (int k = 0; k < gp_->nodes(); ++k)
         for (int j = 0; j < kU; ++j) {
           const double u = x[gp_->step(s).u + kU * k + j];
-          sum += gp_->lgl().w(k) * u * u;
+          sum += gp_->transcription().w(k) * u * u;
         }
     return w_ * sum;
   }
@@ -522,7 +523,7 @@ class TorqueRegularizer : public CostTerm {
       for (int k = 0; k < gp_->nodes(); ++k)
         for (int j = 0; j < kU; ++j) {
           const int c = gp_->step(s).u + kU * k + j;
-          grad[c] += 2 * w_ * gp_->lgl().w(k) * x[c];
+          grad[c] += 2 * w_ * gp_->transcription().w(k) * x[c];
         }
   }
   bool hessian_structure(std::vector<Nz>* nz) const override {
@@ -533,7 +534,7 @@ class TorqueRegularizer : public CostTerm {
   void hessian(const double*, double factor, double* v) const override {
     for (int s = 0; s < gp_->steps(); ++s)
       for (int k = 0; k < gp_->nodes(); ++k)
-        for (int j = 0; j < kU; ++j) *v++ = 2 * factor * w_ * gp_->lgl().w(k);
+        for (int j = 0; j < kU; ++j) *v++ = 2 * factor * w_ * gp_->transcription().w(k);
   }
 
  private:
@@ -549,7 +550,7 @@ Ground ground_of(double slope_deg) {
 }  // namespace
 
 GaitProblem::GaitProblem(const dyn::RobotModel& m, const RobotExtras& ex, const GaitSpec& g)
-    : m_(m), ex_(ex), g_(g), lgl_(make_lgl(g.f.nodes_per_step)), N_(g.f.nodes_per_step) {
+    : m_(m), ex_(ex), g_(g), tr_(make_transcription(g.f.transcription, g.f.nodes_per_step)), N_(g.f.nodes_per_step) {
   add_variables();
   add_transcription();
   add_contact();
@@ -626,14 +627,21 @@ void GaitProblem::add_variables() {
   st_.back().qd_plus = p_.add_variables("final/qd_plus", vlo, vhi, VectorXd::Zero(kN), vs);
 }
 
+// Collocation defects y -> dy of one step (same row scale for either scheme).
+void GaitProblem::add_defects(const std::string& name, int ts, int y, int dy, double scale) {
+  if (tr_.kind == TranscriptionKind::kLgl)
+    p_.add_constraint(std::make_unique<LglDefectSet>(name, tr_.D, ts, y, dy, scale));
+  else
+    p_.add_constraint(
+        std::make_unique<HsDefectSet>(name, N_, tr_.interval_dtau(), ts, y, dy, scale));
+}
+
 void GaitProblem::add_transcription() {
   for (int s = 0; s < steps(); ++s) {
     const StepIndex& si = st_[s];
     const std::string p = "/step" + std::to_string(s);
-    p_.add_constraint(std::make_unique<LglDefectSet>(names::kDefectPos + p, lgl_.D, si.ts, si.q,
-                                                     si.qd, 0.5));
-    p_.add_constraint(std::make_unique<LglDefectSet>(names::kDefectVel + p, lgl_.D, si.ts,
-                                                     si.qd, si.qdd, 2.0));
+    add_defects(names::kDefectPos + p, si.ts, si.q, si.qd, 0.5);
+    add_defects(names::kDefectVel + p, si.ts, si.qd, si.qdd, 2.0);
     using DynF = decltype(dynamics_fn(&m_, dyn::kLSole));
     auto dset = std::make_unique<DynamicsSet<DynF>>(names::kDynamics + p, &m_,
                                                     sole(si.left_stance));

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "config.hpp"
-#include "lgl.hpp"
 #include "nlp.hpp"
+#include "transcription.hpp"
 
 namespace cosmos::opt {
 
@@ -30,8 +30,8 @@ bool load_robot(const std::string& mjcf, dyn::RobotModel* m, RobotExtras* ex, st
 
 // Names of the constraint groups (reported when a solve is infeasible).
 namespace names {
-inline const char* const kDefectPos = "defect_position";   // sum D q = ts/2 qd
-inline const char* const kDefectVel = "defect_velocity";   // sum D qd = ts/2 qdd
+inline const char* const kDefectPos = "defect_position";   // LGL: sum D q = ts/2 qd; or HS
+inline const char* const kDefectVel = "defect_velocity";   // LGL: sum D qd = ts/2 qdd; or HS
 inline const char* const kDynamics = "dynamics";           // eq. (2): ID - Bu - J^T lam
 inline const char* const kStancePin = "stance_pinned";     // eqs. (3)-(4), position level
 inline const char* const kStanceVel0 = "stance_velocity0";
@@ -66,7 +66,11 @@ class GaitProblem {
   Problem& nlp() { return p_; }
   const Problem& nlp() const { return p_; }
   const GaitSpec& spec() const { return g_; }
-  const Lgl& lgl() const { return lgl_; }
+  // The step's nodes, quadrature weights and interpolation (LGL or Hermite-Simpson).
+  const Transcription& transcription() const { return tr_; }
+  // Old name of transcription(), still read by the energy cost's Hessian (the lead's
+  // function, left untouched); its w is the transcription's quadrature, LGL or HS.
+  const Transcription& lgl() const { return tr_; }
   int steps() const { return static_cast<int>(st_.size()); }
   int nodes() const { return N_; }
   const StepIndex& step(int s) const { return st_[s]; }
@@ -80,6 +84,7 @@ class GaitProblem {
  private:
   void add_variables();
   void add_transcription();
+  void add_defects(const std::string& name, int ts, int y, int dy, double scale);
   void add_contact();
   void add_impacts();
   void add_task_constraints();
@@ -89,7 +94,7 @@ class GaitProblem {
   const dyn::RobotModel& m_;
   RobotExtras ex_;
   GaitSpec g_;
-  Lgl lgl_;
+  Transcription tr_;
   int N_ = 0;
   std::vector<StepIndex> st_;
   Problem p_;

@@ -1,7 +1,7 @@
 // Physically sensible initial guess (DOMAIN-NOTES: a zero guess makes Ipopt slow):
 // the torso moves at the target speed at a standing height, the stance sole stays
 // put, the swing sole travels on a raised cosine with clearance, legs by planar IK;
-// velocities and accelerations by the LGL D matrix (so the defects hold exactly),
+// velocities and accelerations by the transcription's D (so the defects hold exactly),
 // torques and stance wrench from inverse dynamics (so eq. 2 holds exactly).
 #include <cosmos/dyn/impact.hpp>
 #include <cosmos/dyn/rbd.hpp>
@@ -57,7 +57,7 @@ void GaitProblem::initial_guess() {
     const StepIndex& si = st_[s];
     const double xs = s * L;  // stance sole x
     for (int k = 0; k < N_; ++k) {
-      const double ph = 0.5 * (lgl_.tau(k) + 1.0);  // phase in [0, 1]
+      const double ph = 0.5 * (tr_.tau(k) + 1.0);  // phase in [0, 1]
       V16 q = V16::Zero();
       q(dyn::kBaseX) = xs - 0.5 * L + L * ph;
       q(dyn::kBaseY) = st_[0].left_stance ? -hip_y : hip_y;
@@ -78,13 +78,13 @@ void GaitProblem::initial_guess() {
       x.segment(si.q + kN * k, kN) = q;
     }
   }
-  // Velocities and accelerations consistent with the LGL defects.
+  // Velocities and accelerations consistent with the defects (LGL or HS).
   for (int s = 0; s < steps(); ++s) {
     const StepIndex& si = st_[s];
     Eigen::Map<Eigen::MatrixXd> Q(x.data() + si.q, kN, N_), QD(x.data() + si.qd, kN, N_),
         QDD(x.data() + si.qdd, kN, N_);
-    QD = (2.0 / ts) * Q * lgl_.D.transpose();
-    QDD = (2.0 / ts) * QD * lgl_.D.transpose();
+    QD = (2.0 / ts) * Q * tr_.D.transpose();
+    QDD = (2.0 / ts) * QD * tr_.D.transpose();
   }
   // Torques and stance wrench from eq. (2), solved per node by least squares.
   for (int s = 0; s < steps(); ++s) {

@@ -147,6 +147,7 @@ std::string report_json(const Config& cfg, const std::vector<GaitOutcome>& out) 
     g["warm_started"] = o.warm;
     g["iterations"] = o.result.iterations;
     g["solve_time_s"] = o.result.solve_time_s;
+    g["solve_cpu_s"] = o.result.solve_cpu_s;  // process CPU (the machine is shared)
     g["max_constraint_violation"] = o.result.max_violation;
     g["most_violated_constraint"] = o.result.worst_set;
     g["objective"] = o.result.objective;

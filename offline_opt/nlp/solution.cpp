@@ -9,30 +9,36 @@ namespace {
 constexpr int kN = dyn::kNv;
 using V16 = Eigen::Matrix<double, kN, 1>;
 
-// Lagrange basis of the LGL nodes at tau.
-Eigen::VectorXd lagrange(const Eigen::VectorXd& nodes, double tau) {
-  const int n = static_cast<int>(nodes.size());
-  Eigen::VectorXd l = Eigen::VectorXd::Ones(n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      if (j != i) l(i) *= (tau - nodes(j)) / (nodes(i) - nodes(j));
-  return l;
-}
-
 double pitch_of(const Eigen::Matrix3d& R) { return std::atan2(-R(2, 0), R(0, 0)); }
 
+// The transcription's state interpolant of the 16-vector blocks y (with time derivative
+// dy, used by HS's cubic Hermite) of a step of duration ts, at phase ph.
+V16 interpolate_state(const GaitProblem& gp, const Eigen::VectorXd& x, int y, int dy, double ts,
+                      double ph) {
+  const Transcription& tr = gp.transcription();
+  Eigen::VectorXd a, b;
+  tr.state_basis(2 * ph - 1, &a, &b);
+  V16 r = V16::Zero();
+  for (int i = 0; i < gp.nodes(); ++i) r += a(i) * x.segment(y + kN * i, kN);
+  if (tr.kind == TranscriptionKind::kHermiteSimpson)  // b: per dy/dtau = (ts/2) dy
+    for (int i = 0; i < gp.nodes(); ++i) r += (0.5 * ts * b(i)) * x.segment(dy + kN * i, kN);
+  return r;
+}
 }  // namespace
 
-V16 interpolate(const GaitProblem& gp, const Eigen::VectorXd& x, int var, double ph) {
-  const Eigen::VectorXd l = lagrange(gp.lgl().tau, 2 * ph - 1);
-  V16 r = V16::Zero();
-  for (int i = 0; i < gp.nodes(); ++i) r += l(i) * x.segment(var + kN * i, kN);
-  return r;
+V16 interpolate_q(const GaitProblem& gp, const Eigen::VectorXd& x, int s, double ph) {
+  const StepIndex& si = gp.step(s);
+  return interpolate_state(gp, x, si.q, si.qd, x(si.ts), ph);
+}
+
+V16 interpolate_qd(const GaitProblem& gp, const Eigen::VectorXd& x, int s, double ph) {
+  const StepIndex& si = gp.step(s);
+  return interpolate_state(gp, x, si.qd, si.qdd, x(si.ts), ph);
 }
 
 Eigen::Matrix<double, 10, 1> interpolate_u(const GaitProblem& gp, const Eigen::VectorXd& x,
                                            int s, double ph) {
-  const Eigen::VectorXd l = lagrange(gp.lgl().tau, 2 * ph - 1);
+  const Eigen::VectorXd l = gp.transcription().control_basis(2 * ph - 1);
   Eigen::Matrix<double, 10, 1> r = Eigen::Matrix<double, 10, 1>::Zero();
   for (int i = 0; i < gp.nodes(); ++i) r += l(i) * x.segment(gp.step(s).u + 10 * i, 10);
   return r;
@@ -51,7 +57,7 @@ GaitSolution analyse(const GaitProblem& gp, const Eigen::VectorXd& x) {
     for (int k = 0; k < N; ++k) {
       NodeSample n;
       n.step = s;
-      n.t = t0 + 0.5 * ts * (gp.lgl().tau(k) + 1);
+      n.t = t0 + 0.5 * ts * (gp.transcription().tau(k) + 1);
       n.q = x.segment(si.q + kN * k, kN);
       n.qd = x.segment(si.qd + kN * k, kN);
       n.u = x.segment(si.u + 10 * k, 10);
@@ -67,8 +73,8 @@ GaitSolution analyse(const GaitProblem& gp, const Eigen::VectorXd& x) {
       n.rsole_pitch = pitch_of(dyn::site_rotation(m, n.q, dyn::kRSole));
       n.energy = gp.energy(n.q, n.qd);
       n.ke = dyn::kinetic_energy(m, n.q, n.qd);
-      // eq. (17): motor work by LGL quadrature, B u . qd
-      ss.motor_work += 0.5 * ts * gp.lgl().w(k) *
+      // eq. (17): motor work by the transcription's quadrature, B u . qd
+      ss.motor_work += 0.5 * ts * gp.transcription().w(k) *
                        n.u.dot(n.qd.segment(dyn::kLegOffset, 10));
       out.nodes.push_back(n);
     }

@@ -51,10 +51,13 @@ struct StepAccuracy {
 std::vector<StepAccuracy> integrate_check(const GaitProblem& gp, const Eigen::VectorXd& x,
                                           double dt = 2e-4);
 
-// Evaluates the LGL interpolant of step s at phase ph in [0, 1] for the 16-vector
-// variable block starting at offset `var` (q or qd) of the step.
-Eigen::Matrix<double, 16, 1> interpolate(const GaitProblem& gp, const Eigen::VectorXd& x,
-                                         int var, double ph);
+// The transcription's interpolants of step s at phase ph in [0, 1] (transcription.hpp):
+// q and qd (LGL: Lagrange polynomial; HS: cubic Hermite on the knots, with qd resp. qdd
+// as the slopes) and the torques u (LGL: Lagrange; HS: piecewise quadratic).
+Eigen::Matrix<double, 16, 1> interpolate_q(const GaitProblem& gp, const Eigen::VectorXd& x, int s,
+                                           double ph);
+Eigen::Matrix<double, 16, 1> interpolate_qd(const GaitProblem& gp, const Eigen::VectorXd& x, int s,
+                                            double ph);
 Eigen::Matrix<double, 10, 1> interpolate_u(const GaitProblem& gp, const Eigen::VectorXd& x,
                                            int s, double ph);
 

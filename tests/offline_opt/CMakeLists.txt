@@ -1,10 +1,10 @@
-# offline_opt NLP tests: LGL, config errors, NLP/Ipopt scaffold, exact derivatives
+# offline_opt NLP tests: LGL and Hermite-Simpson, config errors, NLP/Ipopt scaffold, exact derivatives
 # (Ipopt's derivative checker), a reduced-size gait solve, and the CLI's bad input.
 if(NOT TARGET cosmos_opt_nlp)
   return()
 endif()
 add_executable(test_offline_opt
-  test_lgl.cpp test_config.cpp test_nlp_ipopt.cpp test_gait_derivatives.cpp)
+  test_lgl.cpp test_transcription.cpp test_config.cpp test_nlp_ipopt.cpp test_gait_derivatives.cpp)
 target_link_libraries(test_offline_opt PRIVATE cosmos_opt_nlp GTest::gtest_main)
 target_compile_definitions(test_offline_opt PRIVATE
   COSMOS_SRC="${COSMOS_SOURCE_DIR}" COSMOS_OPT_MODEL="${COSMOS_MODEL_DIR}/cosmos_opt.xml")
@@ -39,6 +39,18 @@ add_test(NAME offline_opt_cli_solves_small_step
           -DHEADER=${CMAKE_CURRENT_BINARY_DIR}/small_gaitlib.h
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
 set_tests_properties(offline_opt_cli_solves_small_step PROPERTIES TIMEOUT 600)
+
+# The same step in place with Hermite-Simpson collocation, 9 nodes (4 intervals), and the
+# forward-integration accuracy check: an RK4 re-integration of the piecewise-quadratic
+# torques must end within 5e-3 (rad or m) / 0.3 rad/s of the last node (measured 2026-12-13:
+# 1.6e-4-3.9e-4 / 0.020-0.037 over runs; LGL 9 nodes on the same problem 1.3e-3 / 0.030). ~6 s.
+configure_file(small_step_hs.json.in ${CMAKE_CURRENT_BINARY_DIR}/small_step_hs.json @ONLY)
+add_test(NAME offline_opt_cli_solves_small_step_hermite_simpson
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt>
+          -DCFG=${CMAKE_CURRENT_BINARY_DIR}/small_step_hs.json -DTRANSCRIPTION=hermite-simpson
+          -DMAX_Q_ERR=5e-3 -DMAX_QD_ERR=0.3
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small_hs -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
+set_tests_properties(offline_opt_cli_solves_small_step_hermite_simpson PROPERTIES TIMEOUT 600)
 
 # Regenerates one library gait from its stored solution and compares the export with the
 # stored solution and the committed header (tests/offline_opt/test_gaitlib_regen.cpp).

@@ -1,5 +1,7 @@
 # Runs EXE CFG --out OUT; passes iff it exits 0 and report.json says converged with an
-# unscaled violation <= 1e-6.
+# unscaled violation <= 1e-6. Optional: TRANSCRIPTION (report's gait 0 must have it) and
+# MAX_Q_ERR / MAX_QD_ERR (bounds on every step's end-state error of the forward
+# integration, config accuracy_check).
 execute_process(COMMAND ${EXE} ${CFG} --out ${OUT} RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "offline_opt exited ${rc}: ${err}")
@@ -10,6 +12,24 @@ string(JSON viol GET "${rep}" gaits 0 max_constraint_violation)
 string(JSON status GET "${rep}" gaits 0 status)
 if(NOT conv OR NOT status STREQUAL "Solve_Succeeded" OR viol GREATER 1e-6)
   message(FATAL_ERROR "not converged: ${status}, violation ${viol}")
+endif()
+if(TRANSCRIPTION)
+  string(JSON tr GET "${rep}" gaits 0 transcription)
+  if(NOT tr STREQUAL TRANSCRIPTION)
+    message(FATAL_ERROR "solved with transcription ${tr}, expected ${TRANSCRIPTION}")
+  endif()
+endif()
+if(MAX_Q_ERR OR MAX_QD_ERR)
+  string(JSON nsteps LENGTH "${rep}" gaits 0 integration_q_error_per_step)
+  math(EXPR last "${nsteps} - 1")
+  foreach(s RANGE ${last})
+    string(JSON qe GET "${rep}" gaits 0 integration_q_error_per_step ${s})
+    string(JSON ve GET "${rep}" gaits 0 integration_qd_error_per_step ${s})
+    message(STATUS "step ${s}: forward-integration end error q ${qe}, qd ${ve}")
+    if(qe GREATER MAX_Q_ERR OR ve GREATER MAX_QD_ERR)
+      message(FATAL_ERROR "step ${s}: integration error q ${qe} / qd ${ve} above ${MAX_Q_ERR} / ${MAX_QD_ERR}")
+    endif()
+  endforeach()
 endif()
 if(HEADER)
   if(NOT EXISTS ${HEADER})

@@ -34,6 +34,15 @@ inline GaitSpec tiny(int steps, const std::string& objective, bool periodic, dou
   return g;
 }
 
+// The same with Hermite-Simpson collocation at `nodes` (odd) nodes per step.
+inline GaitSpec tiny_hs(int steps, int nodes, const std::string& objective, bool periodic,
+                        double slope) {
+  GaitSpec g = tiny(steps, objective, periodic, slope);
+  g.f.nodes_per_step = nodes;
+  g.f.transcription = "hermite-simpson";
+  return g;
+}
+
 // The initial guess plus uniform noise of +-amplitude variable scales.
 inline Eigen::VectorXd perturbed_guess(const Problem& p, unsigned seed, double amplitude) {
   Eigen::VectorXd x(p.n());

@@ -12,6 +12,15 @@ bool parse(const std::string& body, Config* c, std::string* err) {
 }
 }  // namespace
 
+TEST(ConfigTest, AcceptsHermiteSimpsonPerGait) {
+  Config c;
+  std::string err;
+  ASSERT_TRUE(parse(R"("gaits": [{"name": "a", "speed_mps": 1, "transcription": "hermite-simpson"},
+      {"name": "b", "speed_mps": 1}])", &c, &err)) << err;
+  EXPECT_EQ(c.gaits[0].f.transcription, "hermite-simpson");
+  EXPECT_EQ(c.gaits[1].f.transcription, "lgl");
+}
+
 TEST(ConfigTest, ParsesDefaultsAndGaitOverrides) {
   Config c;
   std::string err;
@@ -61,8 +70,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"("gaits": [{"speed_mps": 0.5}, {"speed_mps": 0.5}])", "not unique"},
         BadCase{R"("formulation": {"nodes_per_step": 8}, "gaits": [{"speed_mps": 0}])", "odd"},
         BadCase{R"("formulation": {"objective": "fun"}, "gaits": [{"speed_mps": 0}])", "objective"},
-        BadCase{R"("formulation": {"transcription": "hermite-simpson"}, "gaits": [{"speed_mps": 0}])",
-                "not implemented"},
+        BadCase{R"("formulation": {"transcription": "trapezoid"}, "gaits": [{"speed_mps": 0}])",
+                "must be \"lgl\" or \"hermite-simpson\""},
         BadCase{R"("gaits": [{"speed_mps": 0, "warm_start_from": "/no/such.json"}])", "file not found"},
         BadCase{R"("mu_strategy": "fast", "gaits": [{"speed_mps": 0}])", "mu_strategy"},
         BadCase{R"("formulation": {"start_stance_tol_m": 0}, "gaits": [{"speed_mps": 0}])",

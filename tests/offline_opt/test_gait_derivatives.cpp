@@ -15,6 +15,7 @@ namespace {
 
 using testutil::robot;
 using testutil::tiny;
+using testutil::tiny_hs;
 Eigen::VectorXd perturbed_guess(const Problem& p, unsigned seed) {
   return testutil::perturbed_guess(p, seed, 0.02);
 }
@@ -81,8 +82,13 @@ TEST(GaitDerivativesTest, IpoptDerivativeCheckerFindsNoErrors) {
   EXPECT_EQ(solve(gp.nlp(), o).derivative_test_errors, 0);
 }
 
-TEST(GaitDerivativesTest, InitialGuessSatisfiesDefectsAndDynamicsExactly) {
-  GaitProblem gp(robot().m, robot().ex, tiny(2, "energy", false, 0.0));
+TEST(GaitDerivativesTest, HermiteSimpsonJacobianMatchesCentralDifferences) {
+  GaitProblem gp(robot().m, robot().ex, tiny_hs(2, 5, "energy", false, 0.0));
+  expect_jacobian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 4));
+}
+
+namespace {
+void expect_guess_satisfies_defects_and_dynamics(const GaitProblem& gp) {
   const Problem& p = gp.nlp();
   Eigen::VectorXd x(p.n()), g(p.m());
   p.initial_guess(x.data());
@@ -93,4 +99,15 @@ TEST(GaitDerivativesTest, InitialGuessSatisfiesDefectsAndDynamicsExactly) {
         set.name().rfind("stance_pinned", 0) == 0)
       EXPECT_LT(g.segment(p.row_offset(s), set.rows()).cwiseAbs().maxCoeff(), 1e-8) << set.name();
   }
+}
+}  // namespace
+
+TEST(GaitDerivativesTest, InitialGuessSatisfiesDefectsAndDynamicsExactly) {
+  expect_guess_satisfies_defects_and_dynamics(
+      GaitProblem(robot().m, robot().ex, tiny(2, "energy", false, 0.0)));
+}
+
+TEST(GaitDerivativesTest, HermiteSimpsonInitialGuessSatisfiesDefectsAndDynamicsExactly) {
+  expect_guess_satisfies_defects_and_dynamics(
+      GaitProblem(robot().m, robot().ex, tiny_hs(2, 9, "energy", false, 0.0)));
 }

@@ -20,6 +20,7 @@ namespace {
 
 using testutil::robot;
 using testutil::tiny;
+using testutil::tiny_hs;
 Eigen::VectorXd perturbed_guess(const Problem& p, unsigned seed) {
   return testutil::perturbed_guess(p, seed, 0.05);
 }
@@ -139,6 +140,11 @@ TEST(GaitHessianTest, EverySetAndTheEnergyObjectiveMatchCentralDifferences) {
 TEST(GaitHessianTest, MatchesOnSlopeWithSpeedObjectiveAndPeriodicity) {
   GaitProblem gp(robot().m, robot().ex, tiny(3, "speed_mse", true, 5.0));
   expect_hessian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 13), 14);
+}
+
+TEST(GaitHessianTest, HermiteSimpsonMatchesCentralDifferences) {
+  GaitProblem gp(robot().m, robot().ex, tiny_hs(2, 5, "energy", false, 0.0));
+  expect_hessian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 16), 17);
 }
 
 TEST(GaitHessianTest, IpoptSecondOrderDerivativeCheckerFindsNoErrors) {
