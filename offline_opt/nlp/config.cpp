@@ -59,7 +59,7 @@ const std::set<std::string> kFormKeys = {
     "steps", "nodes_per_step", "transcription", "step_time_range", "clearance_m",
     "friction_mu", "torso_x_range", "torso_y_range", "torso_z_range", "swing_pitch_range",
     "torso_pitch_max", "torso_roll_yaw_max", "foot_separation_min", "start_stance_tol_m", "impact_force_max",
-    "stance_force_max", "cop_in_sole", "stability_criterion", "objective", "periodicity"};
+    "stance_force_max", "cop_in_sole", "stance_constraint", "stability_criterion", "objective", "periodicity"};
 
 void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "steps", &f->steps, w);
@@ -82,6 +82,7 @@ void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "impact_force_max", &f->impact_force_max, w);
   get(j, "stance_force_max", &f->stance_force_max, w);
   get(j, "cop_in_sole", &f->cop_in_sole, w);
+  get(j, "stance_constraint", &f->stance_constraint, w);
   get(j, "stability_criterion", &f->stability_criterion, w);
   get(j, "objective", &f->objective, w);
   get(j, "periodicity", &f->periodicity, w);
@@ -95,6 +96,9 @@ void check_form(const FormulationOptions& f, const std::string& w) {
     throw Bad{w + ".nodes_per_step must be odd (tau = 0 must be a node for eq. 6)"};
   if (f.transcription != "lgl" && f.transcription != "hermite-simpson")
     throw Bad{w + ".transcription must be \"lgl\" or \"hermite-simpson\""};
+  if (f.stance_constraint != "auto" && f.stance_constraint != "position" &&
+      f.stance_constraint != "acceleration")
+    throw Bad{w + ".stance_constraint must be \"auto\", \"position\" or \"acceleration\""};
   if (!(f.step_time_min > 0)) throw Bad{w + ".step_time_range must be positive"};
   if (f.step_time_max > 5) throw Bad{w + ".step_time_range above 5 s is not a walking step"};
   if (!(f.clearance_m >= 0 && f.clearance_m < 0.5)) throw Bad{w + ".clearance_m must be in [0, 0.5)"};

@@ -30,6 +30,11 @@ struct FormulationOptions {
   double impact_force_max = 300;     // Table I (bounds on the impulse components, N s)
   double stance_force_max = 1000;    // N
   bool cop_in_sole = true;           // deviation: CoP inside the sole box
+  // How the stance sole is held (README "Transcription"): "position" = pinned and flat at
+  // every node (eqs. 3-4 at position level); "acceleration" = pinned at step 0's node 0,
+  // J q̇ = 0 there (later steps: the impact's J q̇+ = 0), J q̈ + J̇ q̇ = 0 at every node;
+  // "auto" = position for LGL, acceleration for Hermite-Simpson.
+  std::string stance_constraint = "auto";
   bool stability_criterion = true;   // eq. (19)
   std::string objective = "energy";  // "energy" (eq. 20/27) or "speed_mse" (ablation b)
   bool periodicity = false;          // ablation c: stride-to-stride periodicity

@@ -106,6 +106,24 @@ auto sole_velocity_fn(const dyn::RobotModel* m, dyn::SiteId s) {
   };
 }
 
+// Sole acceleration J(q) q̈ + J̇(q, q̇) q̇ (6: linear m/s^2; angular rad/s^2), eq. (4).
+// In: q, qd, qdd (48).
+auto sole_acceleration_fn(const dyn::RobotModel* m, dyn::SiteId s) {
+  return [m, s](const auto* x, auto* y) {
+    using S = std::decay_t<decltype(*x)>;
+    const dyn::VecN<S> q = load16(x), qd = load16(x + kN), qdd = load16(x + 2 * kN);
+    dyn::Mat6N<S> J;
+    dyn::site_jacobian6(*m, q, s, J);
+    dyn::Vec3<S> lin, ang;
+    dyn::site_jdot_qdot(*m, q, qd, s, lin, ang);
+    for (int c = 0; c < 6; ++c) {
+      S r = c < 3 ? lin(c) : ang(c - 3);
+      for (int i = 0; i < kN; ++i) r += J(c, i) * qdd(i);
+      y[c] = r;
+    }
+  };
+}
+
 // Impact map (A1)-(A2): D(q)(qd+ - qd-) - J^T dF (16); J qd+ (6).
 // In: q, qd-, qd+, dF (54). J: the landing sole.
 auto impact_fn(const dyn::RobotModel* m, dyn::SiteId land) {
@@ -561,6 +579,11 @@ GaitProblem::GaitProblem(const dyn::RobotModel& m, const RobotExtras& ex, const 
   p_.finalize();
 }
 
+bool stance_at_acceleration_level(const FormulationOptions& f) {
+  if (f.stance_constraint == "auto") return f.transcription == "hermite-simpson";
+  return f.stance_constraint == "acceleration";
+}
+
 Eigen::Vector3d GaitProblem::ground_normal() const { return ground_of(g_.slope_deg).n; }
 
 double GaitProblem::energy(const V16& q, const V16& qd) const {
@@ -661,19 +684,29 @@ void GaitProblem::add_contact() {
     const StepIndex& si = st_[s];
     const dyn::SiteId st = sole(si.left_stance);
     const std::string p = "/step" + std::to_string(s);
+    const bool acc_level = stance_at_acceleration_level(f);
     if (s == 0) {
       auto pin = make_block_set<16, 6>(names::kStancePin + p, pin_abs_fn(&m_, st, g, Vec3::Zero()));
-      for (int k = 0; k < N_; ++k)
+      for (int k = 0; k < (acc_level ? 1 : N_); ++k)
         pin->add_eq(cols_of<16>({{si.q + kN * k, kN}}), pin_abs_fn(&m_, st, g, Vec3::Zero()), 0.05);
       p_.add_constraint(std::move(pin));
       auto v0 = make_block_set<32, 6, 16, 16>(names::kStanceVel0, sole_velocity_fn(&m_, st));
       v0->add_eq(cols_of<32>({{si.q, kN}, {si.qd, kN}}), sole_velocity_fn(&m_, st), 0.1);
       p_.add_constraint(std::move(v0));
-    } else {
+    } else if (!acc_level) {
       auto pin = make_block_set<32, 6, 16>(names::kStancePin + p, pin_rel_fn(&m_, st, g));
       for (int k = 1; k < N_; ++k)
         pin->add_eq(cols_of<32>({{si.q + kN * k, kN}, {si.q, kN}}), pin_rel_fn(&m_, st, g), 0.05);
       p_.add_constraint(std::move(pin));
+    }
+    if (acc_level) {
+      // Index-reduced stance (README "Transcription"): HS's defects leave alternating
+      // q̇, q̈ modes that position rows at the nodes do not see.
+      auto acc = make_block_set<48, 6, 32, 32>(names::kStanceAcc + p, sole_acceleration_fn(&m_, st));
+      for (int k = 0; k < N_; ++k)
+        acc->add_eq(cols_of<48>({{si.q + kN * k, kN}, {si.qd + kN * k, kN}, {si.qdd + kN * k, kN}}),
+                    sole_acceleration_fn(&m_, st), 1.0);
+      p_.add_constraint(std::move(acc));
     }
     // Unilateral, friction-bounded stance wrench (inscribed pyramid) and, by default,
     // the centre of pressure inside the sole box (README: deviation from the paper).

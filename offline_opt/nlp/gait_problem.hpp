@@ -28,6 +28,10 @@ struct RobotExtras {
 // Loads the 16-coordinate model and its extras; false + *err (one line) on failure.
 bool load_robot(const std::string& mjcf, dyn::RobotModel* m, RobotExtras* ex, std::string* err);
 
+// Resolves FormulationOptions::stance_constraint: true = "acceleration" (the "auto" default
+// for Hermite-Simpson), false = "position" (the default for LGL).
+bool stance_at_acceleration_level(const FormulationOptions& f);
+
 // Names of the constraint groups (reported when a solve is infeasible).
 namespace names {
 inline const char* const kDefectPos = "defect_position";   // LGL: sum D q = ts/2 qd; or HS
@@ -35,6 +39,7 @@ inline const char* const kDefectVel = "defect_velocity";   // LGL: sum D qd = ts
 inline const char* const kDynamics = "dynamics";           // eq. (2): ID - Bu - J^T lam
 inline const char* const kStancePin = "stance_pinned";     // eqs. (3)-(4), position level
 inline const char* const kStanceVel0 = "stance_velocity0";
+inline const char* const kStanceAcc = "stance_acceleration";  // J q̈ + J̇ q̇ = 0 (eq. 4)
 inline const char* const kImpact = "impact_map";           // eqs. (A1)-(A2)
 inline const char* const kContinuity = "position_continuity";
 inline const char* const kTouchdown = "touchdown";         // eq. (11) + foot on ground

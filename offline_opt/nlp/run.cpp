@@ -159,6 +159,7 @@ std::string report_json(const Config& cfg, const std::vector<GaitOutcome>& out) 
     g["periodicity"] = o.spec.f.periodicity;
     g["nodes_per_step"] = o.spec.f.nodes_per_step;
     g["transcription"] = o.spec.f.transcription;
+    g["stance_constraint"] = stance_at_acceleration_level(o.spec.f) ? "acceleration" : "position";
     auto arr = [&](auto get) {
       nlohmann::json a = nlohmann::json::array();
       for (const auto& s : o.solution.steps) a.push_back(get(s));

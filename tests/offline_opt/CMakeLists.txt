@@ -40,15 +40,16 @@ add_test(NAME offline_opt_cli_solves_small_step
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
 set_tests_properties(offline_opt_cli_solves_small_step PROPERTIES TIMEOUT 600)
 
-# The same step in place with Hermite-Simpson collocation, 9 nodes (4 intervals), and the
-# forward-integration accuracy check: an RK4 re-integration of the piecewise-quadratic
-# torques must end within 5e-3 (rad or m) / 0.3 rad/s of the last node (measured 2026-12-13:
-# 1.6e-4-3.9e-4 / 0.020-0.037 over runs; LGL 9 nodes on the same problem 1.3e-3 / 0.030). ~6 s.
+# The same step in place with Hermite-Simpson collocation, 9 nodes (4 intervals; the default
+# acceleration-level stance), and the forward-integration accuracy check: an RK4
+# re-integration of the piecewise-quadratic torques must end within 5e-3 (rad or m) /
+# 0.05 rad/s of the last node (measured 2026-12-13: 2.5e-4 / 1.1e-3; LGL 9 nodes on the
+# same problem 1.3e-3 / 0.030). ~10 s.
 configure_file(small_step_hs.json.in ${CMAKE_CURRENT_BINARY_DIR}/small_step_hs.json @ONLY)
 add_test(NAME offline_opt_cli_solves_small_step_hermite_simpson
   COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt>
           -DCFG=${CMAKE_CURRENT_BINARY_DIR}/small_step_hs.json -DTRANSCRIPTION=hermite-simpson
-          -DMAX_Q_ERR=5e-3 -DMAX_QD_ERR=0.3
+          -DMAX_Q_ERR=5e-3 -DMAX_QD_ERR=0.05
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small_hs -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
 set_tests_properties(offline_opt_cli_solves_small_step_hermite_simpson PROPERTIES TIMEOUT 600)
 

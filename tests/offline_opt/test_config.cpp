@@ -19,6 +19,7 @@ TEST(ConfigTest, AcceptsHermiteSimpsonPerGait) {
       {"name": "b", "speed_mps": 1}])", &c, &err)) << err;
   EXPECT_EQ(c.gaits[0].f.transcription, "hermite-simpson");
   EXPECT_EQ(c.gaits[1].f.transcription, "lgl");
+  EXPECT_EQ(c.gaits[0].f.stance_constraint, "auto");
 }
 
 TEST(ConfigTest, ParsesDefaultsAndGaitOverrides) {
@@ -73,6 +74,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"("formulation": {"transcription": "trapezoid"}, "gaits": [{"speed_mps": 0}])",
                 "must be \"lgl\" or \"hermite-simpson\""},
         BadCase{R"("gaits": [{"speed_mps": 0, "warm_start_from": "/no/such.json"}])", "file not found"},
+        BadCase{R"("formulation": {"stance_constraint": "velocity"}, "gaits": [{"speed_mps": 0}])",
+                "stance_constraint must be"},
         BadCase{R"("mu_strategy": "fast", "gaits": [{"speed_mps": 0}])", "mu_strategy"},
         BadCase{R"("formulation": {"start_stance_tol_m": 0}, "gaits": [{"speed_mps": 0}])",
                 "start_stance_tol_m must be in (0, 1]"},

@@ -5,6 +5,8 @@
 
 #include <random>
 
+#include <cosmos/dyn/rbd.hpp>
+
 #include "gait_problem.hpp"
 #include "gait_test_util.hpp"
 #include "ipopt_adapter.hpp"
@@ -85,6 +87,34 @@ TEST(GaitDerivativesTest, IpoptDerivativeCheckerFindsNoErrors) {
 TEST(GaitDerivativesTest, HermiteSimpsonJacobianMatchesCentralDifferences) {
   GaitProblem gp(robot().m, robot().ex, tiny_hs(2, 5, "energy", false, 0.0));
   expect_jacobian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 4));
+}
+
+TEST(GaitDerivativesTest, StanceAccelerationRowsAreTheSoleAccelerationAlongTheMotion) {
+  // Rows J q̈ + J̇ q̇ at each node = d/dt of the sole's (linear; angular) velocity along
+  // q(t) = q + t q̇, q̇(t) = q̇ + t q̈ (central differences), at a perturbed guess.
+  GaitProblem gp(robot().m, robot().ex, tiny_hs(1, 5, "energy", false, 0.0));
+  ASSERT_TRUE(stance_at_acceleration_level(gp.spec().f));
+  const Problem& p = gp.nlp();
+  const Eigen::VectorXd x = perturbed_guess(p, 5);
+  Eigen::VectorXd g(p.m());
+  p.constraints(x.data(), g.data());
+  size_t set = 0;
+  while (set < p.constraint_sets().size() && p.constraint_sets()[set]->name() != "stance_acceleration/step0") ++set;
+  ASSERT_LT(set, p.constraint_sets().size());
+  const StepIndex& si = gp.step(0);
+  using V16 = Eigen::Matrix<double, 16, 1>;
+  for (int k = 0; k < gp.nodes(); ++k) {
+    const V16 q = x.segment(si.q + 16 * k, 16), qd = x.segment(si.qd + 16 * k, 16),
+              qdd = x.segment(si.qdd + 16 * k, 16);
+    const double h = 1e-6;
+    Eigen::Vector3d lp, ap, lm, am;
+    cosmos::dyn::site_velocity(robot().m, V16(q + h * qd), V16(qd + h * qdd), cosmos::dyn::kLSole, lp, ap);
+    cosmos::dyn::site_velocity(robot().m, V16(q - h * qd), V16(qd - h * qdd), cosmos::dyn::kLSole, lm, am);
+    Eigen::Matrix<double, 6, 1> fd;
+    fd << (lp - lm) / (2 * h), (ap - am) / (2 * h);
+    const Eigen::Matrix<double, 6, 1> row = g.segment(p.row_offset(set) + 6 * k, 6);
+    EXPECT_LT((row - fd).cwiseAbs().maxCoeff(), 1e-5 * (1 + fd.cwiseAbs().maxCoeff())) << "node " << k;
+  }
 }
 
 namespace {
