@@ -411,7 +411,7 @@ class NodeQuadratureCost : public CostTerm {
     for (int s = 0; s < gp_->steps(); ++s)
       for (int k = 0; k < gp_->nodes(); ++k) {
         node(x, s, k, &e, nullptr);
-        sum += 0.5 * x[gp_->step(s).ts] * gp_->transcription().w(k) * (e - ref) * (e - ref);
+        sum += 0.5 * x[gp_->step(s).ts] * gp_->lgl().w(k) * (e - ref) * (e - ref);
       }
     return w_ * sum;
   }
@@ -422,8 +422,8 @@ class NodeQuadratureCost : public CostTerm {
       const StepIndex& si = gp_->step(s);
       for (int k = 0; k < gp_->nodes(); ++k) {
         node(x, s, k, &e, J);
-        const double c = 0.5 * x[si.ts] * gp_->transcription().w(k), d = e - ref;
-        grad[si.ts] += w_ * 0.5 * gp_->transcription().w(k) * d * d;
+        const double c = 0.5 * x[si.ts] * gp_->lgl().w(k), d = e - ref;
+        grad[si.ts] += w_ * 0.5 * gp_->lgl().w(k) * d * d;
         for (int i = 0; i < kN; ++i) {
           grad[si.q + kN * k + i] += w_ * 2 * c * d * J[i];
           grad[si.qd + kN * k + i] += w_ * 2 * c * d * J[kN + i];
