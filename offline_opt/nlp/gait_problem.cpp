@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "blocks.hpp"
+#include "hs_defect.hpp"
 
 #include <cosmos/dyn/hessian.hpp>
 
@@ -132,6 +133,24 @@ auto sole_velocity_fn(const dyn::RobotModel* m, dyn::SiteId s) {
     dyn::Vec3<S> lin, ang;
     dyn::site_velocity(*m, load16(x), load16(x + kN), s, lin, ang);
     for (int i = 0; i < 3; ++i) y[i] = lin(i), y[3 + i] = ang(i);
+  };
+}
+
+// Sole acceleration J(q) q̈ + J̇(q, q̇) q̇ (6: linear m/s^2; angular rad/s^2), eq. (4).
+// In: q, qd, qdd (48).
+auto sole_acceleration_fn(const dyn::RobotModel* m, dyn::SiteId s) {
+  return [m, s](const auto* x, auto* y) {
+    using S = std::decay_t<decltype(*x)>;
+    const dyn::VecN<S> q = load16(x), qd = load16(x + kN), qdd = load16(x + 2 * kN);
+    dyn::Mat6N<S> J;
+    dyn::site_jacobian6(*m, q, s, J);
+    dyn::Vec3<S> lin, ang;
+    dyn::site_jdot_qdot(*m, q, qd, s, lin, ang);
+    for (int c = 0; c < 6; ++c) {
+      S r = c < 3 ? lin(c) : ang(c - 3);
+      for (int i = 0; i < kN; ++i) r += J(c, i) * qdd(i);
+      y[c] = r;
+    }
   };
 }
 
@@ -592,7 +611,7 @@ class TorqueRegularizer : public CostTerm {
       for (int k = 0; k < gp_->nodes(); ++k)
         for (int j = 0; j < kU; ++j) {
           const double u = x[gp_->step(s).u + kU * k + j];
-          sum += gp_->lgl().w(k) * u * u;
+          sum += gp_->transcription().w(k) * u * u;
         }
     return w_ * sum;
   }
@@ -601,7 +620,7 @@ class TorqueRegularizer : public CostTerm {
       for (int k = 0; k < gp_->nodes(); ++k)
         for (int j = 0; j < kU; ++j) {
           const int c = gp_->step(s).u + kU * k + j;
-          grad[c] += 2 * w_ * gp_->lgl().w(k) * x[c];
+          grad[c] += 2 * w_ * gp_->transcription().w(k) * x[c];
         }
   }
   bool hessian_structure(std::vector<Nz>* nz) const override {
@@ -612,7 +631,7 @@ class TorqueRegularizer : public CostTerm {
   void hessian(const double*, double factor, double* v) const override {
     for (int s = 0; s < gp_->steps(); ++s)
       for (int k = 0; k < gp_->nodes(); ++k)
-        for (int j = 0; j < kU; ++j) *v++ = 2 * factor * w_ * gp_->lgl().w(k);
+        for (int j = 0; j < kU; ++j) *v++ = 2 * factor * w_ * gp_->transcription().w(k);
   }
 
  private:
@@ -628,7 +647,7 @@ Ground ground_of(double slope_deg) {
 }  // namespace
 
 GaitProblem::GaitProblem(const dyn::RobotModel& m, const RobotExtras& ex, const GaitSpec& g)
-    : m_(m), ex_(ex), g_(g), lgl_(make_lgl(g.f.nodes_per_step)), N_(g.f.nodes_per_step) {
+    : m_(m), ex_(ex), g_(g), tr_(make_transcription(g.f.transcription, g.f.nodes_per_step)), N_(g.f.nodes_per_step) {
   add_variables();
   add_transcription();
   add_contact();
@@ -637,6 +656,11 @@ GaitProblem::GaitProblem(const dyn::RobotModel& m, const RobotExtras& ex, const 
   add_costs();
   initial_guess();
   p_.finalize();
+}
+
+bool stance_at_acceleration_level(const FormulationOptions& f) {
+  if (f.stance_constraint == "auto") return f.transcription == "hermite-simpson";
+  return f.stance_constraint == "acceleration";
 }
 
 Eigen::Vector3d GaitProblem::ground_normal() const { return ground_of(g_.slope_deg).n; }
@@ -705,14 +729,21 @@ void GaitProblem::add_variables() {
   st_.back().qd_plus = p_.add_variables("final/qd_plus", vlo, vhi, VectorXd::Zero(kN), vs);
 }
 
+// Collocation defects y -> dy of one step (same row scale for either scheme).
+void GaitProblem::add_defects(const std::string& name, int ts, int y, int dy, double scale) {
+  if (tr_.kind == TranscriptionKind::kLgl)
+    p_.add_constraint(std::make_unique<LglDefectSet>(name, tr_.D, ts, y, dy, scale));
+  else
+    p_.add_constraint(
+        std::make_unique<HsDefectSet>(name, N_, tr_.interval_dtau(), ts, y, dy, scale));
+}
+
 void GaitProblem::add_transcription() {
   for (int s = 0; s < steps(); ++s) {
     const StepIndex& si = st_[s];
     const std::string p = "/step" + std::to_string(s);
-    p_.add_constraint(std::make_unique<LglDefectSet>(names::kDefectPos + p, lgl_.D, si.ts, si.q,
-                                                     si.qd, 0.5));
-    p_.add_constraint(std::make_unique<LglDefectSet>(names::kDefectVel + p, lgl_.D, si.ts,
-                                                     si.qd, si.qdd, 2.0));
+    add_defects(names::kDefectPos + p, si.ts, si.q, si.qd, 0.5);
+    add_defects(names::kDefectVel + p, si.ts, si.qd, si.qdd, 2.0);
     using DynF = decltype(dynamics_fn(&m_, dyn::kLSole));
     auto dset = std::make_unique<DynamicsSet<DynF>>(names::kDynamics + p, &m_,
                                                     sole(si.left_stance));
@@ -732,22 +763,33 @@ void GaitProblem::add_contact() {
     const StepIndex& si = st_[s];
     const dyn::SiteId st = sole(si.left_stance);
     const std::string p = "/step" + std::to_string(s);
+    const bool acc_level = stance_at_acceleration_level(f);
     if (s == 0) {
       auto pin = make_block_set<16, 6, 8>(names::kStancePin + p, pin_abs_fn(&m_, st, g, Vec3::Zero()));
       pin->set_passes({orient_and_leg(0, si.left_stance)});
-      for (int k = 0; k < N_; ++k)
+      for (int k = 0; k < (acc_level ? 1 : N_); ++k)
         pin->add_eq(cols_of<16>({{si.q + kN * k, kN}}), pin_abs_fn(&m_, st, g, Vec3::Zero()), 0.05);
       p_.add_constraint(std::move(pin));
       auto v0 = make_block_set<32, 6, 8, 16>(names::kStanceVel0, sole_velocity_fn(&m_, st));
       v0->set_passes({orient_and_leg(0, si.left_stance)});
       v0->add_eq(cols_of<32>({{si.q, kN}, {si.qd, kN}}), sole_velocity_fn(&m_, st), 0.1);
       p_.add_constraint(std::move(v0));
-    } else {
+    } else if (!acc_level) {
       auto pin = make_block_set<32, 6, 8>(names::kStancePin + p, pin_rel_fn(&m_, st, g));
       pin->set_passes({orient_and_leg(0, si.left_stance), orient_and_leg(kN, si.left_stance)});
       for (int k = 1; k < N_; ++k)
         pin->add_eq(cols_of<32>({{si.q + kN * k, kN}, {si.q, kN}}), pin_rel_fn(&m_, st, g), 0.05);
       p_.add_constraint(std::move(pin));
+    }
+    if (acc_level) {
+      // Index-reduced stance (README "Transcription"): HS's defects leave alternating
+      // q̇, q̈ modes that position rows at the nodes do not see.
+      auto acc = make_block_set<48, 6, 16, 32>(names::kStanceAcc + p, sole_acceleration_fn(&m_, st));
+      acc->set_passes({state_pass<16>(0, si.left_stance, 3)});  // Galilean: no base velocity
+      for (int k = 0; k < N_; ++k)
+        acc->add_eq(cols_of<48>({{si.q + kN * k, kN}, {si.qd + kN * k, kN}, {si.qdd + kN * k, kN}}),
+                    sole_acceleration_fn(&m_, st), 1.0);
+      p_.add_constraint(std::move(acc));
     }
     // Unilateral, friction-bounded stance wrench (inscribed pyramid) and, by default,
     // the centre of pressure inside the sole box (README: deviation from the paper).

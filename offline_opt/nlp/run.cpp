@@ -154,6 +154,7 @@ std::string report_json(const Config& cfg, const std::vector<GaitOutcome>& out) 
     g["warm_started"] = o.warm;
     g["iterations"] = o.result.iterations;
     g["solve_time_s"] = o.result.solve_time_s;
+    g["solve_cpu_s"] = o.result.solve_cpu_s;  // process CPU (the machine is shared)
     g["max_constraint_violation"] = o.result.max_violation;
     g["most_violated_constraint"] = o.result.worst_set;
     g["objective"] = o.result.objective;
@@ -165,6 +166,7 @@ std::string report_json(const Config& cfg, const std::vector<GaitOutcome>& out) 
     g["periodicity"] = o.spec.f.periodicity;
     g["nodes_per_step"] = o.spec.f.nodes_per_step;
     g["transcription"] = o.spec.f.transcription;
+    g["stance_constraint"] = stance_at_acceleration_level(o.spec.f) ? "acceleration" : "position";
     auto arr = [&](auto get) {
       nlohmann::json a = nlohmann::json::array();
       for (const auto& s : o.solution.steps) a.push_back(get(s));

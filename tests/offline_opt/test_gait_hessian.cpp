@@ -20,6 +20,7 @@ namespace {
 
 using testutil::robot;
 using testutil::tiny;
+using testutil::tiny_hs;
 Eigen::VectorXd perturbed_guess(const Problem& p, unsigned seed) {
   return testutil::perturbed_guess(p, seed, 0.05);
 }
@@ -161,6 +162,11 @@ TEST(GaitHessianTest, ThreadedEvaluationsAreBitIdenticalToSerial) {
   EXPECT_EQ(serial.second, two.second);
   EXPECT_EQ(serial.second, four.second);
   EXPECT_GT(Eigen::Map<const Eigen::VectorXd>(serial.first.data(), serial.first.size()).norm(), 0.0);
+}
+
+TEST(GaitHessianTest, HermiteSimpsonMatchesCentralDifferences) {
+  GaitProblem gp(robot().m, robot().ex, tiny_hs(2, 5, "energy", false, 0.0));
+  expect_hessian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 16), 17);
 }
 
 TEST(GaitHessianTest, IpoptSecondOrderDerivativeCheckerFindsNoErrors) {
