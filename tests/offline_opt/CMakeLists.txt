@@ -68,3 +68,10 @@ endif()
 # Benchmark (prints figures, not a test): exact vs L-BFGS Hessian, docs/benchmarks.md.
 add_executable(bench_hessian bench_hessian.cpp)
 target_link_libraries(bench_hessian PRIVATE cosmos_opt_nlp)
+# MUMPS call counter (LD_PRELOAD), for the factorizations-per-iteration figure.
+include(CheckIncludeFile)
+check_include_file(dmumps_c.h COSMOS_HAVE_DMUMPS_C_H)
+if(COSMOS_HAVE_DMUMPS_C_H)
+  add_library(mumps_calls SHARED mumps_calls.c)
+  target_link_libraries(mumps_calls PRIVATE ${CMAKE_DL_LIBS})
+endif()
