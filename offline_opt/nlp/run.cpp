@@ -172,6 +172,8 @@ std::string report_json(const Config& cfg, const std::vector<GaitOutcome>& out) 
     g["delta_ep_j"] = arr([](const StepSummary& s) { return s.dE_p; });
     g["step_times_s"] = arr([](const StepSummary& s) { return s.step_time_s; });
     g["torso_speed_per_step_mps"] = arr([](const StepSummary& s) { return s.torso_speed; });
+    g["stance_sole_velocity_max_per_step"] = arr([](const StepSummary& s) { return s.stance_vel_max; });
+    g["stance_sole_acceleration_max_per_step"] = arr([](const StepSummary& s) { return s.stance_acc_max; });
     if (!o.accuracy.empty()) {
       nlohmann::json qa = nlohmann::json::array(), va = nlohmann::json::array();
       for (const auto& a : o.accuracy) qa.push_back(a.q_err), va.push_back(a.qd_err);

@@ -3,6 +3,8 @@
 #include <cosmos/dyn/impact.hpp>
 #include <cosmos/dyn/rbd.hpp>
 
+#include <algorithm>
+
 namespace cosmos::opt {
 namespace {
 
@@ -77,6 +79,21 @@ GaitSolution analyse(const GaitProblem& gp, const Eigen::VectorXd& x) {
       ss.motor_work += 0.5 * ts * gp.transcription().w(k) *
                        n.u.dot(n.qd.segment(dyn::kLegOffset, 10));
       out.nodes.push_back(n);
+    }
+    const dyn::SiteId st = si.left_stance ? dyn::kLSole : dyn::kRSole;
+    for (int k = 0; k < N; ++k) {
+      const V16 q = x.segment(si.q + kN * k, kN), qd = x.segment(si.qd + kN * k, kN),
+                qdd = x.segment(si.qdd + kN * k, kN);
+      Eigen::Vector3d lin, ang;
+      dyn::site_velocity(m, q, qd, st, lin, ang);
+      ss.stance_vel_max = std::max({ss.stance_vel_max, lin.cwiseAbs().maxCoeff(), ang.cwiseAbs().maxCoeff()});
+      dyn::Mat6N<double> J;
+      dyn::site_jacobian6(m, q, st, J);
+      dyn::site_jdot_qdot(m, q, qd, st, lin, ang);
+      Eigen::Matrix<double, 6, 1> acc = J * qdd;
+      acc.head<3>() += lin;
+      acc.tail<3>() += ang;
+      ss.stance_acc_max = std::max(ss.stance_acc_max, acc.cwiseAbs().maxCoeff());
     }
     const NodeSample& a = out.nodes[out.nodes.size() - N];
     const NodeSample& b = out.nodes.back();

@@ -17,6 +17,10 @@ struct StepSummary {
   double dE_k_swing = 0, dE_k_impact = 0;                 // J, eq. (19) terms
   double motor_work = 0, dE_p = 0;                        // J, eq. (17) terms
   double torso_speed = 0;                                  // m/s, mean over the step
+  // Largest |J q̇| and |J q̈ + J̇ q̇| (inf-norm of the 6-vector) of the stance sole over the
+  // step's nodes: m/s or rad/s, m/s^2 or rad/s^2. A pinned foot has both 0; a transcription
+  // that holds it only at position level shows here how far it drifts (README).
+  double stance_vel_max = 0, stance_acc_max = 0;
 };
 
 struct NodeSample {

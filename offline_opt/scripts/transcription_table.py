@@ -49,6 +49,11 @@ def main(dirs):
                        ("integration_qd_error_per_step", "q̇ end error (max), rad/s")):
         row(label, lambda n, key=key: "%.2e" % max(runs[0][n][key]))
         row(label.replace("(max)", "per step"), lambda n, key=key: fmt_list(runs[0][n][key]))
+    if "stance_sole_velocity_max_per_step" in runs[0][names[0]]:
+        row("stance-sole max abs(J q̇) per step at the nodes, m/s",
+            lambda n: fmt_list(runs[0][n]["stance_sole_velocity_max_per_step"]))
+        row("stance-sole max abs(J q̈ + J̇ q̇) per step at the nodes, m/s²",
+            lambda n: fmt_list(runs[0][n]["stance_sole_acceleration_max_per_step"]))
     for i, r in enumerate(runs[1:], 1):
         for n in names:
             a, b = runs[0][n], r[n]

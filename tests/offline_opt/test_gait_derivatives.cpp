@@ -10,6 +10,7 @@
 #include "gait_problem.hpp"
 #include "gait_test_util.hpp"
 #include "ipopt_adapter.hpp"
+#include "solution.hpp"
 
 using namespace cosmos::opt;
 
@@ -114,6 +115,25 @@ TEST(GaitDerivativesTest, StanceAccelerationRowsAreTheSoleAccelerationAlongTheMo
     fd << (lp - lm) / (2 * h), (ap - am) / (2 * h);
     const Eigen::Matrix<double, 6, 1> row = g.segment(p.row_offset(set) + 6 * k, 6);
     EXPECT_LT((row - fd).cwiseAbs().maxCoeff(), 1e-5 * (1 + fd.cwiseAbs().maxCoeff())) << "node " << k;
+  }
+}
+
+TEST(GaitDerivativesTest, AnalyseReportsTheStanceSoleAccelerationTheRowsSee) {
+  // analyse()'s per-step max |J q̈ + J̇ q̇| equals the largest stance_acceleration row.
+  GaitProblem gp(robot().m, robot().ex, tiny_hs(2, 5, "energy", false, 0.0));
+  const Problem& p = gp.nlp();
+  const Eigen::VectorXd x = perturbed_guess(p, 6);
+  Eigen::VectorXd g(p.m());
+  p.constraints(x.data(), g.data());
+  const GaitSolution sol = analyse(gp, x);
+  for (int s = 0; s < gp.steps(); ++s) {
+    const std::string name = "stance_acceleration/step" + std::to_string(s);
+    for (size_t i = 0; i < p.constraint_sets().size(); ++i)
+      if (p.constraint_sets()[i]->name() == name) {
+        const double rows = g.segment(p.row_offset(i), p.constraint_sets()[i]->rows()).cwiseAbs().maxCoeff();
+        EXPECT_GT(rows, 1e-3);  // the perturbed guess is not pinned at acceleration level
+        EXPECT_NEAR(sol.steps[s].stance_acc_max, rows, 1e-9 * (1 + rows)) << name;
+      }
   }
 }
 
