@@ -63,7 +63,7 @@ struct Config {
   double tol = 1e-4;              // Ipopt tol (scaled optimality); feasibility: constr_viol_tol
   double max_cpu_time_s = 600;
   bool timing_statistics = false;
-  int threads = 1;  // evaluation threads (Problem::set_threads) and OpenBLAS threads (MUMPS)
+  int threads = 1;  // evaluation threads (Problem::set_threads); BLAS always 1 (main.cpp)
   int print_level = 0;
   bool accuracy_check = false;   // forward-integrate each step's torques
   bool evaluate_only = false;    // no solve: analyse each gait's warm_start_from solution

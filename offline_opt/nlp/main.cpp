@@ -42,7 +42,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
     return 2;
   }
-  set_blas_threads(cfg.threads);
+  // One BLAS thread, whatever `threads` says: OpenBLAS's threads spin while idle (up to a
+  // third of the CPU as system time), MUMPS's fronts here are too small to gain from
+  // them (cold 1 m/s: 12.7 vs 12.9 s wall), and one thread keeps every run bit-identical.
+  set_blas_threads(1);
   if (!check_ipopt_options(cfg.ipopt_options, &err)) {
     std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
     return 2;
