@@ -4,16 +4,16 @@
 // with the dynamics library's forward-mode dual numbers (cosmos/dyn/autodiff.hpp).
 //
 // Second derivatives (Ipopt's exact Hessian) come from second-order forward mode
-// (cosmos/dyn/hessian.hpp) on the block's nonlinear inputs, in passes: one Dual2<P> pass
-// per list of P inputs (the others held), which yields every second derivative among
-// those P. Two template parameters and the pass lists say where the block is cheaper than
+// (cosmos/dyn/hessian.hpp) on the block's nonlinear inputs, in passes: one Dual2<G> pass
+// per list of G inputs (the others held), which yields every second derivative among
+// those G. Two template parameters and the pass lists say where the block is cheaper than
 // a dense NX x NX Hessian; the unit tests check every claim against central differences
 // of the exact Jacobian (entries outside the pattern included):
 //   K: f is affine in inputs [K, NX) for fixed inputs [0, K) (e.g. the impulse in the
 //      impact map); their mixed second derivatives with [0, K) are exact differences of
 //      first-order duals, and among themselves they have none.
-//   P, passes: every input pair in [0, K) with a nonzero second derivative lies together
-//      in at least one pass. By default [0, K) is split into K / P consecutive groups
+//   G, passes: every input pair in [0, K) with a nonzero second derivative lies together
+//      in at least one pass of G inputs. By default [0, K) is split into K / G consecutive groups
 //      (e.g. KE(end) - KE(start)); set_passes() gives sparser plans, e.g. one pass per leg
 //      (the robot's two legs meet only through the torso) without the base position
 //      (nothing here is curved in it).

@@ -439,7 +439,7 @@ struct DenseNodeHessian {
 // The total energy KE + V(q) (energy_fn) without a Dual2<32> pass: KE = ½ q̇ᵀ D(q) q̇, so
 // d²/dq̇² = D(q) and d²/dq̇ dq = d(D(q) q̇)/dq (first-order duals over q); only d²/dq²
 // needs second order, and there the per-leg passes apply (V is affine in the base
-// position too). About 5x cheaper (bench_hessian).
+// position too). The whole objective Hessian: 33.2 -> 9.8 ms with it (bench_hessian).
 template <class F>
 struct EnergyNodeHessian {
   F f;
@@ -489,7 +489,7 @@ class NodeQuadratureCost : public CostTerm {
     for (int s = 0; s < gp_->steps(); ++s)
       for (int k = 0; k < gp_->nodes(); ++k) {
         node(x, s, k, &e, nullptr);
-        sum += 0.5 * x[gp_->step(s).ts] * gp_->lgl().w(k) * (e - ref) * (e - ref);
+        sum += 0.5 * x[gp_->step(s).ts] * gp_->transcription().w(k) * (e - ref) * (e - ref);
       }
     return w_ * sum;
   }
@@ -500,8 +500,8 @@ class NodeQuadratureCost : public CostTerm {
       const StepIndex& si = gp_->step(s);
       for (int k = 0; k < gp_->nodes(); ++k) {
         node(x, s, k, &e, J);
-        const double c = 0.5 * x[si.ts] * gp_->lgl().w(k), d = e - ref;
-        grad[si.ts] += w_ * 0.5 * gp_->lgl().w(k) * d * d;
+        const double c = 0.5 * x[si.ts] * gp_->transcription().w(k), d = e - ref;
+        grad[si.ts] += w_ * 0.5 * gp_->transcription().w(k) * d * d;
         for (int i = 0; i < kN; ++i) {
           grad[si.q + kN * k + i] += w_ * 2 * c * d * J[i];
           grad[si.qd + kN * k + i] += w_ * 2 * c * d * J[kN + i];
@@ -555,7 +555,7 @@ class NodeQuadratureCost : public CostTerm {
         double ge[2 * kN];
         h_(in, he);
         dyn::value_and_jacobian<2 * kN, 1>(f_, in, &e, ge);
-        const double wk = gp_->lgl().w(k), c = factor * w_ * 0.5 * x[gp_->step(s).ts] * wk;
+        const double wk = gp_->transcription().w(k), c = factor * w_ * 0.5 * x[gp_->step(s).ts] * wk;
         const double d = e - ref, cts = factor * w_ * wk * d;
         for (int i = 0, t = 0; i < 2 * kN; ++i) {
           for (int j = 0; j <= i; ++j, ++t) *v++ = 2 * c * (ge[i] * ge[j] + d * he[t]);

@@ -73,9 +73,6 @@ class GaitProblem {
   const GaitSpec& spec() const { return g_; }
   // The step's nodes, quadrature weights and interpolation (LGL or Hermite-Simpson).
   const Transcription& transcription() const { return tr_; }
-  // Old name of transcription(), still read by NodeQuadratureCost (left untouched while
-  // the lead reworks its Hessian); its w is the transcription's quadrature, LGL or HS.
-  const Transcription& lgl() const { return tr_; }
   int steps() const { return static_cast<int>(st_.size()); }
   int nodes() const { return N_; }
   const StepIndex& step(int s) const { return st_[s]; }
