@@ -472,20 +472,23 @@ struct EnergyNodeHessian {
 };
 
 // ---- costs over all nodes: sum_s (ts_s/2) sum_k w_k phi(x_sk)  ----
-// phi = weight (e_sk - e_ref)^2 for the energy objective (e_ref = e at the first node),
-// phi = weight (e_sk - target)^2 for the speed MSE (no reference).
+// phi = weight (e_sk - E)^2 for the energy objective, with E the variable "energy_ref"
+// that the set energy_reference holds equal to e at the first node (the objective's
+// reference, eq. 20); phi = weight (e_sk - target)^2 for the speed MSE (no reference).
+// E as a variable keeps every node's Hessian block coupled to one scalar instead of to
+// the first node's 32 states (docs/benchmarks.md "offline_opt: speed").
 template <class F, class H = DenseNodeHessian<F>>
 class NodeQuadratureCost : public CostTerm {
  public:
+  // ref_col: column of E, or -1 for the fixed target.
   NodeQuadratureCost(std::string name, F f, H h, const GaitProblem* gp, double weight,
-                     bool relative, double target)
-      : CostTerm(std::move(name)), f_(f), h_(std::move(h)), gp_(gp), w_(weight), rel_(relative),
+                     int ref_col, double target)
+      : CostTerm(std::move(name)), f_(f), h_(std::move(h)), gp_(gp), w_(weight), ref_(ref_col),
         target_(target) {}
 
   double value(const double* x) const override {
-    double ref = target_, e;
-    if (rel_) node(x, 0, 0, &ref, nullptr);
-    double sum = 0;
+    const double ref = reference(x);
+    double sum = 0, e;
     for (int s = 0; s < gp_->steps(); ++s)
       for (int k = 0; k < gp_->nodes(); ++k) {
         node(x, s, k, &e, nullptr);
@@ -494,8 +497,8 @@ class NodeQuadratureCost : public CostTerm {
     return w_ * sum;
   }
   void add_gradient(const double* x, double* grad) const override {
-    double ref = target_, e, Jref[2 * kN], J[2 * kN];
-    if (rel_) node(x, 0, 0, &ref, Jref);
+    const double ref = reference(x);
+    double e, J[2 * kN];
     for (int s = 0; s < gp_->steps(); ++s) {
       const StepIndex& si = gp_->step(s);
       for (int k = 0; k < gp_->nodes(); ++k) {
@@ -505,54 +508,35 @@ class NodeQuadratureCost : public CostTerm {
         for (int i = 0; i < kN; ++i) {
           grad[si.q + kN * k + i] += w_ * 2 * c * d * J[i];
           grad[si.qd + kN * k + i] += w_ * 2 * c * d * J[kN + i];
-          if (rel_) {
-            grad[gp_->step(0).q + i] -= w_ * 2 * c * d * Jref[i];
-            grad[gp_->step(0).qd + i] -= w_ * 2 * c * d * Jref[kN + i];
-          }
         }
+        if (ref_ >= 0) grad[ref_] -= w_ * 2 * c * d;
       }
     }
   }
-  // Per node (x = its q, qd; r = the reference node's; c = w ts w_k / 2, d = e - ref):
-  // d2/dx2 c d^2 = 2c (g gᵀ + d He), g = de/dx - dref/dx; and ts x (x, r) entries w w_k d g.
+  // Per node (x = its q, qd; c = w ts w_k / 2, d = e - E): d2/dx2 c d^2 = 2c (g gᵀ + d He),
+  // d2/dx dE = -2c g, d2/dE2 = 2c; with ts: w w_k d g and -w w_k d.
   bool hessian_structure(std::vector<Nz>* nz) const override {
-    const int ref = gp_->step(0).q, refd = gp_->step(0).qd;
     for (int s = 0; s < gp_->steps(); ++s)
       for (int k = 0; k < gp_->nodes(); ++k) {
-        if (rel_ && s == 0 && k == 0) continue;  // e - ref == 0 identically
         const auto a = node_cols(s, k);
+        const int ts = gp_->step(s).ts;
         for (int i = 0; i < 2 * kN; ++i) {
           for (int j = 0; j <= i; ++j) nz->push_back({a[i], a[j]});
-          nz->push_back({a[i], gp_->step(s).ts});
-          if (rel_) {
-            for (int j = 0; j < 2 * kN; ++j) nz->push_back({a[i], j < kN ? ref + j : refd + j - kN});
-            nz->push_back({i < kN ? ref + i : refd + i - kN, gp_->step(s).ts});
-          }
+          nz->push_back({a[i], ts});
+          if (ref_ >= 0) nz->push_back({a[i], ref_});
         }
+        if (ref_ >= 0) nz->push_back({ts, ref_});
       }
-    if (rel_)  // the reference node's own block (sum of -2 c d Href and +2 c g_r g_rᵀ)
-      for (int i = 0; i < 2 * kN; ++i)
-        for (int j = 0; j <= i; ++j) {
-          auto col = [&](int t) { return t < kN ? ref + t : refd + t - kN; };
-          nz->push_back({col(i), col(j)});
-        }
+    if (ref_ >= 0) nz->push_back({ref_, ref_});
     return true;
   }
   void hessian(const double* x, double factor, double* v) const override {
     constexpr int kH = 2 * kN * (2 * kN + 1) / 2;
-    double ref = target_, gref[2 * kN] = {}, href[kH] = {}, in[2 * kN], e, he[kH];
-    const double one = 1.0;
-    if (rel_) {
-      node_in(x, 0, 0, in);
-      h_(in, href);
-      dyn::value_and_jacobian<2 * kN, 1>(f_, in, &ref, gref);
-    }
-    double ref_h = 0, ref_gg[kH] = {};  // accumulated coefficients of Href and g_r g_rᵀ
+    const double ref = reference(x);
+    double in[2 * kN], e, he[kH], ge[2 * kN], ee = 0;
     for (int s = 0; s < gp_->steps(); ++s)
       for (int k = 0; k < gp_->nodes(); ++k) {
-        if (rel_ && s == 0 && k == 0) continue;
         node_in(x, s, k, in);
-        double ge[2 * kN];
         h_(in, he);
         dyn::value_and_jacobian<2 * kN, 1>(f_, in, &e, ge);
         const double wk = gp_->transcription().w(k), c = factor * w_ * 0.5 * x[gp_->step(s).ts] * wk;
@@ -560,20 +544,16 @@ class NodeQuadratureCost : public CostTerm {
         for (int i = 0, t = 0; i < 2 * kN; ++i) {
           for (int j = 0; j <= i; ++j, ++t) *v++ = 2 * c * (ge[i] * ge[j] + d * he[t]);
           *v++ = cts * ge[i];
-          if (rel_) {
-            for (int j = 0; j < 2 * kN; ++j) *v++ = -2 * c * ge[i] * gref[j];
-            *v++ = -cts * gref[i];
-          }
+          if (ref_ >= 0) *v++ = -2 * c * ge[i];
         }
-        ref_h += -2 * c * d;
-        for (int t = 0, i = 0; i < 2 * kN; ++i)
-          for (int j = 0; j <= i; ++j, ++t) ref_gg[t] += 2 * c * gref[i] * gref[j];
+        if (ref_ >= 0) *v++ = -cts;
+        ee += 2 * c;
       }
-    if (rel_)
-      for (int t = 0; t < kH; ++t) *v++ = ref_gg[t] + ref_h * href[t];
+    if (ref_ >= 0) *v++ = ee;
   }
 
  private:
+  double reference(const double* x) const { return ref_ >= 0 ? x[ref_] : target_; }
   std::array<int, 2 * kN> node_cols(int s, int k) const {
     std::array<int, 2 * kN> a;
     for (int i = 0; i < kN; ++i) a[i] = gp_->step(s).q + kN * k + i, a[kN + i] = gp_->step(s).qd + kN * k + i;
@@ -585,8 +565,7 @@ class NodeQuadratureCost : public CostTerm {
   }
   void node(const double* x, int s, int k, double* e, double* J) const {
     double in[2 * kN];
-    const StepIndex& si = gp_->step(s);
-    for (int i = 0; i < kN; ++i) in[i] = x[si.q + kN * k + i], in[kN + i] = x[si.qd + kN * k + i];
+    node_in(x, s, k, in);
     if (J)
       dyn::value_and_jacobian<2 * kN, 1>(f_, in, e, J);
     else
@@ -596,7 +575,7 @@ class NodeQuadratureCost : public CostTerm {
   H h_;
   const GaitProblem* gp_;
   double w_;
-  bool rel_;
+  int ref_;
   double target_;
 };
 
@@ -946,14 +925,26 @@ void GaitProblem::add_task_constraints() {
 void GaitProblem::add_costs() {
   const Ground g = ground_of(g_.slope_deg);
   if (g_.f.objective == "energy") {
+    // The reference energy E (last variable) and E = e(first node): see NodeQuadratureCost.
+    energy_ref_ = p_.add_variables("energy_ref", Eigen::VectorXd::Constant(1, -kInf),
+                                   Eigen::VectorXd::Constant(1, kInf), Eigen::VectorXd::Zero(1),
+                                   Eigen::VectorXd::Constant(1, 100.0));
+    auto ref_fn = [e = energy_fn(&m_, g)](const auto* x, auto* y) {
+      e(x, y);
+      y[0] -= x[2 * kN];
+    };
+    auto ref = make_block_set<2 * kN + 1, 1, 19, 2 * kN>(names::kEnergyRef, ref_fn);
+    ref->set_passes({state_pass<19>(0, true, 0), state_pass<19>(0, false, 0)});
+    ref->add_eq(cols_of<2 * kN + 1>({{st_[0].q, kN}, {st_[0].qd, kN}, {energy_ref_, 1}}), ref_fn, 1.0);
+    p_.add_constraint(std::move(ref));
     using E = decltype(energy_fn(&m_, g));
     p_.add_cost(std::make_unique<NodeQuadratureCost<E, EnergyNodeHessian<E>>>(
         "energy_change", energy_fn(&m_, g), EnergyNodeHessian<E>{energy_fn(&m_, g), &m_}, this,
-        0.01, true, 0.0));
+        0.01, energy_ref_, 0.0));
   } else {
     using C = decltype(com_vx_fn(&m_));
     p_.add_cost(std::make_unique<NodeQuadratureCost<C>>(
-        "speed_mse", com_vx_fn(&m_), DenseNodeHessian<C>{com_vx_fn(&m_)}, this, 1.0, false,
+        "speed_mse", com_vx_fn(&m_), DenseNodeHessian<C>{com_vx_fn(&m_)}, this, 1.0, -1,
         g_.speed_mps));
   }
   p_.add_cost(std::make_unique<TorqueRegularizer>(this, 1e-5));

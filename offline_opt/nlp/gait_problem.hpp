@@ -51,6 +51,7 @@ inline const char* const kImpactCone = "impact_friction";  // eq. (12)
 inline const char* const kSpeed = "mean_speed";            // eq. (10)
 inline const char* const kCriterion = "stability_criterion";  // eq. (19)
 inline const char* const kPeriodic = "periodicity";        // ablation (c)
+inline const char* const kEnergyRef = "energy_reference";  // E = energy at the first node
 }  // namespace names
 
 // Where one step's variables live in x.
@@ -74,6 +75,8 @@ class GaitProblem {
   // The step's nodes, quadrature weights and interpolation (LGL or Hermite-Simpson).
   const Transcription& transcription() const { return tr_; }
   int steps() const { return static_cast<int>(st_.size()); }
+  // Column of the energy objective's reference E (the last variable), -1 without one.
+  int energy_ref() const { return energy_ref_; }
   int nodes() const { return N_; }
   const StepIndex& step(int s) const { return st_[s]; }
   const dyn::RobotModel& model() const { return m_; }
@@ -97,6 +100,7 @@ class GaitProblem {
   RobotExtras ex_;
   GaitSpec g_;
   Transcription tr_;
+  int energy_ref_ = -1;  // column of the energy objective's reference E (-1: none)
   int N_ = 0;
   std::vector<StepIndex> st_;
   Problem p_;

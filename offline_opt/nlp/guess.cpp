@@ -119,6 +119,8 @@ void GaitProblem::initial_guess() {
     f(2) = std::clamp(f(2), 0.0, g_.f.impact_force_max);
     x.segment(si.imp, 6) = f;
   }
+  if (energy_ref_ >= 0)  // the objective's reference E: the first node's energy
+    x(energy_ref_) = energy(x.segment(st_[0].q, kN), x.segment(st_[0].qd, kN));
   p_.set_initial_guess(x);
 }
 

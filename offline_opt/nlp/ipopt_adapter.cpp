@@ -275,6 +275,7 @@ SolveResult solve(const Problem& p, const SolverOptions& o, const SolveResult* w
     opt.SetNumericValue("bound_relax_factor", o.bound_relax_factor >= 0 ? o.bound_relax_factor : 1e-10);
   if (o.mumps_pivtol > 0) opt.SetNumericValue("mumps_pivtol", o.mumps_pivtol);
   if (o.mumps_mem_percent > 0) opt.SetIntegerValue("mumps_mem_percent", o.mumps_mem_percent);
+  opt.SetIntegerValue("mumps_pivot_order", o.mumps_pivot_order);
   if (!o.mu_oracle.empty()) opt.SetStringValue("mu_oracle", o.mu_oracle);
   if (o.mu_init > 0) opt.SetNumericValue("mu_init", o.mu_init);
   opt.SetStringValue("sb", "yes");

@@ -38,6 +38,10 @@ struct SolverOptions {
   // bounds), Ipopt's 1e-8 otherwise (keeps the L-BFGS results as they were).
   double bound_relax_factor = -1;
   int mumps_mem_percent = 0;
+  // MUMPS fill-reducing ordering. 0 = AMD: MUMPS's automatic choice (7) picks METIS here,
+  // which fills in badly around the energy reference's dense row (226 vs 30 ms per
+  // factorization on the 4-step gait; docs/benchmarks.md "offline_opt: speed").
+  int mumps_pivot_order = 0;
   // Any other Ipopt option, name -> value as text (set after everything above, so it
   // wins): an integer text goes to an integer option, a number to a numeric one, else a
   // string option. solve() fails with status "Invalid_Option: NAME" if Ipopt refuses one.

@@ -29,10 +29,15 @@ namespace {
 // The multipliers a trajectory JSON stores next to "x" (files from before 2026-12-13 have
 // none): true and *r filled when all three are there with the sizes of p.
 bool load_multipliers(const nlohmann::json& j, const Problem& p, SolveResult* r) {
+  // Files written before the energy reference variable (the last variable and the last
+  // constraint row, see stored_x) have one entry less: its multipliers start at 0.
   auto get = [&](const char* key, int n, Eigen::VectorXd* v) {
-    if (!j.contains(key) || !j[key].is_array() || j[key].size() != size_t(n)) return false;
+    if (!j.contains(key) || !j[key].is_array()) return false;
+    const size_t have = j[key].size();
+    if (have != size_t(n) && !(have + 1 == size_t(n) && p.has_var("energy_ref"))) return false;
     const std::vector<double> a = j[key].get<std::vector<double>>();
-    *v = Eigen::Map<const Eigen::VectorXd>(a.data(), n);
+    *v = Eigen::VectorXd::Zero(n);
+    v->head(a.size()) = Eigen::Map<const Eigen::VectorXd>(a.data(), a.size());
     return true;
   };
   if (get("z_l", p.n(), &r->z_l) && get("z_u", p.n(), &r->z_u) && get("lambda", p.m(), &r->lambda))
@@ -82,9 +87,9 @@ std::vector<GaitOutcome> run_all(
       // Primal start from an earlier run's solution (no multipliers in the file).
       std::ifstream f(o.spec.warm_start_from);
       const nlohmann::json j = nlohmann::json::parse(f, nullptr, false);
-      if (!j.is_discarded() && j.contains("x") && j["x"].size() == size_t(gp.nlp().n())) {
-        const std::vector<double> xv = j["x"].get<std::vector<double>>();
-        gp.nlp().set_initial_guess(Eigen::Map<const Eigen::VectorXd>(xv.data(), xv.size()));
+      Eigen::VectorXd xs;
+      if (!j.is_discarded() && stored_x(j, gp, &xs)) {
+        gp.nlp().set_initial_guess(xs);
         o.warm = true;
         so.warm_start = load_multipliers(j, gp.nlp(), &stored);
         recorded.status = j.value("status", std::string());

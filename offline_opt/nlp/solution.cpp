@@ -153,4 +153,22 @@ std::vector<StepAccuracy> integrate_check(const GaitProblem& gp, const Eigen::Ve
   return out;
 }
 
+bool stored_x(const nlohmann::json& j, const GaitProblem& gp, Eigen::VectorXd* x) {
+  if (!j.contains("x") || !j["x"].is_array()) return false;
+  const std::vector<double> v = j["x"].get<std::vector<double>>();
+  const int n = gp.nlp().n();
+  if (int(v.size()) == n) {
+    *x = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
+    return true;
+  }
+  // Written before the energy objective's reference E became a variable (the last one):
+  // E = the first node's energy, which its constraint holds anyway.
+  if (gp.energy_ref() != n - 1 || int(v.size()) != n - 1) return false;
+  *x = Eigen::VectorXd::Zero(n);
+  x->head(n - 1) = Eigen::Map<const Eigen::VectorXd>(v.data(), n - 1);
+  const StepIndex& s0 = gp.step(0);
+  (*x)(n - 1) = gp.energy(x->segment<16>(s0.q), x->segment<16>(s0.qd));
+  return true;
+}
+
 }  // namespace cosmos::opt

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -64,5 +65,10 @@ Eigen::Matrix<double, 16, 1> interpolate_qd(const GaitProblem& gp, const Eigen::
                                             double ph);
 Eigen::Matrix<double, 10, 1> interpolate_u(const GaitProblem& gp, const Eigen::VectorXd& x,
                                            int s, double ph);
+
+// The solution vector "x" of a stored trajectory JSON for gp: true if it fits, also when
+// it was written before the energy reference variable existed (one entry short: E is
+// then the first node's energy).
+bool stored_x(const nlohmann::json& j, const GaitProblem& gp, Eigen::VectorXd* x);
 
 }  // namespace cosmos::opt

@@ -161,8 +161,8 @@ int main(int argc, char** argv) {
     std::ifstream f(warm_path);
     const nlohmann::json j = nlohmann::json::parse(f, nullptr, false);
     if (j.is_discarded() || !j.contains("x")) { std::fprintf(stderr, "bench_hessian: %s: no \"x\"\n", warm_path.c_str()); return 2; }
-    const std::vector<double> xv = j["x"].get<std::vector<double>>();
-    xwarm = Eigen::Map<const Eigen::VectorXd>(xv.data(), xv.size());
+    GaitProblem gp(model, ex, spec);
+    if (!stored_x(j, gp, &xwarm)) { std::fprintf(stderr, "bench_hessian: %s: x does not fit the problem (n = %d)\n", warm_path.c_str(), gp.nlp().n()); return 2; }
   }
   {
     GaitProblem gp(model, ex, spec);
