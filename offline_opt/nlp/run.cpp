@@ -57,16 +57,7 @@ std::vector<GaitOutcome> run_all(
     o.spec = cfg.gaits[i];
     GaitProblem gp(m, ex, o.spec);
     gp.nlp().set_threads(cfg.threads);
-    SolverOptions so;
-    so.hessian = cfg.hessian;
-    so.max_iter = cfg.max_iter;
-    so.tol = cfg.tol;
-    so.print_level = cfg.print_level;
-    so.timing_statistics = cfg.timing_statistics;
-    so.max_cpu_time = cfg.max_cpu_time_s;
-    so.lbfgs_memory = cfg.lbfgs_memory;
-    so.mu_strategy = cfg.mu_strategy;
-    so.ipopt_options = cfg.ipopt_options;
+    SolverOptions so = solver_options(cfg);
     char label[128];
     std::snprintf(label, sizeof label, "[%zu/%zu %s]", i + 1, cfg.gaits.size(), o.spec.name.c_str());
     so.progress_label = label;

@@ -171,4 +171,18 @@ bool stored_x(const nlohmann::json& j, const GaitProblem& gp, Eigen::VectorXd* x
   return true;
 }
 
+SolverOptions solver_options(const Config& cfg) {
+  SolverOptions so;
+  so.hessian = cfg.hessian;
+  so.max_iter = cfg.max_iter;
+  so.tol = cfg.tol;
+  so.print_level = cfg.print_level;
+  so.timing_statistics = cfg.timing_statistics;
+  so.max_cpu_time = cfg.max_cpu_time_s;
+  so.lbfgs_memory = cfg.lbfgs_memory;
+  so.mu_strategy = cfg.mu_strategy;
+  so.ipopt_options = cfg.ipopt_options;
+  return so;
+}
+
 }  // namespace cosmos::opt

@@ -66,6 +66,9 @@ Eigen::Matrix<double, 16, 1> interpolate_qd(const GaitProblem& gp, const Eigen::
 Eigen::Matrix<double, 10, 1> interpolate_u(const GaitProblem& gp, const Eigen::VectorXd& x,
                                            int s, double ph);
 
+// Ipopt settings of a config (Hessian, limits, tolerance, mu strategy, extra options).
+SolverOptions solver_options(const Config& cfg);
+
 // The solution vector "x" of a stored trajectory JSON for gp: true if it fits, also when
 // it was written before the energy reference variable existed (one entry short: E is
 // then the first node's energy).

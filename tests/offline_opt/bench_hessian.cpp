@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
     std::ifstream f(warm_path);
     const nlohmann::json j = nlohmann::json::parse(f, nullptr, false);
     if (j.is_discarded() || !j.contains("x")) { std::fprintf(stderr, "bench_hessian: %s: no \"x\"\n", warm_path.c_str()); return 2; }
-    GaitProblem gp(model, ex, spec);
+    const GaitProblem gp(model, ex, spec);
     if (!stored_x(j, gp, &xwarm)) { std::fprintf(stderr, "bench_hessian: %s: x does not fit the problem (n = %d)\n", warm_path.c_str(), gp.nlp().n()); return 2; }
   }
   {
@@ -191,12 +191,8 @@ int main(int argc, char** argv) {
         if (xwarm.size() != gp.nlp().n()) { std::fprintf(stderr, "bench_hessian: warm x has %ld entries, problem n = %d\n", long(xwarm.size()), gp.nlp().n()); return 2; }
         gp.nlp().set_initial_guess(xwarm);
       }
-      SolverOptions o;
-      o.max_iter = cfg.max_iter;
-      o.tol = cfg.tol;
-      o.lbfgs_memory = cfg.lbfgs_memory;
-      o.mu_strategy = cfg.mu_strategy;
-      o.max_cpu_time = cfg.max_cpu_time_s;
+      SolverOptions o = solver_options(cfg);
+      o.hessian = SolverOptions().hessian;  // the variant decides (L-BFGS unless it says exact)
       o.progress = false;
       o.print_level = print_level;
       o.timing_statistics = print_level > 0;
