@@ -59,7 +59,8 @@ const std::set<std::string> kFormKeys = {
     "steps", "nodes_per_step", "transcription", "step_time_range", "clearance_m",
     "friction_mu", "torso_x_range", "torso_y_range", "torso_z_range", "swing_pitch_range",
     "torso_pitch_max", "torso_roll_yaw_max", "foot_separation_min", "start_stance_tol_m", "impact_force_max",
-    "stance_force_max", "cop_in_sole", "stance_constraint", "stability_criterion", "objective", "periodicity"};
+    "stance_force_max", "cop_in_sole", "stance_constraint", "stability_criterion", "objective", "periodicity",
+    "torque_regularizer"};
 
 void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "steps", &f->steps, w);
@@ -86,6 +87,7 @@ void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "stability_criterion", &f->stability_criterion, w);
   get(j, "objective", &f->objective, w);
   get(j, "periodicity", &f->periodicity, w);
+  get(j, "torque_regularizer", &f->torque_regularizer, w);
 }
 
 void check_form(const FormulationOptions& f, const std::string& w) {
@@ -115,6 +117,8 @@ void check_form(const FormulationOptions& f, const std::string& w) {
   if (f.objective != "energy" && f.objective != "speed_mse")
     throw Bad{w + ".objective must be \"energy\" or \"speed_mse\""};
   if (f.periodicity && f.steps < 3) throw Bad{w + ".periodicity needs at least 3 steps"};
+  if (!(f.torque_regularizer >= 0 && f.torque_regularizer <= 1))
+    throw Bad{w + ".torque_regularizer must be in [0, 1]"};
 }
 
 std::string resolve(const std::string& p, const std::string& base) {

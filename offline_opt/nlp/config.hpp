@@ -38,6 +38,10 @@ struct FormulationOptions {
   bool stability_criterion = true;   // eq. (19)
   std::string objective = "energy";  // "energy" (eq. 20/27) or "speed_mse" (ablation b)
   bool periodicity = false;          // ablation c: stride-to-stride periodicity
+  // Weight of the torque regulariser w sum_s sum_k w_k |u_sk|^2 added to the objective
+  // (README deviation 9: the energy objective alone leaves the torques' null space free;
+  // 1e-4 rather than 1e-5: docs/benchmarks.md "Torque regulariser weight").
+  double torque_regularizer = 1e-4;
 };
 
 struct GaitSpec {

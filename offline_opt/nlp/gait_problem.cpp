@@ -947,7 +947,8 @@ void GaitProblem::add_costs() {
         "speed_mse", com_vx_fn(&m_), DenseNodeHessian<C>{com_vx_fn(&m_)}, this, 1.0, -1,
         g_.speed_mps));
   }
-  p_.add_cost(std::make_unique<TorqueRegularizer>(this, 1e-5));
+  if (g_.f.torque_regularizer > 0)
+    p_.add_cost(std::make_unique<TorqueRegularizer>(this, g_.f.torque_regularizer));
 }
 
 }  // namespace cosmos::opt

@@ -69,9 +69,15 @@ Regen run_regen() {
   cfg.gaits = {spec};
   cfg.header_out.clear();
   cfg.evaluate_only = false;
-  // The stored library was solved with L-BFGS (library_from_results.json says so); the
-  // exact Hessian, library.json's default now, takes another path from the same point.
-  cfg.hessian = "limited-memory";
+  // The stored library was solved with L-BFGS and torque regulariser 1e-5, which
+  // library_from_results.json (its exporter) records; library.json's defaults are now the
+  // exact Hessian and 1e-4 (offline_opt/README.md), which lead elsewhere from that point.
+  Config stored_cfg;
+  if (!load_config(src + "/offline_opt/configs/library_from_results.json", &stored_cfg, &r.why))
+    return r;
+  cfg.hessian = stored_cfg.hessian;
+  for (const auto& g : stored_cfg.gaits)
+    if (g.name == kGait) cfg.gaits[0].f = g.f;
   cfg.tol = kRegenTol;
   cfg.max_iter = 200;
   static cosmos::dyn::RobotModel m;
