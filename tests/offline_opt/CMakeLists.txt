@@ -75,3 +75,10 @@ if(COSMOS_HAVE_DMUMPS_C_H)
   add_library(mumps_calls SHARED mumps_calls.c)
   target_link_libraries(mumps_calls PRIVATE ${CMAKE_DL_LIBS})
 endif()
+
+# The paper's optimiser figures from one command (Figs. 3-6 analogues, ablation numbers):
+# the real solves of configs/level_1mps.json and configs/ablations.json (~40 s on 2 cores).
+add_test(NAME offline_opt_paper_figures_from_one_command
+  COMMAND ${CMAKE_SOURCE_DIR}/offline_opt/scripts/paper_figures.sh ${CMAKE_CURRENT_BINARY_DIR}/paper_figures)
+set_tests_properties(offline_opt_paper_figures_from_one_command PROPERTIES
+  TIMEOUT 900 ENVIRONMENT "COSMOS_BUILD=${CMAKE_BINARY_DIR}")
