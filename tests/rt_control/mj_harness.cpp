@@ -106,7 +106,7 @@ static double body_pitch(const mjModel* m, const mjData* d, const char* name) {
 void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
                   const std::string& csv) {
   FILE* f = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
-  if (f) std::fprintf(f, "t,mode,faults,stance,phase,x,y,z,roll,pitch,yaw,vx,vy,fzl,fzr,steps,footly,footry,comy,footlx,footrx,comx,lfp,rfp,e_hp,e_kn,e_an,t_hp,t_kn,t_an,t_sw_hp\n");
+  if (f) std::fprintf(f, "t,mode,faults,stance,phase,x,y,z,roll,pitch,yaw,vx,vy,fzl,fzr,steps,footly,footry,comy,footlx,footrx,comx,lfp,rfp,e_hp,e_kn,e_an,t_hp,t_kn,t_an,t_sw_hp,v_cmd,v_int,v_lookup,v_filt,gait_T,slope_est\n");
   const int sub = (int)std::lround(ctl_.p.dt / m_->opt.timestep);
   rtc_sensors s{};
   rtc_output o{};
@@ -115,7 +115,7 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
     rtc_request r{ph.mode, ph.v_target, 0.0};
     const int n = (int)std::lround(ph.duration / ctl_.p.dt);
     const int steps0 = ctl_.gg.steps;
-    double vx_sum = 0;
+    double vx_sum = 0, x_sum = 0, z_sum = 0;
     std::vector<double> vwin(1000, 0.0), rwin(1000, 0.0);
     double vwin_sum = 0, rwin_sum = 0;
     for (int k = 0; k < n; ++k) {
@@ -146,13 +146,15 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
       st.pitch_min = std::fmin(st.pitch_min, pt), st.pitch_max = std::fmax(st.pitch_max, pt);
       if (z < 0.35) st.fell = true;
       vx_sum += d_->qvel[0];
+      x_sum += d_->qpos[0];
+      z_sum += z;
       vwin_sum += d_->qvel[0] - vwin[k % 1000];
       vwin[k % 1000] = d_->qvel[0];
       rwin_sum += r.v_target - rwin[k % 1000];
       rwin[k % 1000] = r.v_target;
       if (k >= 2000) st.vx_err_max = std::fmax(st.vx_err_max, std::fabs(vwin_sum - rwin_sum) / 1000);
       if (f && k % 10 == 0)
-        std::fprintf(f, "%.3f,%d,%u,%d,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.1f,%.1f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%.1f,%.1f\n",
+        std::fprintf(f, "%.3f,%d,%u,%d,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.1f,%.1f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%.1f,%.1f,%.3f,%.3f,%.3f,%.3f,%.3f,%.5f\n",
                      d_->time, o.mode, o.faults, o.stance, o.phase, d_->qpos[0], d_->qpos[1], z,
                      rl, pt, ctl_.rpy[2], d_->qvel[0], d_->qvel[1], ctl_.fz[0], ctl_.fz[1],
                      ctl_.gg.steps, ctl_.foot[0][1], ctl_.foot[1][1], ctl_.com[1],
@@ -162,7 +164,8 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
                      o.q_des[5 * o.stance + 3] - s.q[5 * o.stance + 3],
                      o.q_des[5 * o.stance + 4] - s.q[5 * o.stance + 4], o.tau_ff[5 * o.stance + 2],
                      o.tau_ff[5 * o.stance + 3], o.tau_ff[5 * o.stance + 4],
-                     o.tau_ff[5 * (1 - o.stance) + 2]);
+                     o.tau_ff[5 * (1 - o.stance) + 2], ctl_.v_cmd, ctl_.v_int, ctl_.gg.v_lookup,
+                     ctl_.v_filt[0], ctl_.gg.step_time, ctl_.slope.est);
     }
     st.steps = ctl_.gg.steps - steps0;
     st.faults = ctl_.faults;
@@ -171,6 +174,8 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
     st.y_final = d_->qpos[1];
     st.yaw_final = ctl_.rpy[2];
     st.vx_mean = n ? vx_sum / n : 0;
+    st.x_mean = n ? x_sum / n : 0;
+    st.z_mean = n ? z_sum / n : 0;
     st.sim_time = d_->time;
     out->push_back(st);
   }

@@ -30,6 +30,7 @@ struct Stats {
   double pitch_min = 1e9, pitch_max = -1e9;
   double x_final = 0, y_final = 0, yaw_final = 0;
   double vx_mean = 0;   // mean forward speed over the last phase, m/s
+  double x_mean = 0, z_mean = 0;  // mean torso origin x and height over the phase, m
   double vx_err_max = 0;  // max |1 s moving mean of vx - v_target| after the first 2 s, m/s
   int steps = 0;        // stance switches
   int touchdowns = 0;   // switches triggered by the F/T detector (phase < 1)

@@ -29,6 +29,28 @@ double torso_height(const rtc_test::Harness& h, double slope_deg) {
   return d->qpos[2] - d->qpos[0] * std::tan(slope_deg * kDeg);
 }
 
+// The walking torso height the controller asks for at speed v: the gait's torso height
+// above the stance sole (the library's, mixed between speeds as the controller looks it
+// up), capped at walk_height_max, averaged over the step, m. The shear keeps it vertical
+// above the floor under the torso.
+double nominal_walk_height(double v) {
+  rtc_params p;
+  rtc_params_default(&p);
+  double sum = 0;
+  const int n = 101;
+  for (int k = 0; k < n; ++k) {
+    rtc_gait_sample g;
+    rtc_gait_lookup(v, double(k) / (n - 1), &g);
+    sum += std::fmin(g.body_z, p.walk_height_max);
+  }
+  return sum / n;
+}
+
+// Mean torso origin height above the tilted floor over a phase, m.
+double mean_torso_height(const rtc_test::Stats& s, double slope_deg) {
+  return s.z_mean - s.x_mean * std::tan(slope_deg * kDeg);
+}
+
 void expect_upright(const rtc_test::Stats& s, const char* what) {
   EXPECT_FALSE(s.fell) << what;
   EXPECT_EQ(s.faults, 0u) << what;
@@ -141,7 +163,13 @@ TEST(SlopeTest, WalksUpFiveDegreesAtTwentyAndFortyCentimetresPerSecond) {
     EXPECT_LT(st[2].vx_mean, 1.1 * v) << v;
     expect_upright(st[3], "keeps walking up 5 deg");
     EXPECT_NEAR(st[3].vx_mean, v, 0.1 * v) << "steady speed, " << v;
-    EXPECT_NEAR(torso_height(*h, 5.0), 0.547, 0.01) << "climbed with the floor, " << v;
+    // Mean over the last 5 s, against the gait's own height (the height at one instant
+    // swings +-5 mm with the step phase; it was compared with a constant, 0.547 m, that
+    // one library's last tick gave). The torso rides under the commanded height: 4 mm on
+    // level ground, 6 / 10 mm up 5 deg at 0.2 / 0.4 m/s (both libraries), the leg PD under
+    // the load; falling behind the floor would be 0.17 m over these 5 s at 0.4 m/s.
+    EXPECT_NEAR(mean_torso_height(st[3], 5.0), nominal_walk_height(v), 0.015)
+        << "climbed with the floor, " << v;
     EXPECT_NEAR(h->controller()->slope.est, 5.0 * kDeg, 0.3 * kDeg) << "measured while walking";
   }
 }

@@ -18,7 +18,7 @@ void rtc_params_default(rtc_params *p) {
   for (int k = 0; k < 5; ++k) p->kp[k] = kp[k], p->kd[k] = kd[k];
   p->kp_swing_scale = 1.0;
   p->kp_att[0] = 150; p->kp_att[1] = 600; p->kp_att[2] = 50;
-  p->kd_att[0] = 10; p->kd_att[1] = 20; p->kd_att[2] = 5;
+  p->kd_att[0] = 10; p->kd_att[1] = 20; p->kd_att[2] = 20;
   p->stand_height = 0.55;
   p->stand_com_x = 0.0; /* CoM over the sole centre */
   p->walk_height_max = 0.56;
@@ -27,6 +27,7 @@ void rtc_params_default(rtc_params *p) {
   p->step_width = 0.07;
   p->k_lat_v = 1.1;
   p->k_lat_y = 0.2;
+  p->lat_y_max = 0.03;
   p->k_fp_v = 1.5;
   p->k_v_gait = 0.2;
   p->k_v_int = 0.3;

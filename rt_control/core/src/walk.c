@@ -27,7 +27,10 @@ static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   const double yT = y * ch + v / w * sh, vT = y * w * sh + v * ch;
   const double y0 = (-side * c->p.step_width - c->p.k_lat_v * vT / w * sinh(w * T)) / cosh(w * T);
   /* Feet a little toward the side we are on make the CoM fall toward the target. */
-  double p = c->foot[st][1] + yT - y0 + c->p.k_lat_y * (c->y_est - req->y_target);
+  /* Position feedback, bounded: after a push y is off by decimetres, and the full term
+   * would widen or narrow the recovery steps toward their limits. */
+  const double dy = clampd(c->p.k_lat_y * (c->y_est - req->y_target), -c->p.lat_y_max, c->p.lat_y_max);
+  double p = c->foot[st][1] + yT - y0 + dy;
   const double d = side * (p - c->foot[st][1]); /* width from the stance foot */
   if (d < 0.10) p = c->foot[st][1] + side * 0.10; /* the soles must not touch */
   if (d > 0.40) p = c->foot[st][1] + side * 0.40;

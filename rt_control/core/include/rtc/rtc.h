@@ -68,6 +68,7 @@ typedef struct {
   double step_width;            /* CoM inside the stance foot at the end of a step, m */
   double k_lat_v;               /* gain on the predicted end-of-step lateral speed (1 = LIP deadbeat) */
   double k_lat_y;               /* foot offset per metre of (y - y_target) */
+  double lat_y_max;             /* that offset's bound, m (a push moves y by decimetres) */
   double k_fp_v;                /* sagittal foot placement gain on (v - v_cmd - v_int) / omega */
   double k_v_gait;              /* gait lookup: v_lookup = v_t + k (v_t - v_meas) */
   double k_v_int;               /* integral speed correction, 1/s */

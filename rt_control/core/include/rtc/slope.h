@@ -10,8 +10,10 @@
 /* ... and only while its centre of pressure (from the ankle F/T) is this close to the
  * sole centre, m, with a weight falling as (1 - |cop| / band)^2: a foot that tips about an
  * edge, or rocks on the soft contact under an ankle torque, is not flat, and following
- * it would feed back on itself (the ankle target follows the estimate). */
-#define RTC_SLOPE_COP_BAND 0.006
+ * it would feed back on itself (the ankle target follows the estimate). It still does a
+ * little: walking 0.2 m/s up 5 deg the estimate crept down 0.02 deg/s with a 6 mm band
+ * (4.65 deg after 17 s), 0.01 deg/s with 3 mm. */
+#define RTC_SLOPE_COP_BAND 0.003
 
 typedef struct {
   double est;  /* ground pitch along the heading x axis, rad, + = uphill ahead */
