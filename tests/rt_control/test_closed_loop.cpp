@@ -56,8 +56,9 @@ TEST(ClosedLoopTest, StandsStepsAndWalksWithTheEstimatedVelocity) {
 
 // Push recovery depends on the gait phase the push lands in, so each push is tried at 10
 // instants spread over two steps (0.06 s apart; the slow gaits' steps take ~0.3 s).
-// Measured with the optimised library (rtc_sim_loop --push-x/--push-y --push-at): 5 and
-// 7.5 N s forward survive at 10/10 phases; 7.5 N s sideways at 9/10, 10 N s at 7/10.
+// Measured (rtc_sim_loop --push-x/--push-y --push-at, 2026-12-13, exact-Hessian library,
+// stance sole levelled, feet up to 0.60 m apart): 5 and 10 N s forward survive at 10/10
+// phases, 7.5 and 10 N s sideways at 10/10 (before: 7.5 N s sideways 9/10, 10 N s 7/10).
 TEST(ClosedLoopTest, RecoversFromPushesWhileSteppingInPlaceAtMostPhases) {
   struct Case { int axis; double force_n; int min_survived; };
   for (const Case& c : {Case{0, 50.0, 10}, Case{1, 75.0, 9}}) {  // 0.1 s: 5 / 7.5 N s
@@ -103,7 +104,7 @@ TEST(ClosedLoopTest, WalksForwardAtTheTargetSpeed) {
   EXPECT_LT(st[2].vx_mean, 0.25);
 }
 
-// Without the integral (k_v_int = 0) the optimised 1 m/s gait walks about 0.95 m/s here;
+// Without the integral (k_v_int = 0) the optimised 1 m/s gait walks about 0.97 m/s here;
 // the velocity feedback's integral removes that steady error (paper 5.2.1). Estimated
 // velocity, as in the daemon.
 TEST(ClosedLoopTest, WalksOneMetrePerSecondWithoutSteadySpeedError) {
@@ -118,7 +119,7 @@ TEST(ClosedLoopTest, WalksOneMetrePerSecondWithoutSteadySpeedError) {
   EXPECT_FALSE(st[3].fell);
   EXPECT_EQ(st[3].faults, 0u);
   EXPECT_GT(st[3].z_min, 0.50);
-  EXPECT_NEAR(st[3].vx_mean, 1.0, 0.03) << "mean torso speed over the last 3 s (k_v_int = 0: 0.949)";
+  EXPECT_NEAR(st[3].vx_mean, 1.0, 0.03) << "mean torso speed over the last 3 s (k_v_int = 0: 0.976 over 5 s)";
 }
 
 }  // namespace

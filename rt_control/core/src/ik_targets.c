@@ -21,7 +21,7 @@ static void clamp_to_range(const rtc_controller *c, int leg, double q[5], double
 void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const double v[3],
                      int world_placed, double q[5], double qd[5]) {
   double s[3], sv[3], fp = rtc_slope_foot_pitch(c); /* soles parallel to the ground */
-  if (world_placed) {
+  if (world_placed == 1) {
     double R[9];
     for (int i = 0; i < 9; ++i) R[i] = c->tree.R[0][i];
     rtc_mat_tvec(R, p, s);
@@ -29,6 +29,11 @@ void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const 
     fp -= c->rpy[1]; /* sole pitch set in the world, not the torso */
   } else {
     for (int i = 0; i < 3; ++i) s[i] = p[i], sv[i] = v[i];
+    /* Walking stance: the sole pitch target in the world, not the torso, as for the swing
+     * foot, scaled by k_sole_level: the torso pitches 0.1 rad at 1 m/s, and a sole set
+     * against the torso then rode on its toe or heel edge. Only the ankle turns: the
+     * hip and knee still hold the torso upright. */
+    if (world_placed == 2) fp -= c->p.k_sole_level * c->rpy[1];
   }
   s[1] -= c->leg.hip_y[leg];
   /* The sole and the ankle lie in the leg plane (no ankle roll), so hip roll is exact. */

@@ -17,8 +17,9 @@ void rtc_params_default(rtc_params *p) {
   p->kd_damp = 3.0;
   for (int k = 0; k < 5; ++k) p->kp[k] = kp[k], p->kd[k] = kd[k];
   p->kp_swing_scale = 1.0;
+  p->k_sole_level = 1.0;
   p->kp_att[0] = 150; p->kp_att[1] = 600; p->kp_att[2] = 50;
-  p->kd_att[0] = 10; p->kd_att[1] = 20; p->kd_att[2] = 20;
+  p->kd_att[0] = 10; p->kd_att[1] = 20; p->kd_att[2] = 5;
   p->stand_height = 0.55;
   p->stand_com_x = 0.0; /* CoM over the sole centre */
   p->walk_height_max = 0.56;

@@ -33,7 +33,9 @@ static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   double p = c->foot[st][1] + yT - y0 + dy;
   const double d = side * (p - c->foot[st][1]); /* width from the stance foot */
   if (d < 0.10) p = c->foot[st][1] + side * 0.10; /* the soles must not touch */
-  if (d > 0.40) p = c->foot[st][1] + side * 0.40;
+  /* 0.40 before: after a 7.5-10 N s sideways push the steps then alternated between the
+   * two limits while the robot walked sideways faster and faster until it fell. */
+  if (d > 0.60) p = c->foot[st][1] + side * 0.60;
   return p;
 }
 
@@ -113,7 +115,7 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
   rtc_slope_shear(c, vst); /* the shear is linear: the rates shear with the positions */
   rtc_slope_shear(c, vsw);
   double q5[5], qd5[5];
-  rtc_leg_targets(c, st, pst, vst, 0, q5, qd5);
+  rtc_leg_targets(c, st, pst, vst, 2, q5, qd5);
   for (int k = 0; k < 5; ++k) t->q[5 * st + k] = q5[k], t->qd[5 * st + k] = qd5[k];
   rtc_leg_targets(c, sw, psw, vsw, 1, q5, qd5);
   double yaw_err = atan2(sin(c->rpy[2] - c->yaw_ref), cos(c->rpy[2] - c->yaw_ref));

@@ -59,6 +59,8 @@ typedef struct {
   double kp[5], kd[5];          /* eq. (28), per leg joint (roll, yaw, pitch, knee, ankle) */
   double kp_swing_scale;        /* swing leg gains = scale * kp, kd */
   double kp_att[3], kd_att[3];  /* eq. (29) roll, pitch, yaw: N m / rad, N m s / rad */
+  double k_sole_level;          /* walking stance sole pitch set in the world (1) or against
+                                 * the torso (0) */
   double stand_height;          /* torso origin above the soles when standing, m */
   double stand_com_x;           /* CoM ahead of the sole centre when standing, m */
   double walk_height_max;       /* walking torso height above the stance sole is capped here, m
