@@ -1,22 +1,22 @@
 // The issue's "a test regenerates at least one gait and checks it agrees with the
 // committed one": one library gait is re-solved through the real program path
-// (config -> GaitProblem -> Ipopt -> export), warm-started from its stored solution
-// (offline_opt/results/library/<gait>.json, x and multipliers), and its exported step
-// is compared with (1) the stored solution's export and (2) the committed header's gait
-// of the same name, when the committed header holds optimised gaits (if it holds
-// another generator's gaits, (2) is skipped, saying so).
+// (config -> GaitProblem -> Ipopt -> export) as the library run solved it: with
+// library.json's options, warm-started (x and multipliers) from its neighbour's stored
+// solution (offline_opt/results/library/level_0.20.json, the gait before it in
+// library.json). Its exported step is compared with (1) the export of its own stored
+// solution and (2) the committed header's gait of the same name, when the committed
+// header holds optimised gaits (if it holds another generator's gaits, (2) is skipped,
+// saying so). library_from_results.json, which exports the committed header, must state
+// the same formulation and Hessian as library.json (checked below).
 //
-// The re-solve runs Ipopt from the stored primal-dual point with the library's options
-// but a 10x looser optimality tolerance (kRegenTol): at the restart Ipopt's dual
-// infeasibility is already ~1e-2 unscaled (the stored point met tol 1e-4 only after
-// Ipopt's own dual scaling), and the energy objective is flat in some directions, so a
-// tol-1e-4 re-solve wanders (measured on level_0.30: 111 iterations, node q up to 0.011
-// rad and torques up to 0.68 N m away). With kRegenTol it takes 24 iterations (~2 s CPU)
-// and moves the exported step by at most (measured 2026-12-13): step time 4.3e-4 s,
-// positions 7.4e-4 m, pitch and joint angles 4.7e-3 rad, joint rates 0.10 rad/s, torques
-// 0.43 N m. kTol is ~3x that. A change of model, formulation or exporter moves far more
-// (the foot-placement tolerance 0.05 -> 0.02 m alone moved the soles by centimetres) or
-// stops the re-solve from converging at all.
+// Measured 2026-12-13 on the machine that ran the library: 11 iterations (the library run
+// took 11), ~1.3 s, and the export agrees with the stored one to rounding (largest
+// difference 2.6e-10 N m in a torque, 1e-10 rad/s in a rate). Our evaluations are bit-identical for any thread count (nlp.hpp), but another
+// machine's BLAS kernels round MUMPS differently, so kTol leaves room: restarted from its
+// own stored solution the gait moves by at most 1.7e-6 m, 5.8e-5 rad, 6.8e-4 rad/s,
+// 1.4e-3 N m; kTol is far above that and far below what a change of model, formulation
+// or exporter does (the torque regulariser 1e-5 -> 1e-4 moved step times by up to 26 ms
+// and the soles by centimetres; the foot-placement tolerance 0.05 -> 0.02 m likewise).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,11 +39,10 @@ using namespace cosmos::opt;
 namespace {
 
 const char* const kGait = "level_0.30";  // a controller speed; re-converges in seconds
-// Ipopt's scaled optimality tolerance for the re-solve: 10x the library's 1e-4 (README).
-constexpr double kRegenTol = 1e-3;
+const char* const kFrom = "level_0.20";  // its neighbour: the library run started it there
 
 struct Tol {
-  double pos_m = 2e-3, angle_rad = 1.5e-2, rate_rad_s = 0.3, torque_nm = 1.5, time_s = 1.5e-3;
+  double pos_m = 1e-3, angle_rad = 5e-3, rate_rad_s = 0.1, torque_nm = 0.3, time_s = 5e-4;
 };
 const Tol kTol;
 
@@ -65,20 +64,10 @@ Regen run_regen() {
     if (g.name == kGait) spec = g;
   if (spec.name.empty()) return r.why = std::string("no gait ") + kGait + " in library.json", r;
   spec.warm_start = "none";
-  spec.warm_start_from = src + "/offline_opt/results/library/" + kGait + ".json";
+  spec.warm_start_from = src + "/offline_opt/results/library/" + kFrom + ".json";
   cfg.gaits = {spec};
   cfg.header_out.clear();
   cfg.evaluate_only = false;
-  // The stored library was solved with L-BFGS and torque regulariser 1e-5, which
-  // library_from_results.json (its exporter) records; library.json's defaults are now the
-  // exact Hessian and 1e-4 (offline_opt/README.md), which lead elsewhere from that point.
-  Config stored_cfg;
-  if (!load_config(src + "/offline_opt/configs/library_from_results.json", &stored_cfg, &r.why))
-    return r;
-  cfg.hessian = stored_cfg.hessian;
-  for (const auto& g : stored_cfg.gaits)
-    if (g.name == kGait) cfg.gaits[0].f = g.f;
-  cfg.tol = kRegenTol;
   cfg.max_iter = 200;
   static cosmos::dyn::RobotModel m;
   RobotExtras ex;
@@ -90,9 +79,10 @@ Regen run_regen() {
   r.regen = gait_data(gp, r.out);
   // The stored solution exported as the library run exported it.
   GaitOutcome st = r.out;
-  std::ifstream f(spec.warm_start_from);
+  const std::string stored = src + "/offline_opt/results/library/" + kGait + ".json";
+  std::ifstream f(stored);
   const nlohmann::json j = nlohmann::json::parse(f, nullptr, false);
-  if (j.is_discarded() || !j.contains("x")) return r.why = "cannot read " + spec.warm_start_from, r;
+  if (j.is_discarded() || !j.contains("x")) return r.why = "cannot read " + stored, r;
   const std::vector<double> x = j["x"].get<std::vector<double>>();
   st.result.x = Eigen::Map<const Eigen::VectorXd>(x.data(), x.size());
   st.solution = analyse(gp, st.result.x);
@@ -215,4 +205,36 @@ TEST(GaitlibRegenTest, CommittedHeaderIsWhatTheStoredLibraryExports) {
   EXPECT_TRUE(fresh == without_created(src + "/rt_control/gaitlib/cosmos_gaitlib.h"))
       << "regenerate: (cd offline_opt/configs && ../../build/offline_opt/nlp/offline_opt "
          "library_from_results.json --out /tmp/lib)";
+}
+
+// The committed header's provenance is library_from_results.json's text; the stored
+// solutions come from library.json. Both must describe the same problem, or the header
+// says one thing and holds another (and the regeneration above, which uses library.json,
+// would compare against solutions of a different problem).
+TEST(GaitlibRegenTest, HeaderExporterStatesTheLibrarysFormulation) {
+  const std::string src = COSMOS_SRC;
+  Config lib, exp;
+  std::string why;
+  ASSERT_TRUE(load_config(src + "/offline_opt/configs/library.json", &lib, &why)) << why;
+  ASSERT_TRUE(load_config(src + "/offline_opt/configs/library_from_results.json", &exp, &why)) << why;
+  EXPECT_EQ(exp.hessian, lib.hessian);
+  EXPECT_EQ(exp.tol, lib.tol);
+  ASSERT_EQ(exp.gaits.size(), lib.gaits.size());
+  for (size_t i = 0; i < lib.gaits.size(); ++i) {
+    const GaitSpec &a = lib.gaits[i], &b = exp.gaits[i];
+    EXPECT_EQ(b.name, a.name);
+    EXPECT_EQ(b.speed_mps, a.speed_mps) << a.name;
+    EXPECT_EQ(b.slope_deg, a.slope_deg) << a.name;
+    EXPECT_EQ(b.f.steps, a.f.steps) << a.name;
+    EXPECT_EQ(b.f.nodes_per_step, a.f.nodes_per_step) << a.name;
+    EXPECT_EQ(b.f.transcription, a.f.transcription) << a.name;
+    EXPECT_EQ(b.f.torque_regularizer, a.f.torque_regularizer) << a.name;
+    EXPECT_EQ(b.f.start_stance_tol_m, a.f.start_stance_tol_m) << a.name;
+    EXPECT_EQ(b.f.objective, a.f.objective) << a.name;
+    EXPECT_EQ(b.f.stability_criterion, a.f.stability_criterion) << a.name;
+    EXPECT_EQ(b.f.periodicity, a.f.periodicity) << a.name;
+    EXPECT_EQ(b.f.clearance_m, a.f.clearance_m) << a.name;
+    EXPECT_EQ(b.f.friction_mu, a.f.friction_mu) << a.name;
+    EXPECT_EQ(b.f.stance_constraint, a.f.stance_constraint) << a.name;
+  }
 }
