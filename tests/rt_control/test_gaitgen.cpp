@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 extern "C" {
 #include "cosmos_gaitlib.h"
@@ -24,7 +25,7 @@ TEST(GaitLookupTest, IsExactAtLibraryGridPoints) {
     if (g.slope != 0) continue;  // the level lookup serves the zero-slope entries only
     for (int k = 0; k < RTC_GAIT_NPHASE; ++k) {
       rtc_gait_sample s;
-      rtc_gait_lookup(g.target_speed, (double)k / (RTC_GAIT_NPHASE - 1), &s);
+      rtc_gait_lookup(g.target_speed, 0.0, (double)k / (RTC_GAIT_NPHASE - 1), &s);
       EXPECT_DOUBLE_EQ(s.body_x, g.body_x[k]) << "gait " << i << " sample " << k;
       EXPECT_DOUBLE_EQ(s.body_z, g.body_z[k]);
       EXPECT_DOUBLE_EQ(s.swing_x, g.swing_x[k]);
@@ -41,9 +42,9 @@ TEST(GaitLookupTest, IsContinuousInPhaseAndSpeed) {
   for (double v = 0; v <= vmax; v += vmax / 37) {
     for (double ph = 0; ph < 1 - eps; ph += 1.0 / 113) {
       rtc_gait_sample a, b, c;
-      rtc_gait_lookup(v, ph, &a);
-      rtc_gait_lookup(v, ph + eps, &b);
-      rtc_gait_lookup(v + eps, ph, &c);
+      rtc_gait_lookup(v, 0.0, ph, &a);
+      rtc_gait_lookup(v, 0.0, ph + eps, &b);
+      rtc_gait_lookup(v + eps, 0.0, ph, &c);
       EXPECT_NEAR(a.swing_x, b.swing_x, 1e-5);
       EXPECT_NEAR(a.swing_z, b.swing_z, 1e-5);
       EXPECT_NEAR(a.body_x, b.body_x, 1e-5);
@@ -57,17 +58,142 @@ TEST(GaitLookupTest, InterpolatesLinearlyBetweenLibrarySpeeds) {
   ASSERT_GE(RTC_GAIT_COUNT, 2);
   const rtc_gait &g0 = rtc_gaitlib_gaits[0], &g1 = rtc_gaitlib_gaits[1];
   rtc_gait_sample s;
-  rtc_gait_lookup(0.25 * g0.target_speed + 0.75 * g1.target_speed, 1.0, &s);
+  rtc_gait_lookup(0.25 * g0.target_speed + 0.75 * g1.target_speed, 0.0, 1.0, &s);
   EXPECT_NEAR(s.swing_x, 0.25 * g0.swing_x[RTC_GAIT_NPHASE - 1] + 0.75 * g1.swing_x[RTC_GAIT_NPHASE - 1], 1e-12);
 }
 
 TEST(GaitLookupTest, ClampsSpeedAndPhaseOutsideTheLibrary) {
   rtc_gait_sample a, b;
-  rtc_gait_lookup(100.0, 2.0, &a);
-  rtc_gait_lookup(rtc_gaitlib_gaits[fastest_level()].target_speed, 1.0, &b);
+  rtc_gait_lookup(100.0, 0.0, 2.0, &a);
+  rtc_gait_lookup(rtc_gaitlib_gaits[fastest_level()].target_speed, 0.0, 1.0, &b);
   EXPECT_DOUBLE_EQ(a.swing_x, b.swing_x);
-  rtc_gait_lookup(-5.0, NAN, &a);
+  rtc_gait_lookup(-5.0, 0.0, NAN, &a);
   EXPECT_DOUBLE_EQ(a.swing_x, rtc_gaitlib_gaits[0].swing_x[0]);
+}
+
+// --- Selection by speed and slope, on a small made-up library (rtc_gait_select) ---
+
+const double kFive = 5.0 * M_PI / 180.0;
+
+rtc_gait make_gait(double v, double slope) {
+  rtc_gait g{};
+  g.target_speed = v;
+  g.slope = slope;
+  g.step_time = 0.3;
+  return g;
+}
+
+// Level 0, 0.1, 0.2 m/s (indices 0-2), 5 deg 0, 0.1 m/s (3-4), sorted as the writer does.
+std::vector<rtc_gait> small_library() {
+  return {make_gait(0, 0), make_gait(0.1, 0), make_gait(0.2, 0), make_gait(0, kFive),
+          make_gait(0.1, kFive)};
+}
+
+double weight_of(const rtc_gait_pick& p, int idx) {
+  double w = 0;
+  for (int k = 0; k < p.n; ++k)
+    if (p.idx[k] == idx) w += p.w[k];
+  return w;
+}
+
+double weight_sum(const rtc_gait_pick& p) {
+  double w = 0;
+  for (int k = 0; k < p.n; ++k) w += p.w[k];
+  return w;
+}
+
+TEST(GaitSelectTest, OnLevelGroundUsesTheTwoLevelSpeedNeighboursOnly) {
+  const auto lib = small_library();
+  rtc_gait_pick p;
+  EXPECT_EQ(rtc_gait_select(lib.data(), (int)lib.size(), 0.15, 0.0, &p), RTC_GAIT_SLOPE_OK);
+  ASSERT_EQ(p.n, 2);
+  EXPECT_NEAR(weight_of(p, 1), 0.5, 1e-12);
+  EXPECT_NEAR(weight_of(p, 2), 0.5, 1e-12);
+  EXPECT_EQ(p.slope_weight, 0.0);
+  EXPECT_EQ(p.slope_tan, 0.0);
+}
+
+TEST(GaitSelectTest, HalfwayToTheSlopeFamilyMixesFourGaitsBilinearly) {
+  const auto lib = small_library();
+  rtc_gait_pick p;
+  rtc_gait_select(lib.data(), (int)lib.size(), 0.025, 0.5 * kFive, &p);
+  ASSERT_EQ(p.n, 4);
+  EXPECT_NEAR(weight_of(p, 0), 0.5 * 0.75, 1e-12);
+  EXPECT_NEAR(weight_of(p, 1), 0.5 * 0.25, 1e-12);
+  EXPECT_NEAR(weight_of(p, 3), 0.5 * 0.75, 1e-12);
+  EXPECT_NEAR(weight_of(p, 4), 0.5 * 0.25, 1e-12);
+  EXPECT_NEAR(p.slope_weight, 0.5, 1e-12);
+  EXPECT_NEAR(p.slope_tan, 0.5 * std::tan(kFive), 1e-12);
+}
+
+TEST(GaitSelectTest, ClampsTheSlopeWeightToTheLibrarySlopes) {
+  const auto lib = small_library();
+  rtc_gait_pick p;
+  rtc_gait_select(lib.data(), (int)lib.size(), 0.1, 2 * kFive, &p);  // steeper: slope gaits
+  ASSERT_EQ(p.n, 1);
+  EXPECT_EQ(p.idx[0], 4);
+  EXPECT_NEAR(p.slope_tan, std::tan(kFive), 1e-12);  // the shear adds the rest
+  rtc_gait_select(lib.data(), (int)lib.size(), 0.1, -kFive, &p);  // downhill: level + shear
+  ASSERT_EQ(p.n, 1);
+  EXPECT_EQ(p.idx[0], 1);
+  EXPECT_EQ(p.slope_tan, 0.0);
+  rtc_gait_select(lib.data(), (int)lib.size(), NAN, NAN, &p);  // bad inputs: level, 0 m/s
+  ASSERT_EQ(p.n, 1);
+  EXPECT_EQ(p.idx[0], 0);
+}
+
+TEST(GaitSelectTest, FadesBackToLevelGaitsAboveTheSlopeFamilysFastestSpeed) {
+  const auto lib = small_library();
+  rtc_gait_pick p;
+  rtc_gait_select(lib.data(), (int)lib.size(), 0.1 + 0.5 * RTC_GAIT_SLOPE_FADE_V, kFive, &p);
+  EXPECT_NEAR(p.slope_weight, 0.5, 1e-12);
+  EXPECT_NEAR(weight_of(p, 4), 0.5, 1e-12);  // the slope family clamped at its 0.1 m/s
+  EXPECT_NEAR(weight_sum(p), 1.0, 1e-12);
+  rtc_gait_select(lib.data(), (int)lib.size(), 0.1 + RTC_GAIT_SLOPE_FADE_V, kFive, &p);
+  EXPECT_EQ(p.slope_weight, 0.0);
+  EXPECT_EQ(weight_of(p, 3) + weight_of(p, 4), 0.0);
+}
+
+TEST(GaitSelectTest, FallsBackToLevelGaitsWhenTheSlopeFamilyIsBadOrMissing) {
+  rtc_gait_pick p;
+  std::vector<rtc_gait> lib = small_library();
+  lib.resize(3);  // level only
+  EXPECT_EQ(rtc_gait_select(lib.data(), (int)lib.size(), 0.1, kFive, &p), RTC_GAIT_SLOPE_NONE);
+  EXPECT_EQ(p.slope_weight, 0.0);
+  EXPECT_NEAR(weight_of(p, 1), 1.0, 1e-12);
+  auto bad = [&](void (*spoil)(std::vector<rtc_gait>&), const char* what) {
+    std::vector<rtc_gait> l = small_library();
+    spoil(l);
+    EXPECT_EQ(rtc_gait_select(l.data(), (int)l.size(), 0.1, kFive, &p), RTC_GAIT_SLOPE_REJECTED) << what;
+    EXPECT_EQ(p.slope_weight, 0.0) << what;
+    EXPECT_EQ(p.slope_tan, 0.0) << what;
+    EXPECT_NEAR(weight_of(p, 1), 1.0, 1e-12) << what;
+  };
+  bad([](std::vector<rtc_gait>& l) { l[4].target_speed = 0; }, "speeds not increasing");
+  bad([](std::vector<rtc_gait>& l) { l[3].step_time = 0; }, "zero step time");
+  bad([](std::vector<rtc_gait>& l) { l[4].step_time = NAN; }, "NaN step time");
+  bad([](std::vector<rtc_gait>& l) { l[3].slope = l[4].slope = 1.0; }, "beyond RTC_SLOPE_MAX");
+}
+
+// The slope gaits' positions are in the optimiser's world frame (z vertical, uphill +x),
+// so they are already on the slope: the swing sole lands swing_x tan(slope) higher than
+// the stance sole. That is why the controller shears only tan(measured) - slope_tan.
+TEST(GaitLookupTest, SlopeGaitsAreAlreadyOnTheSlopeAndServedAtTheirSlope) {
+  int n_slope = 0;
+  for (int i = 0; i < RTC_GAIT_COUNT; ++i) {
+    const rtc_gait& g = rtc_gaitlib_gaits[i];
+    if (g.slope == 0) continue;
+    ++n_slope;
+    const int e = RTC_GAIT_NPHASE - 1;
+    EXPECT_NEAR(g.swing_z[e], g.swing_x[e] * std::tan(g.slope), 1e-3) << i;
+    EXPECT_NEAR(g.swing_z[0], g.swing_x[0] * std::tan(g.slope), 1e-3) << i;
+    rtc_gait_sample s;
+    EXPECT_EQ(rtc_gait_lookup(g.target_speed, g.slope, 0.5, &s), RTC_GAIT_SLOPE_OK);
+    EXPECT_DOUBLE_EQ(s.swing_z, g.swing_z[(RTC_GAIT_NPHASE - 1) / 2]) << i;
+    EXPECT_DOUBLE_EQ(s.body_x, g.body_x[(RTC_GAIT_NPHASE - 1) / 2]) << i;
+    EXPECT_NEAR(s.slope_tan, std::tan(g.slope), 1e-15);
+  }
+  if (n_slope == 0) GTEST_SKIP() << "SKIPPED: this gait library has no slope gaits";
 }
 
 TEST(GaitLibraryTest, EveryGaitIsLabelledBootstrapOrConvergedOptimised) {
@@ -98,17 +224,17 @@ class GaitGenTest : public ::testing::Test {
 TEST_F(GaitGenTest, FallsBackToTheStepTimeWithoutTouchdown) {
   const int n = (int)std::lround(rtc_gaitlib_gaits[0].step_time / p.dt);
   int k = 0;
-  while (!rtc_gaitgen_step(&g, &p, 0.0, 0) && k < 10 * n) ++k;
+  while (!rtc_gaitgen_step(&g, &p, 0.0, 0.0, 0) && k < 10 * n) ++k;
   EXPECT_NEAR(k + 1, n, 1);
   EXPECT_EQ(g.stance, RTC_RIGHT);
   EXPECT_EQ(g.phase, 0.0);
 }
 
 TEST_F(GaitGenTest, SwitchesAtTouchdownAfterTheMinimumPhase) {
-  while (g.phase < p.min_phase_touchdown - 0.05) ASSERT_EQ(rtc_gaitgen_step(&g, &p, 0.0, 0), 0);
-  EXPECT_EQ(rtc_gaitgen_step(&g, &p, 0.0, 1), 0) << "touchdown too early must be ignored";
-  while (g.phase < p.min_phase_touchdown) rtc_gaitgen_step(&g, &p, 0.0, 0);
-  EXPECT_EQ(rtc_gaitgen_step(&g, &p, 0.0, 1), 1);
+  while (g.phase < p.min_phase_touchdown - 0.05) ASSERT_EQ(rtc_gaitgen_step(&g, &p, 0.0, 0.0, 0), 0);
+  EXPECT_EQ(rtc_gaitgen_step(&g, &p, 0.0, 0.0, 1), 0) << "touchdown too early must be ignored";
+  while (g.phase < p.min_phase_touchdown) rtc_gaitgen_step(&g, &p, 0.0, 0.0, 0);
+  EXPECT_EQ(rtc_gaitgen_step(&g, &p, 0.0, 0.0, 1), 1);
   EXPECT_EQ(g.stance, RTC_RIGHT);
   EXPECT_EQ(g.steps, 1);
 }

@@ -32,16 +32,18 @@ double torso_height(const rtc_test::Harness& h, double slope_deg) {
 // The walking torso height the controller asks for at speed v: the gait's torso height
 // above the stance sole (the library's, mixed between speeds as the controller looks it
 // up), capped at walk_height_max, averaged over the step, m. The shear keeps it vertical
-// above the floor under the torso.
-double nominal_walk_height(double v) {
+// above the floor under the torso. On a slope the lookup mixes in the slope gaits, whose
+// torso height is above the stance sole, not the floor under the torso: that floor is
+// body_x * slope_tan higher (the sheared level gaits have slope_tan 0).
+double nominal_walk_height(double v, double slope_rad) {
   rtc_params p;
   rtc_params_default(&p);
   double sum = 0;
   const int n = 101;
   for (int k = 0; k < n; ++k) {
     rtc_gait_sample g;
-    rtc_gait_lookup(v, double(k) / (n - 1), &g);
-    sum += std::fmin(g.body_z, p.walk_height_max);
+    rtc_gait_lookup(v, slope_rad, double(k) / (n - 1), &g);
+    sum += std::fmin(g.body_z, p.walk_height_max) - g.body_x * g.slope_tan;
   }
   return sum / n;
 }
@@ -168,7 +170,7 @@ TEST(SlopeTest, WalksUpFiveDegreesAtTwentyAndFortyCentimetresPerSecond) {
     // one library's last tick gave). The torso rides under the commanded height: 4 mm on
     // level ground, 6 / 10 mm up 5 deg at 0.2 / 0.4 m/s (both libraries), the leg PD under
     // the load; falling behind the floor would be 0.17 m over these 5 s at 0.4 m/s.
-    EXPECT_NEAR(mean_torso_height(st[3], 5.0), nominal_walk_height(v), 0.015)
+    EXPECT_NEAR(mean_torso_height(st[3], 5.0), nominal_walk_height(v, h->controller()->slope.est), 0.015)
         << "climbed with the floor, " << v;
     EXPECT_NEAR(h->controller()->slope.est, 5.0 * kDeg, 0.3 * kDeg) << "measured while walking";
   }

@@ -3,14 +3,94 @@
 
 #include "internal.h"
 #include "rtc/rtc.h"
+#include "rtc/slope.h"
 
-/* Level-ground gaits are the library entries with zero slope, in speed order (the writer
- * sorts by slope, then speed). Returns their count and fills idx. */
-static int level_gaits(int idx[RTC_GAIT_MAX]) {
-  int n = 0;
-  for (int i = 0; i < rtc_gaitlib_count() && n < RTC_GAIT_MAX; ++i)
-    if (fabs(rtc_gait_at(i)->slope) < 1e-9) idx[n++] = i;
-  return n;
+/* The library holds families of gaits, one per ground slope, each in speed order (the
+ * writer sorts by slope, then speed). Positions in every gait are in the optimiser's
+ * world frame, relative to the stance sole: z vertical, x horizontal along the walk, so a
+ * slope gait's swing foot already lands x * tan(slope) higher (offline_opt/nlp/export.cpp).
+ * Fills idx with the gaits of slope `slope` (to 1e-9 rad); returns their count, or -1 if
+ * the family is unusable (speeds not strictly increasing, a step time not positive). */
+static int family(const rtc_gait *lib, int n, double slope, int idx[RTC_GAIT_MAX]) {
+  int m = 0;
+  for (int i = 0; i < n && m < RTC_GAIT_MAX; ++i) {
+    if (!(fabs(lib[i].slope - slope) < 1e-9)) continue;
+    const double v = lib[i].target_speed, T = lib[i].step_time;
+    if (!isfinite(v) || !(T > 0) || !isfinite(T)) return -1;
+    if (m > 0 && !(v > lib[idx[m - 1]].target_speed)) return -1;
+    idx[m++] = i;
+  }
+  return m;
+}
+
+/* The uphill slope family the lookup blends toward: the smallest positive finite slope in
+ * the library, rad (0 if there is none). Downhill families are not used (none exported;
+ * a downhill slope is served by the level family and the shear). */
+static double uphill_slope(const rtc_gait *lib, int n) {
+  double best = 0;
+  for (int i = 0; i < n; ++i) {
+    const double sl = lib[i].slope;
+    if (sl > 1e-9 && isfinite(sl) && (best == 0 || sl < best)) best = sl;
+  }
+  return best;
+}
+
+/* Adds the two speed neighbours of v in family idx[0..m-1] to pick with total weight w. */
+static void add_speed_pair(const rtc_gait *lib, const int *idx, int m, double v, double w,
+                           rtc_gait_pick *pick) {
+  int i = 0;
+  while (i < m - 2 && v > lib[idx[i + 1]].target_speed) ++i;
+  double f = 0;
+  if (m >= 2) {
+    const double v0 = lib[idx[i]].target_speed, v1 = lib[idx[i + 1]].target_speed;
+    f = (v - v0) / (v1 - v0);
+    f = f > 0 ? (f < 1 ? f : 1) : 0; /* also NaN -> 0 */
+  }
+  const double ws[2] = {w * (1 - f), w * f};
+  for (int k = 0; k < 2 && k < m; ++k) {
+    if (!(ws[k] > 0)) continue;
+    pick->idx[pick->n] = idx[i + k];
+    pick->w[pick->n] = ws[k];
+    pick->n++;
+  }
+}
+
+int rtc_gait_select(const rtc_gait *lib, int n, double v, double slope, rtc_gait_pick *pick) {
+  int lv[RTC_GAIT_MAX], sl[RTC_GAIT_MAX];
+  pick->n = 0;
+  pick->slope_tan = 0;
+  pick->slope_weight = 0;
+  if (n > RTC_GAIT_MAX) n = RTC_GAIT_MAX;
+  if (!isfinite(v)) v = 0;
+  const int m_lv = family(lib, n, 0.0, lv);
+  if (m_lv < 1) { /* no usable level family: the first gait, as it is */
+    pick->idx[0] = 0;
+    pick->w[0] = 1;
+    pick->n = 1;
+    pick->slope_tan = n > 0 && isfinite(lib[0].slope) ? tan(lib[0].slope) : 0;
+    return RTC_GAIT_SLOPE_NONE;
+  }
+  const double s5 = uphill_slope(lib, n);
+  int status = RTC_GAIT_SLOPE_NONE, m_sl = 0;
+  if (s5 > 0) {
+    m_sl = s5 <= RTC_SLOPE_MAX ? family(lib, n, s5, sl) : -1;
+    status = m_sl >= 1 ? RTC_GAIT_SLOPE_OK : RTC_GAIT_SLOPE_REJECTED;
+  }
+  double ws = 0;
+  if (status == RTC_GAIT_SLOPE_OK && slope > 0) {
+    ws = slope / s5;
+    ws = ws < 1 ? ws : 1;
+    /* Above the slope family's fastest gait, fade back to the level family over
+     * RTC_GAIT_SLOPE_FADE_V instead of replaying a slower gait. */
+    const double over = (v - lib[sl[m_sl - 1]].target_speed) / RTC_GAIT_SLOPE_FADE_V;
+    if (over > 0) ws *= over < 1 ? 1 - over : 0;
+  }
+  if (!(ws > 0)) ws = 0;
+  add_speed_pair(lib, lv, m_lv, v, 1 - ws, pick);
+  if (ws > 0) add_speed_pair(lib, sl, m_sl, v, ws, pick);
+  pick->slope_weight = ws;
+  pick->slope_tan = ws * tan(s5);
+  return status;
 }
 
 static double lerp_series(const double *v, int k, double f) { return v[k] * (1 - f) + v[k + 1] * f; }
@@ -49,22 +129,23 @@ static void mix(rtc_gait_sample *a, const rtc_gait_sample *b, double w) {
 #undef RTC_MIX
 }
 
-void rtc_gait_lookup(double v, double s, rtc_gait_sample *out) {
-  int idx[RTC_GAIT_MAX];
-  const int n = level_gaits(idx);
+int rtc_gait_lookup(double v, double slope, double s, rtc_gait_sample *out) {
+  rtc_gait_pick pick;
+  const int status = rtc_gait_select(rtc_gait_at(0), rtc_gaitlib_count(), v, slope, &pick);
   if (!(s >= 0)) s = 0;
   if (s > 1) s = 1;
-  int i = 0;
-  while (i < n - 2 && v > rtc_gait_at(idx[i + 1])->target_speed) ++i;
-  sample_one(rtc_gait_at(idx[i]), s, out);
-  if (n < 2) return;
-  const double v0 = rtc_gait_at(idx[i])->target_speed, v1 = rtc_gait_at(idx[i + 1])->target_speed;
-  double w = (v - v0) / (v1 - v0);
-  w = w < 0 ? 0 : (w > 1 ? 1 : w);
-  if (!(w > 0)) return;
-  rtc_gait_sample b;
-  sample_one(rtc_gait_at(idx[i + 1]), s, &b);
-  mix(out, &b, w);
+  sample_one(rtc_gait_at(pick.idx[0]), s, out);
+  /* Mixing in order with w_k / (w_0 + ... + w_k) gives the weighted mean. */
+  double acc = pick.w[0];
+  for (int k = 1; k < pick.n; ++k) {
+    acc += pick.w[k];
+    if (!(acc > 0)) continue;
+    rtc_gait_sample b;
+    sample_one(rtc_gait_at(pick.idx[k]), s, &b);
+    mix(out, &b, pick.w[k] / acc);
+  }
+  out->slope_tan = pick.slope_tan;
+  return status;
 }
 
 void rtc_gaitgen_init(rtc_gaitgen *g) {
@@ -72,14 +153,17 @@ void rtc_gaitgen_init(rtc_gaitgen *g) {
   g->phase = 0;
   g->step_time = rtc_gait_at(0)->step_time;
   g->v_lookup = 0;
+  g->slope = 0;
   g->steps = 0;
   g->just_switched = 0;
 }
 
-int rtc_gaitgen_step(rtc_gaitgen *g, const rtc_params *p, double v_lookup, int swing_contact) {
+int rtc_gaitgen_step(rtc_gaitgen *g, const rtc_params *p, double v_lookup, double slope,
+                     int swing_contact) {
   rtc_gait_sample smp;
-  rtc_gait_lookup(v_lookup, g->phase, &smp);
+  rtc_gait_lookup(v_lookup, slope, g->phase, &smp);
   g->v_lookup = v_lookup;
+  g->slope = slope;
   g->step_time = smp.step_time;
   g->phase += p->dt / g->step_time;
   g->just_switched = 0;

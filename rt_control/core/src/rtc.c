@@ -173,7 +173,7 @@ static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
   const double v_lookup = c->v_cmd + c->p.k_v_gait * (c->v_cmd - c->v_filt[0]);
   const int swing = 1 - c->gg.stance;
   c->since_switch += c->p.dt;
-  if (rtc_gaitgen_step(&c->gg, &c->p, v_lookup, c->contact[swing])) {
+  if (rtc_gaitgen_step(&c->gg, &c->p, v_lookup, c->slope.est, c->contact[swing])) {
     c->since_switch = 0;
     c->capture = 1;
     if (c->stop_requested) {

@@ -65,6 +65,10 @@ void rtc_slope_update(rtc_controller *c, const rtc_sensors *s) {
   c->slope.tan = tan(c->slope.est);
 }
 
-void rtc_slope_shear(const rtc_controller *c, double p[3]) { p[2] += p[0] * c->slope.tan; }
+void rtc_slope_shear(const rtc_controller *c, double p[3]) { rtc_slope_shear_rest(c, 0, p); }
+
+void rtc_slope_shear_rest(const rtc_controller *c, double gait_tan, double p[3]) {
+  p[2] += p[0] * (c->slope.tan - gait_tan);
+}
 
 double rtc_slope_foot_pitch(const rtc_controller *c) { return -c->slope.est; }

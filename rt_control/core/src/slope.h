@@ -13,6 +13,10 @@ void rtc_slope_update(rtc_controller *c, const rtc_sensors *s);
  * a foot x ahead of the torso sits x * tan(slope) higher, so the level gait's heights
  * above the ground are kept along the slope. */
 void rtc_slope_shear(const rtc_controller *c, double p[3]);
+/* The same for a target from a gait that is already on ground rising gait_tan per m
+ * (rtc_gait_sample.slope_tan: an optimised slope gait, or a mix with one): only the rest,
+ * tan(slope) - gait_tan, is sheared, so a slope gait is not lifted onto the slope twice. */
+void rtc_slope_shear_rest(const rtc_controller *c, double gait_tan, double p[3]);
 /* Sole pitch target in the heading frame, rad: the soles parallel to the ground. */
 double rtc_slope_foot_pitch(const rtc_controller *c);
 #endif

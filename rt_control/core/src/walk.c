@@ -65,8 +65,8 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
   psw[0] = c->com[0] + g->swing_x - g->com_x + dx;
   psw[1] = swing_y(c, req, st);
   psw[2] = g->swing_z - bz;
-  rtc_slope_shear(c, pst);
-  rtc_slope_shear(c, psw);
+  rtc_slope_shear_rest(c, g->slope_tan, pst);
+  rtc_slope_shear_rest(c, g->slope_tan, psw);
 }
 
 /* At a stance switch, remember how far each foot is from its nominal start, and fade
@@ -74,7 +74,7 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
 static void capture_offsets(rtc_controller *c, const rtc_request *req) {
   rtc_gait_sample g0;
   double pst[3], psw[3];
-  rtc_gait_lookup(c->gg.v_lookup, 0, &g0);
+  rtc_gait_lookup(c->gg.v_lookup, c->gg.slope, 0, &g0);
   nominal(c, req, &g0, pst, psw);
   const int st = c->gg.stance, sw = 1 - st;
   for (int i = 0; i < 3; ++i) {
@@ -100,7 +100,9 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
   const int st = c->gg.stance, sw = 1 - st;
   if (c->capture) capture_offsets(c, req);
   rtc_gait_sample g;
-  rtc_gait_lookup(c->gg.v_lookup, c->gg.phase, &g);
+  if (rtc_gait_lookup(c->gg.v_lookup, c->gg.slope, c->gg.phase, &g) == RTC_GAIT_SLOPE_REJECTED &&
+      c->gg.slope > 0)
+    c->gait_slope_rejected++; /* walking uphill on the level family and the shear */
   double pst[3], psw[3];
   nominal(c, req, &g, pst, psw);
   const double fade = 1 - smooth01(c->gg.phase / c->p.blend_time);
@@ -112,8 +114,8 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
   body_height(c, &g, &bvz);
   double vst[3] = {-g.body_vx, 0, -bvz};
   double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - bvz};
-  rtc_slope_shear(c, vst); /* the shear is linear: the rates shear with the positions */
-  rtc_slope_shear(c, vsw);
+  rtc_slope_shear_rest(c, g.slope_tan, vst); /* linear: the rates shear with the positions */
+  rtc_slope_shear_rest(c, g.slope_tan, vsw);
   double q5[5], qd5[5];
   rtc_leg_targets(c, st, pst, vst, 2, q5, qd5);
   for (int k = 0; k < 5; ++k) t->q[5 * st + k] = q5[k], t->qd[5 * st + k] = qd5[k];

@@ -96,6 +96,7 @@ typedef struct {
   double phase;        /* 0..1 */
   double step_time;    /* s, of the current step */
   double v_lookup;     /* speed the gait was looked up at, m/s */
+  double slope;        /* ground slope the gait was looked up at, rad (+ = uphill) */
   int steps;           /* steps taken since walking started */
   int just_switched;   /* 1 on the tick the stance leg changed */
 } rtc_gaitgen;
@@ -106,7 +107,26 @@ typedef struct {
   double body_vx, body_vz, swing_vx, swing_vz; /* m/s */
   double step_time;
   double tau[RTC_NJ];
+  double slope_tan; /* the ground the positions are on: z rises slope_tan per m of x (the
+                       weighted tan(slope) of the gaits mixed); the shear adds the rest */
 } rtc_gait_sample;
+
+/* Which library gaits the lookup mixes, and how much of each. */
+#define RTC_GAIT_PICK_MAX 4 /* two speed neighbours in each of two slope families */
+/* Above the slope family's fastest gait its weight fades to 0 over this speed, m/s. */
+#define RTC_GAIT_SLOPE_FADE_V 0.1
+enum {
+  RTC_GAIT_SLOPE_NONE = 0,     /* no uphill family in the library: level family only */
+  RTC_GAIT_SLOPE_OK = 1,       /* uphill family usable */
+  RTC_GAIT_SLOPE_REJECTED = -1 /* uphill family present but unusable: level only */
+};
+typedef struct {
+  int n;                       /* gaits used, 1..RTC_GAIT_PICK_MAX */
+  int idx[RTC_GAIT_PICK_MAX];  /* library indices */
+  double w[RTC_GAIT_PICK_MAX]; /* weights, > 0, sum 1 */
+  double slope_weight;         /* share of the uphill family, 0..1 */
+  double slope_tan;            /* sum of w tan(gait slope) */
+} rtc_gait_pick;
 
 typedef struct {
   rtc_params p;
@@ -138,6 +158,8 @@ typedef struct {
   double com[3];          /* CoM relative to the torso origin, heading frame */
   int contact[2];
   rtc_slope slope;         /* measured ground slope (slope.c) */
+  int64_t gait_slope_rejected; /* walking ticks uphill while the library's uphill gait
+                                  family was unusable (level gaits sheared instead) */
 } rtc_controller;
 
 /* Returns 0, or -1 if p is NULL or invalid. */
@@ -149,13 +171,21 @@ void rtc_step(rtc_controller *c, const rtc_request *req, const rtc_sensors *s, i
               rtc_output *out);
 
 /* --- Blocks, public for unit tests --- */
-/* Gait library lookup at speed v (m/s) and phase s (0..1), bilinear between library
- * speeds and phase samples; speeds outside the library clamp to its ends. */
-void rtc_gait_lookup(double v, double s, rtc_gait_sample *out);
+/* Gait selection from lib[0..n-1] for speed v (m/s) on ground slope `slope` (rad, + =
+ * uphill): the level family (slope 0) and the uphill family (the smallest positive
+ * slope s5 in lib), each linear between its two speed neighbours (clamped at its ends),
+ * mixed with the uphill family's weight clamp(slope / s5, 0, 1), faded out above its
+ * fastest speed. An uphill family with speeds out of order, a bad step time or a slope
+ * beyond RTC_SLOPE_MAX is not used (RTC_GAIT_SLOPE_REJECTED). Returns RTC_GAIT_SLOPE_*. */
+int rtc_gait_select(const rtc_gait *lib, int n, double v, double slope, rtc_gait_pick *pick);
+/* Gait library lookup at speed v (m/s), ground slope (rad) and phase s (0..1): the
+ * selection above, linear between phase samples. Returns rtc_gait_select's status. */
+int rtc_gait_lookup(double v, double slope, double s, rtc_gait_sample *out);
 void rtc_gaitgen_init(rtc_gaitgen *g);
 /* Advances the phase; switches stance at touchdown of the swing foot (after
  * min_phase) or when the phase reaches 1. Returns 1 on a switch. */
-int rtc_gaitgen_step(rtc_gaitgen *g, const rtc_params *p, double v_lookup, int swing_contact);
+int rtc_gaitgen_step(rtc_gaitgen *g, const rtc_params *p, double v_lookup, double slope,
+                     int swing_contact);
 
 /* Inverse Kinematics block: joint targets putting leg's sole at p (heading frame,
  * relative to the torso origin, m) with velocity v (m/s). world_placed = 1 places the
