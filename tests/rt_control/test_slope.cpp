@@ -34,7 +34,8 @@ double torso_height(const rtc_test::Harness& h, double slope_deg) {
 // up), capped at walk_height_max, averaged over the step, m. The shear keeps it vertical
 // above the floor under the torso. On a slope the lookup mixes in the slope gaits, whose
 // torso height is above the stance sole, not the floor under the torso: that floor is
-// body_x * slope_tan higher (the sheared level gaits have slope_tan 0).
+// body_x * slope_tan higher (the sheared level gaits have slope_tan 0); the cap applies
+// to the height above that floor.
 double nominal_walk_height(double v, double slope_rad) {
   rtc_params p;
   rtc_params_default(&p);
@@ -43,7 +44,7 @@ double nominal_walk_height(double v, double slope_rad) {
   for (int k = 0; k < n; ++k) {
     rtc_gait_sample g;
     rtc_gait_lookup(v, slope_rad, double(k) / (n - 1), &g);
-    sum += std::fmin(g.body_z, p.walk_height_max) - g.body_x * g.slope_tan;
+    sum += std::fmin(g.body_z - g.body_x * g.slope_tan, p.walk_height_max);
   }
   return sum / n;
 }

@@ -39,14 +39,19 @@ static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   return p;
 }
 
-/* The gait's torso height, capped at walk_height_max (and its rate zero while capped). */
+/* The gait's torso height above the stance sole, with its height above the gait's own
+ * ground under the torso capped at walk_height_max. A slope gait's torso is body_x
+ * slope_tan higher over that ground than over the stance sole: capping body_z itself
+ * would make the torso rise and fall against the floor within each step (5 mm at
+ * 0.4 m/s up 5 deg). Level gaits: body_z capped, its rate zero while capped. */
 static double body_height(const rtc_controller *c, const rtc_gait_sample *g, double *vz) {
-  if (g->body_z <= c->p.walk_height_max) {
+  const double rise = g->body_x * g->slope_tan;
+  if (g->body_z - rise <= c->p.walk_height_max) {
     if (vz) *vz = g->body_vz;
     return g->body_z;
   }
-  if (vz) *vz = 0;
-  return c->p.walk_height_max;
+  if (vz) *vz = g->body_vx * g->slope_tan;
+  return c->p.walk_height_max + rise;
 }
 
 static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_gait_sample *g,
