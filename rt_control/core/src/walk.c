@@ -39,14 +39,19 @@ static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   return p;
 }
 
-/* The gait's torso height, capped at walk_height_max (and its rate zero while capped). */
+/* The gait's torso height above the stance sole, with its height above the gait's own
+ * ground under the torso capped at walk_height_max. A slope gait's torso is body_x
+ * slope_tan higher over that ground than over the stance sole: capping body_z itself
+ * would make the torso rise and fall against the floor within each step (5 mm at
+ * 0.4 m/s up 5 deg). Level gaits: body_z capped, its rate zero while capped. */
 static double body_height(const rtc_controller *c, const rtc_gait_sample *g, double *vz) {
-  if (g->body_z <= c->p.walk_height_max) {
+  const double rise = g->body_x * g->slope_tan;
+  if (g->body_z - rise <= c->p.walk_height_max) {
     if (vz) *vz = g->body_vz;
     return g->body_z;
   }
-  if (vz) *vz = 0;
-  return c->p.walk_height_max;
+  if (vz) *vz = g->body_vx * g->slope_tan;
+  return c->p.walk_height_max + rise;
 }
 
 static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_gait_sample *g,
@@ -65,8 +70,8 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
   psw[0] = c->com[0] + g->swing_x - g->com_x + dx;
   psw[1] = swing_y(c, req, st);
   psw[2] = g->swing_z - bz;
-  rtc_slope_shear(c, pst);
-  rtc_slope_shear(c, psw);
+  rtc_slope_shear_rest(c, g->slope_tan, pst);
+  rtc_slope_shear_rest(c, g->slope_tan, psw);
 }
 
 /* At a stance switch, remember how far each foot is from its nominal start, and fade
@@ -74,7 +79,7 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
 static void capture_offsets(rtc_controller *c, const rtc_request *req) {
   rtc_gait_sample g0;
   double pst[3], psw[3];
-  rtc_gait_lookup(c->gg.v_lookup, 0, &g0);
+  rtc_gait_lookup(c->gg.v_lookup, c->gg.slope, 0, &g0);
   nominal(c, req, &g0, pst, psw);
   const int st = c->gg.stance, sw = 1 - st;
   for (int i = 0; i < 3; ++i) {
@@ -100,7 +105,9 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
   const int st = c->gg.stance, sw = 1 - st;
   if (c->capture) capture_offsets(c, req);
   rtc_gait_sample g;
-  rtc_gait_lookup(c->gg.v_lookup, c->gg.phase, &g);
+  if (rtc_gait_lookup(c->gg.v_lookup, c->gg.slope, c->gg.phase, &g) == RTC_GAIT_SLOPE_REJECTED &&
+      c->gg.slope > 0)
+    c->gait_slope_rejected++; /* walking uphill on the level family and the shear */
   double pst[3], psw[3];
   nominal(c, req, &g, pst, psw);
   const double fade = 1 - smooth01(c->gg.phase / c->p.blend_time);
@@ -112,8 +119,8 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
   body_height(c, &g, &bvz);
   double vst[3] = {-g.body_vx, 0, -bvz};
   double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - bvz};
-  rtc_slope_shear(c, vst); /* the shear is linear: the rates shear with the positions */
-  rtc_slope_shear(c, vsw);
+  rtc_slope_shear_rest(c, g.slope_tan, vst); /* linear: the rates shear with the positions */
+  rtc_slope_shear_rest(c, g.slope_tan, vsw);
   double q5[5], qd5[5];
   rtc_leg_targets(c, st, pst, vst, 2, q5, qd5);
   for (int k = 0; k < 5; ++k) t->q[5 * st + k] = q5[k], t->qd[5 * st + k] = qd5[k];
