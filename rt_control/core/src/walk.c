@@ -79,7 +79,7 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
 static void capture_offsets(rtc_controller *c, const rtc_request *req) {
   rtc_gait_sample g0;
   double pst[3], psw[3];
-  rtc_gait_lookup(c->gg.v_lookup, c->gg.slope, 0, &g0);
+  rtc_gait_sample_pick(&c->gg.pick, 0, &g0); /* this tick's selection (rtc_gaitgen_step) */
   nominal(c, req, &g0, pst, psw);
   const int st = c->gg.stance, sw = 1 - st;
   for (int i = 0; i < 3; ++i) {
@@ -105,8 +105,8 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
   const int st = c->gg.stance, sw = 1 - st;
   if (c->capture) capture_offsets(c, req);
   rtc_gait_sample g;
-  if (rtc_gait_lookup(c->gg.v_lookup, c->gg.slope, c->gg.phase, &g) == RTC_GAIT_SLOPE_REJECTED &&
-      c->gg.slope > 0)
+  rtc_gait_sample_pick(&c->gg.pick, c->gg.phase, &g);
+  if (c->gg.pick_status == RTC_GAIT_SLOPE_REJECTED && c->gg.slope > 0)
     c->gait_slope_rejected++; /* walking uphill on the level family and the shear */
   double pst[3], psw[3];
   nominal(c, req, &g, pst, psw);

@@ -90,27 +90,6 @@ typedef struct {
 
 void rtc_params_default(rtc_params *p);
 
-/* Gait Generation state. */
-typedef struct {
-  int stance;          /* RTC_LEFT / RTC_RIGHT */
-  double phase;        /* 0..1 */
-  double step_time;    /* s, of the current step */
-  double v_lookup;     /* speed the gait was looked up at, m/s */
-  double slope;        /* ground slope the gait was looked up at, rad (+ = uphill) */
-  int steps;           /* steps taken since walking started */
-  int just_switched;   /* 1 on the tick the stance leg changed */
-} rtc_gaitgen;
-
-/* Gait sample at one phase, LEFT-stance convention, relative to the stance sole. */
-typedef struct {
-  double body_x, body_z, body_pitch, swing_x, swing_z, swing_pitch, com_x, com_z;
-  double body_vx, body_vz, swing_vx, swing_vz; /* m/s */
-  double step_time;
-  double tau[RTC_NJ];
-  double slope_tan; /* the ground the positions are on: z rises slope_tan per m of x (the
-                       weighted tan(slope) of the gaits mixed); the shear adds the rest */
-} rtc_gait_sample;
-
 /* Which library gaits the lookup mixes, and how much of each. */
 #define RTC_GAIT_PICK_MAX 4 /* two speed neighbours in each of two slope families */
 /* Above the slope family's fastest gait its weight fades to 0 over this speed, m/s. */
@@ -127,6 +106,30 @@ typedef struct {
   double slope_weight;         /* share of the uphill family, 0..1 */
   double slope_tan;            /* sum of w tan(gait slope) */
 } rtc_gait_pick;
+
+/* Gait Generation state. */
+typedef struct {
+  int stance;          /* RTC_LEFT / RTC_RIGHT */
+  double phase;        /* 0..1 */
+  double step_time;    /* s, of the current step */
+  double v_lookup;     /* speed the gait was looked up at, m/s */
+  double slope;        /* ground slope the gait was looked up at, rad (+ = uphill) */
+  rtc_gait_pick pick;  /* the gaits selected for (v_lookup, slope): one selection per tick */
+  int pick_status;     /* its RTC_GAIT_SLOPE_* */
+  int steps;           /* steps taken since walking started */
+  int just_switched;   /* 1 on the tick the stance leg changed */
+} rtc_gaitgen;
+
+/* Gait sample at one phase, LEFT-stance convention, relative to the stance sole. */
+typedef struct {
+  double body_x, body_z, body_pitch, swing_x, swing_z, swing_pitch, com_x, com_z;
+  double body_vx, body_vz, swing_vx, swing_vz; /* m/s */
+  double step_time;
+  double tau[RTC_NJ];
+  double slope_tan; /* the ground the positions are on: z rises slope_tan per m of x (the
+                       weighted tan(slope) of the gaits mixed); the shear adds the rest */
+} rtc_gait_sample;
+
 
 typedef struct {
   rtc_params p;
@@ -178,12 +181,16 @@ void rtc_step(rtc_controller *c, const rtc_request *req, const rtc_sensors *s, i
  * fastest speed. An uphill family with speeds out of order, a bad step time or a slope
  * beyond RTC_SLOPE_MAX is not used (RTC_GAIT_SLOPE_REJECTED). Returns RTC_GAIT_SLOPE_*. */
 int rtc_gait_select(const rtc_gait *lib, int n, double v, double slope, rtc_gait_pick *pick);
+/* The gaits of pick (from the compiled-in library) at phase s (0..1), linear between
+ * phase samples, mixed by pick's weights. */
+void rtc_gait_sample_pick(const rtc_gait_pick *pick, double s, rtc_gait_sample *out);
 /* Gait library lookup at speed v (m/s), ground slope (rad) and phase s (0..1): the
- * selection above, linear between phase samples. Returns rtc_gait_select's status. */
+ * selection above, then rtc_gait_sample_pick. Returns rtc_gait_select's status. */
 int rtc_gait_lookup(double v, double slope, double s, rtc_gait_sample *out);
 void rtc_gaitgen_init(rtc_gaitgen *g);
-/* Advances the phase; switches stance at touchdown of the swing foot (after
- * min_phase) or when the phase reaches 1. Returns 1 on a switch. */
+/* Selects the gaits for (v_lookup, slope) into g->pick, advances the phase; switches
+ * stance at touchdown of the swing foot (after min_phase) or when the phase reaches 1.
+ * Returns 1 on a switch. */
 int rtc_gaitgen_step(rtc_gaitgen *g, const rtc_params *p, double v_lookup, double slope,
                      int swing_contact);
 
