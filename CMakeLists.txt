@@ -21,6 +21,7 @@ enable_testing()
 
 # Each part is its own folder with its own CMakeLists.txt.
 add_subdirectory(lcm_types)
+add_subdirectory(gaitlib)
 add_subdirectory(tools)
 add_subdirectory(rt_control)
 add_subdirectory(sim_bridge)

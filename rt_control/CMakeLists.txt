@@ -1,6 +1,6 @@
 # rt_control: pure C. Must not link MuJoCo, Ipopt or C++.
-foreach(part gaitlib core estimator can daemon firmware)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+add_subdirectory(core)
+add_subdirectory(estimator)
+add_subdirectory(can)
+add_subdirectory(daemon)
+add_subdirectory(firmware)

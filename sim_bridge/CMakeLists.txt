@@ -49,3 +49,7 @@ target_compile_definitions(sim_bench PRIVATE
   NULL_CMD_EXE="$<TARGET_FILE:null_cmd>")
 target_link_libraries(sim_bench PRIVATE sim_bridge_core)
 add_dependencies(sim_bench sim_bridge null_cmd)
+
+# The controller and MuJoCo in one process, stepped together (no LCM): the harness of the
+# closed-loop tests and the rtc_sim_loop tuning tool.
+add_subdirectory(inproc)

@@ -1,7 +1,3 @@
-# Host tools (C++ with MuJoCo where needed): each subfolder with a CMakeLists.txt.
-file(GLOB _tool_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(d ${_tool_dirs})
-  if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)
-    add_subdirectory(${d})
-  endif()
-endforeach()
+# Host tools: the bootstrap gait generator and the scenario runner's logger.
+add_subdirectory(bootstrap_gaits)
+add_subdirectory(scenario)

@@ -130,6 +130,9 @@ std::string export_header(const Config& cfg, const dyn::RobotModel& m, const Rob
   prov.options_json = cfg.text;
   prov.ipopt_version = ipopt_version();
   prov.created_utc = utc_now();
+  // Names the config, not a bootstrap tool: re-running it is the only way to get these gaits.
+  const std::string base = cfg.path.substr(cfg.path.find_last_of('/') + 1);
+  prov.regenerate = "offline_opt " + base + " (run in offline_opt/configs; see gaitlib/README.md)";
   const std::string err = cosmos::write_gaitlib_header(mm, prov, gaits, cfg.header_out);
   mj_deleteModel(mm);
   return err;

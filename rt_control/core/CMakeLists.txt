@@ -2,17 +2,16 @@
 set(_rtc_warn -Wall -Wextra -Wshadow -Wdouble-promotion -Wno-unused-parameter)
 
 # Kinematics only: needs the gait-library types, not the generated library, so the
-# gait generator (tools/gaitlib_gen) can use the controller's own IK.
+# bootstrap gait generator (tools/bootstrap_gaits) can use the controller's own IK.
 add_library(rtc_kin STATIC src/kin.c)
-target_include_directories(rtc_kin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                          ${CMAKE_CURRENT_SOURCE_DIR}/../gaitlib)
+target_include_directories(rtc_kin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(rtc_kin PRIVATE ${_rtc_warn})
-target_link_libraries(rtc_kin PUBLIC m)
+target_link_libraries(rtc_kin PUBLIC rtc_gaitlib_types m)
 set_target_properties(rtc_kin PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(RTC_CORE_SOURCES
-    ${CMAKE_CURRENT_SOURCE_DIR}/src/gaitlib.c ${CMAKE_CURRENT_SOURCE_DIR}/src/gaitgen.c
-    ${CMAKE_CURRENT_SOURCE_DIR}/src/estimate.c ${CMAKE_CURRENT_SOURCE_DIR}/src/ik_targets.c
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/gait_generation.c
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/measure.c ${CMAKE_CURRENT_SOURCE_DIR}/src/ik_targets.c
     ${CMAKE_CURRENT_SOURCE_DIR}/src/walk.c ${CMAKE_CURRENT_SOURCE_DIR}/src/torques.c
     ${CMAKE_CURRENT_SOURCE_DIR}/src/rtc.c ${CMAKE_CURRENT_SOURCE_DIR}/src/slope.c CACHE INTERNAL "")
 set(RTC_KIN_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/kin.c CACHE INTERNAL "")

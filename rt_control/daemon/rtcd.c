@@ -119,7 +119,7 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   }
   d->req.mode = cfg->initial_mode;
   d->req.v_target = cfg->initial_v;
-  if (rtcd_velest_init(&d->est) != 0) {
+  if (rtc_velest_init(&d->est) != 0) {
     snprintf(err, (size_t)errlen, "estimator init failed");
     return -1;
   }
@@ -195,7 +195,7 @@ static void fill_sensors(rtcd *d) {
      * A non-finite input gives NaN, which the controller turns into a safe fault. */
     const int64_t age_ref = s->t_us;
     s->t_us = m->utime;
-    rtcd_velest_step(&d->est, s, s->v_world);
+    rtc_velest_step(&d->est, s, s->v_world);
     s->t_us = age_ref;
   } else if (d->cfg.velocity_source == RTCD_VEL_ZERO) {
     s->v_world[0] = s->v_world[1] = s->v_world[2] = 0;

@@ -16,7 +16,7 @@
 #include "rtc/rtc.h"
 #include "rtcd_motors.h"
 #include "rtcd_profile.h"
-#include "rtcd_velest.h"
+#include "rtc_velest.h"
 
 enum { RTCD_VEL_ZERO = 0, RTCD_VEL_GROUND_TRUTH = 1, RTCD_VEL_ESTIMATOR = 2 };
 #define RTCD_HIST_BINS 16
@@ -51,7 +51,7 @@ typedef struct {
   char ch_state[64], ch_cmd[64], ch_req[64], ch_tel[64], ch_gt[64], ch_mot[64];
   rtcd_motors mot;                 /* motor backend (LCM: CMD; CAN: rtc_can) */
   rtc_controller ctl;
-  rtcd_velest est;                 /* InEKF velocity (RTCD_VEL_ESTIMATOR) */
+  rtc_velest est;                 /* InEKF velocity (RTCD_VEL_ESTIMATOR) */
   rtc_request req;
   rtc_sensors sens;
   rtc_output out;

@@ -19,6 +19,14 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang" AND NOT CMAKE_BUILD_TYPE STREQUAL "De
 endif()
 target_link_libraries(rtc_estimator PUBLIC m)
 
+# The controller's velocity input: the EKF fed from rtc_core's sensor packet and
+# kinematic tree. Apart from rtc_estimator, which knows nothing of the controller.
+set(RTC_VELEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/rtc_velest.c CACHE INTERNAL "")
+add_library(rtc_velest STATIC ${RTC_VELEST_SOURCES})
+target_include_directories(rtc_velest PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rtc_velest PUBLIC rtc_estimator rtc_core)
+target_compile_options(rtc_velest PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
 add_executable(rtc_inekf_bench bench/inekf_bench.c)
 target_link_libraries(rtc_inekf_bench PRIVATE rtc_estimator)
 target_compile_options(rtc_inekf_bench PRIVATE -Wall -Wextra)

@@ -4,10 +4,8 @@
 #include <stdint.h>
 
 #include "rtc/rtc.h"
-#ifdef RTC_FW_WITH_ESTIMATOR
-#include "rtcd_velest.h"
-static rtcd_velest g_est;
-#endif
+#include "rtc_velest.h"
+static rtc_velest g_est;
 
 extern uint32_t _estack, _sidata, _sdata, _edata, _sbss, _ebss;
 void Reset_Handler(void);
@@ -44,9 +42,7 @@ int main(void) {
   rtc_params p;
   rtc_params_default(&p);
   if (rtc_init(&g_ctl, &p) != 0) return 1;
-#ifdef RTC_FW_WITH_ESTIMATOR
-  if (rtcd_velest_init(&g_est) != 0) return 1;
-#endif
+  if (rtc_velest_init(&g_est) != 0) return 1;
   const rtc_robot_params *rp = rtc_robot();
   for (int l = 0; l < 2; ++l)
     for (int k = 0; k < 3; ++k) g_sens.q[5 * l + 2 + k] = rp->stand_sagittal[k];
@@ -56,9 +52,7 @@ int main(void) {
   for (int64_t t = 0;; t += 1000) {
     g_sens.t_us = t;
     g_sens.imu_accel[2] = 9.81;
-#ifdef RTC_FW_WITH_ESTIMATOR
-    rtcd_velest_step(&g_est, &g_sens, g_sens.v_world);
-#endif
+    rtc_velest_step(&g_est, &g_sens, g_sens.v_world);
     rtc_step(&g_ctl, &req, &g_sens, t, &g_out);
     g_sink = g_out.tau_ff[3];
   }

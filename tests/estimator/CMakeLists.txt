@@ -36,33 +36,27 @@ add_test(NAME estimator.cortex_m7_build
           "-DSOURCES=${RTC_ESTIMATOR_SOURCES}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/arm_check.cmake)
 
-# Replay of recorded runs through the daemon's velocity input (rtcd_velest), for
+# Replay of recorded runs through the controller's velocity input (rtc_velest), for
 # parameter comparison on identical data (docs/benchmarks.md, ## Estimator).
-if(TARGET rtcd)
-  add_executable(inekf_replay inekf_replay.cpp)
-  target_link_libraries(inekf_replay PRIVATE rtcd)
-  # The daemon's velocity input: the baseline's J qd against the tree's FK.
-  add_executable(test_velest test_velest.cpp)
-  target_link_libraries(test_velest PRIVATE rtcd GTest::gtest_main)
-  gtest_discover_tests(test_velest TEST_PREFIX "estimator." DISCOVERY_TIMEOUT 30)
-endif()
+add_executable(inekf_replay inekf_replay.cpp)
+target_link_libraries(inekf_replay PRIVATE rtc_velest cosmos_lcm_c)
+# The velocity input: the baseline's J qd against the tree's FK.
+add_executable(test_velest test_velest.cpp)
+target_link_libraries(test_velest PRIVATE rtc_velest GTest::gtest_main)
+gtest_discover_tests(test_velest TEST_PREFIX "estimator." DISCOVERY_TIMEOUT 30)
 
 # Closed loop through the real processes (sim_bridge + the rt_control daemon over LCM, in
 # lockstep, with IMU/encoder noise): the EKF's forward velocity error must be below the
 # baseline's while stepping in place and walking at 0.5 m/s, and within the 0.03 m/s goal
 # while walking (velocity_accuracy.py --check states the criteria). Ports 7820-7821.
-if(TARGET sim_bridge AND TARGET rt_control AND TARGET scn_logger)
-  # name scenario port: each run checked by velocity_accuracy.py --check.
-  function(estimator_closed_loop name scen port)
-    set(_out ${CMAKE_CURRENT_BINARY_DIR}/${name})
-    add_test(NAME estimator.${name}
-      COMMAND sh -c "/usr/bin/python3 '${COSMOS_SOURCE_DIR}/tools/scenario/run_scenario.py' '${scen}' --out '${_out}' --build '${CMAKE_BINARY_DIR}' --port ${port} --no-video --no-figures --quiet && /usr/bin/python3 '${COSMOS_SOURCE_DIR}/rt_control/estimator/bench/velocity_accuracy.py' '${scen}' '${_out}' --build '${CMAKE_BINARY_DIR}' --check")
-    set_tests_properties(estimator.${name} PROPERTIES TIMEOUT 240)
-  endfunction()
-  estimator_closed_loop(closed_loop_beats_baseline
-    ${COSMOS_SOURCE_DIR}/rt_control/estimator/bench/scenarios/est_ci_walk.json 7820)
-  # Case 1 (0 -> 1 m/s -> 0, 20 s): the same criteria at 1 m/s.
-  estimator_closed_loop(closed_loop_beats_baseline_1mps ${COSMOS_SOURCE_DIR}/scenarios/level_walk.json 7821)
-else()
-  message(WARNING "tests/estimator: sim_bridge/rt_control/scn_logger missing: closed-loop estimator test NOT built")
-endif()
+# name scenario port: each run checked by velocity_accuracy.py --check.
+function(estimator_closed_loop name scen port)
+  set(_out ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  add_test(NAME estimator.${name}
+    COMMAND sh -c "/usr/bin/python3 '${COSMOS_SOURCE_DIR}/tools/scenario/run_scenario.py' '${scen}' --out '${_out}' --build '${CMAKE_BINARY_DIR}' --port ${port} --no-video --no-figures --quiet && /usr/bin/python3 '${COSMOS_SOURCE_DIR}/rt_control/estimator/bench/velocity_accuracy.py' '${scen}' '${_out}' --build '${CMAKE_BINARY_DIR}' --check")
+  set_tests_properties(estimator.${name} PROPERTIES TIMEOUT 240)
+endfunction()
+estimator_closed_loop(closed_loop_beats_baseline
+  ${COSMOS_SOURCE_DIR}/rt_control/estimator/bench/scenarios/est_ci_walk.json 7820)
+# Case 1 (0 -> 1 m/s -> 0, 20 s): the same criteria at 1 m/s.
+estimator_closed_loop(closed_loop_beats_baseline_1mps ${COSMOS_SOURCE_DIR}/scenarios/level_walk.json 7821)

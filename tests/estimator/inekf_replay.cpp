@@ -1,4 +1,4 @@
-// inekf_replay: runs the daemon's velocity input (rtcd_velest: InEKF + baseline) over the
+// inekf_replay: runs the daemon's velocity input (rtc_velest: InEKF + baseline) over the
 // sensor packets of a recorded run (a scenario's run.lcmlog) and compares both with the
 // simulator's ground truth of the same ticks. Open loop on closed-loop data: parameter
 // choices are compared on identical input (the controller saw the daemon's defaults).
@@ -21,7 +21,7 @@
 extern "C" {
 #include "cosmos_robot_state_t.h"
 #include "cosmos_sim_ground_truth_t.h"
-#include "rtcd_velest.h"
+#include "rtc_velest.h"
 }
 
 namespace {
@@ -66,7 +66,7 @@ bool read_log(const char* path, const std::string& prefix,
   return true;
 }
 
-bool set_param(rtcd_velest_params* p, const char* kv) {
+bool set_param(rtc_velest_params* p, const char* kv) {
   struct {
     const char* name;
     double* v;
@@ -130,8 +130,8 @@ int usage(const char* why) {
 
 int main(int argc, char** argv) {
   if (argc < 3) return usage("missing LOG or PREFIX");
-  rtcd_velest_params prm;
-  rtcd_velest_params_default(&prm);
+  rtc_velest_params prm;
+  rtc_velest_params_default(&prm);
   std::vector<Window> win;
   for (int i = 3; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--set") && i + 1 < argc) {
@@ -152,8 +152,8 @@ int main(int argc, char** argv) {
   std::map<int64_t, cosmos_sim_ground_truth_t> gt;
   if (!read_log(argv[1], argv[2], &st, &gt) || st.empty() || gt.empty())
     return usage((std::string("no STATE/GROUND_TRUTH for prefix in ") + argv[1]).c_str());
-  static rtcd_velest e;
-  if (rtcd_velest_init_with(&e, &prm) != 0) return usage("parameters rejected by rtcd_velest");
+  static rtc_velest e;
+  if (rtc_velest_init_with(&e, &prm) != 0) return usage("parameters rejected by rtc_velest");
   for (const auto& kv : st) {
     const cosmos_robot_state_t& m = kv.second;
     rtc_sensors s{};
@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
     std::memcpy(s.ankle_force, m.ankle_force, sizeof s.ankle_force);
     std::memcpy(s.ankle_torque, m.ankle_torque, sizeof s.ankle_torque);
     double v[3];
-    if (rtcd_velest_step(&e, &s, v) != 0) continue;
+    if (rtc_velest_step(&e, &s, v) != 0) continue;
     const auto g = gt.find(kv.first);
     if (g == gt.end()) continue;
     const double* q = g->second.base_quat;

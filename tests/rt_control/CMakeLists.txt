@@ -1,10 +1,5 @@
-# rt_control tests: C code tested from C++ gtest; MuJoCo is linked by tests only.
-add_library(rtc_mj_harness STATIC mj_harness.cpp mj_slope.cpp)
-target_link_libraries(rtc_mj_harness PUBLIC rtc_core rtcd mujoco::mujoco)
-
-add_executable(rtc_sim_loop rtc_sim_loop_main.cpp)
-target_compile_definitions(rtc_sim_loop PRIVATE COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}")
-target_link_libraries(rtc_sim_loop PRIVATE rtc_mj_harness)
+# rt_control tests: C code tested from C++ gtest; MuJoCo is linked by tests only
+# (in-process, through sim_bridge/inproc's harness).
 
 function(rtc_gtest name)
   add_executable(${name} ${name}.cpp)
@@ -13,7 +8,7 @@ function(rtc_gtest name)
   add_test(NAME rt_control.${name} COMMAND ${name})
 endfunction()
 rtc_gtest(test_kinematics)
-rtc_gtest(test_gaitgen)
+rtc_gtest(test_gait_generation)
 rtc_gtest(test_safety)
 rtc_gtest(test_closed_loop)
 
@@ -23,29 +18,19 @@ add_executable(test_daemon test_daemon.cpp)
 target_link_libraries(test_daemon PRIVATE rtc_alloc_counter rtcd GTest::gtest_main)
 add_test(NAME rt_control.test_daemon COMMAND test_daemon)
 
-# The LCM closed loop with sim_bridge (another part): only when its target exists.
-if(TARGET sim_bridge)
-  add_executable(test_lcm_closed_loop test_lcm_closed_loop.cpp)
-  target_compile_definitions(test_lcm_closed_loop PRIVATE
-    COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}" RTC_CONTROL_BIN="$<TARGET_FILE:rt_control>"
-    SIM_BRIDGE_BIN="$<TARGET_FILE:sim_bridge>")
-  target_link_libraries(test_lcm_closed_loop PRIVATE cosmos_lcm_c GTest::gtest_main)
-  add_dependencies(test_lcm_closed_loop rt_control sim_bridge)
-  add_test(NAME rt_control.test_lcm_closed_loop COMMAND test_lcm_closed_loop)
-  set_tests_properties(rt_control.test_lcm_closed_loop PROPERTIES TIMEOUT 120)
-else()
-  message(WARNING "rt_control: sim_bridge target missing: LCM closed-loop test NOT built")
-endif()
+# The LCM closed loop with sim_bridge: separate processes over real LCM.
+add_executable(test_lcm_closed_loop test_lcm_closed_loop.cpp)
+target_compile_definitions(test_lcm_closed_loop PRIVATE
+  COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}" RTC_CONTROL_BIN="$<TARGET_FILE:rt_control>"
+  SIM_BRIDGE_BIN="$<TARGET_FILE:sim_bridge>")
+target_link_libraries(test_lcm_closed_loop PRIVATE cosmos_lcm_c GTest::gtest_main)
+add_dependencies(test_lcm_closed_loop rt_control sim_bridge)
+add_test(NAME rt_control.test_lcm_closed_loop COMMAND test_lcm_closed_loop)
+set_tests_properties(rt_control.test_lcm_closed_loop PROPERTIES TIMEOUT 120)
 
 add_executable(rtc_bench rtc_bench.cpp)
 target_compile_definitions(rtc_bench PRIVATE COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}")
 target_link_libraries(rtc_bench PRIVATE rtc_mj_harness rtcd)
-
-add_executable(test_gaitlib_writer test_gaitlib_writer.cpp)
-target_compile_definitions(test_gaitlib_writer PRIVATE COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}"
-  COSMOS_SOURCE_DIR="${COSMOS_SOURCE_DIR}" CMAKE_BIN="${CMAKE_COMMAND}")
-target_link_libraries(test_gaitlib_writer PRIVATE cosmos_bootstrap_gaits rtc_gaitlib GTest::gtest_main)
-add_test(NAME rt_control.test_gaitlib_writer COMMAND test_gaitlib_writer)
 
 # The daemon's motor backend (LCM or CAN) against the CAN driver's fake bus.
 add_executable(test_daemon_can test_daemon_can.cpp)

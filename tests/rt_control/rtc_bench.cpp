@@ -52,14 +52,14 @@ int compute_bench(int ticks) {
   std::vector<int32_t> ns, ns_est;
   ns.reserve(ticks);
   ns_est.reserve(ticks);
-  static rtcd_velest est;
-  rtcd_velest_init(&est);
+  static rtc_velest est;
+  rtc_velest_init(&est);
   for (int k = 0; k < ticks + 1000; ++k) {
     rtc_request r{k < 1000 ? RTC_MODE_STAND : RTC_MODE_WALK, 0.0, 0.0};
     h.read_sensors(&s);
     double v[3];
     const int64_t te = now_ns();
-    rtcd_velest_step(&est, &s, v);  // timed alone; the loop keeps the ground-truth input
+    rtc_velest_step(&est, &s, v);  // timed alone; the loop keeps the ground-truth input
     if (k >= 1000) ns_est.push_back((int32_t)(now_ns() - te));
     const int64_t t0 = now_ns();
     rtc_step(c, &r, &s, s.t_us, &o);
@@ -72,8 +72,8 @@ int compute_bench(int ticks) {
   std::printf("closed loop: mode %d, faults 0x%x, steps %d, torso z %.3f\n", c->mode, c->faults,
               c->gg.steps, d->qpos[2]);
   print_pct("rtc_step compute (walk, stepping in place)", ns, 1000.0, "us");
-  print_pct("rtcd_velest_step (InEKF + feet FK + contacts)", ns_est, 1000.0, "us");
-  std::printf("static RAM: rtcd_velest %zu B\n", sizeof(rtcd_velest));
+  print_pct("rtc_velest_step (InEKF + feet FK + contacts)", ns_est, 1000.0, "us");
+  std::printf("static RAM: rtc_velest %zu B\n", sizeof(rtc_velest));
   return 0;
 }
 

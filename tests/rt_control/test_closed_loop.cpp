@@ -43,7 +43,7 @@ TEST(ClosedLoopTest, StandsStepsAndWalksWithTheEstimatedVelocity) {
   rtc_params p;
   rtc_params_default(&p);
   std::unique_ptr<rtc_test::Harness> h(make(p));
-  h->use_estimator = true;  // rtcd_velest (InEKF) from IMU, joints and ankle F/T only
+  h->use_estimator = true;  // rtc_velest (InEKF) from IMU, joints and ankle F/T only
   std::vector<rtc_test::Stats> st;
   h->run({{RTC_MODE_STAND, 5.0, 0.0}, {RTC_MODE_WALK, 10.0, 0.0}, {RTC_MODE_WALK, 5.0, 0.2}}, &st);
   expect_upright(st[0], "stand");

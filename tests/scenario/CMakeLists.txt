@@ -33,4 +33,4 @@ add_test(NAME scenario.slope_fit COMMAND ${_py} ${_t}/test_slope_fit.py ${COSMOS
 # Real time (SCHED_FIFO, needs root as here): completes and reports its timing; 3 s.
 scenario_check(realtime_smoke realtime ci_smoke_video.json 7858 120)
 # Ctrl-C in real time: no process left behind (the stall witnesses included); ~5 s.
-scenario_check(interrupt_realtime interrupt_realtime beyond/walk05_base.json 7859 60)
+scenario_check(interrupt_realtime interrupt_realtime variants/walk05_base.json 7859 60)

@@ -19,7 +19,7 @@ CASES = [
     ("bad push", dict(GOOD, pushes=[{"t_s": 1, "force_n": [1, 2]}]), "pushes[0]"),
     ("unknown criterion", dict(GOOD, **{"pass": {"fast": True}}), "unknown criterion"),
     ("missing duration", {"velocity_profile": [[0, 0]]}, "duration_s"),
-    ("noise key", dict(GOOD, imu_noise={"gyro": 1}), "imu_noise"),
+    ("noise key", dict(GOOD, sensor_noise={"gyro": 1}), "sensor_noise"),
     ("name not a string", dict(GOOD, name=5), "name"),
     ("criterion not a bool", dict(GOOD, **{"pass": {"no_fall": "yes"}}), "pass.no_fall"),
     ("band not numbers", dict(GOOD, **{"pass": {"com_z_band_m": ["a", 1]}}), "com_z_band_m"),

@@ -4,8 +4,8 @@ Over four steps of level walking at the scenario's top speed, puts three gaits s
 - the simulation (the run's LCM log: ground truth, and STATE's measured torque);
 - the optimiser's 4-step solution at the nearest library speed
   (offline_opt/results/library/<level|slope>_<v>.json: nodes with q, qd, u, CoG, energy);
-- the gait the controller looks up (the compiled-in rt_control/gaitlib/cosmos_gaitlib.h,
-  printed by build/tools/scenario/gaitlib_dump, mixed between library speeds as
+- the gait the controller looks up (the compiled-in gaitlib/include/cosmos_gaitlib.h,
+  printed by build/gaitlib/gaitlib_dump, mixed between library speeds as
   rtc_gait_lookup does, and mirrored for right stance as the controller does).
 It also measures the period of the simulated gait in steps (the paper finds two).
 """
@@ -133,7 +133,7 @@ def _optimiser_report(path, name):
 # --- the controller's gait (compiled-in header) ---
 
 def header_gaits(build):
-    exe = os.path.join(build, "tools", "scenario", "gaitlib_dump")
+    exe = os.path.join(build, "gaitlib", "gaitlib_dump")
     if not os.path.exists(exe):
         raise GaitError(f"{exe} missing: build it (cmake --build {build} --target gaitlib_dump)")
     r = subprocess.run([exe], capture_output=True, text=True, timeout=30)

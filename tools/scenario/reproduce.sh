@@ -13,26 +13,26 @@ run scenarios/level_walk.json --out out/level_walk
 run scenarios/slope_walk.json --out out/slope_walk
 run scenarios/ci_level_short.json --out out/ci_level_short --no-video
 extra=()
-for f in scenarios/beyond/*.json; do
+for f in scenarios/variants/*.json; do
   n="$(basename "$f" .json)"
   figs=--no-figures
   [ "$n" = walk05_base ] && figs=  # its Fig. 13-15 stand in while Case 1 falls
-  run "$f" --out "out/beyond/$n" --no-video $figs
-  extra+=(--extra "$n=out/beyond/$n")
+  run "$f" --out "out/variants/$n" --no-video $figs
+  extra+=(--extra "$n=out/variants/$n")
 done
 # Real time: the runner's default (SCHED_FIFO, 50 ms stale limit), the controller's own 5 ms
 # limit, and normal scheduling (what earlier sessions ran).
 rt=()
-run scenarios/beyond/walk05_base.json --out out/rt/walk05_fifo_stale50 --realtime
-run scenarios/beyond/walk05_base.json --out out/rt/walk05_fifo_stale5 --realtime --stale-ms 5
-run scenarios/beyond/walk05_base.json --out out/rt/walk05_other_stale50 --realtime --rt-priority 0
+run scenarios/variants/walk05_base.json --out out/rt/walk05_fifo_stale50 --realtime
+run scenarios/variants/walk05_base.json --out out/rt/walk05_fifo_stale5 --realtime --stale-ms 5
+run scenarios/variants/walk05_base.json --out out/rt/walk05_other_stale50 --realtime --rt-priority 0
 run scenarios/level_walk.json --out out/rt/level_walk_fifo_stale50 --realtime
 for n in walk05_fifo_stale50 walk05_fifo_stale5 walk05_other_stale50 level_walk_fifo_stale50; do
   rt+=(--rt "$n=out/rt/$n")
 done
 # Largest push survived while walking at 0.5 m/s (the issue's "beyond the paper").
 for ax in x y; do
-  /usr/bin/python3 tools/scenario/push_sweep.py scenarios/beyond/walk05_base.json --axis $ax \
+  /usr/bin/python3 tools/scenario/push_sweep.py scenarios/variants/walk05_base.json --axis $ax \
     --out out/push05 --t 10 --iters 6 --max-n $([ $ax = x ] && echo 200 || echo 150) --build "$build"
 done
 /usr/bin/python3 tools/scenario/results_md.py --level out/level_walk --slope out/slope_walk \

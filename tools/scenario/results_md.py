@@ -164,7 +164,7 @@ def gait_line(runs):
     c = cg[0]
     opt, boot = c.get("level_speeds_optimised"), c.get("level_speeds_bootstrap")
     sp = lambda v: ", ".join(f"{x:.2f}" for x in v) if v else "none"  # noqa: E731
-    return (f"The controller ran the gait library `{c.get('generator')}` (`rt_control/gaitlib/"
+    return (f"The controller ran the gait library `{c.get('generator')}` (`gaitlib/include/"
             "cosmos_gaitlib.h`, read back by `gaitlib_dump`). Level gaits from the optimiser at "
             f"{sp(opt)} m/s; BOOTSTRAP (not optimised) gaits at {sp(boot)} m/s.")
 

@@ -77,9 +77,9 @@ def sim_args(s, a, url, prefix, out):
             os.path.join(TOP, "models", "cosmos.xml"), "--lcm-url", url, "--prefix", prefix,
             "--duration", repr(s["duration_s"]), "--slope", repr(s["slope_deg"]),
             "--mass-scale", repr(s["mass_scale"]), "--latency-ms", repr(s["latency_ms"]),
-            "--seed", str(s["seed"]), "--gyro-noise", repr(s["imu_noise"]["gyro_std"]),
-            "--accel-noise", repr(s["imu_noise"]["accel_std"]),
-            "--enc-noise", repr(s["imu_noise"]["encoder_std"]),
+            "--seed", str(s["seed"]), "--gyro-noise", repr(s["sensor_noise"]["gyro_std"]),
+            "--accel-noise", repr(s["sensor_noise"]["accel_std"]),
+            "--enc-noise", repr(s["sensor_noise"]["encoder_std"]),
             "--summary", os.path.join(out, "sim_summary.json"), "--timeout-ms", "10000"]
     for p in s["pushes"]:
         f = p["force_n"]

@@ -13,7 +13,7 @@ DEFAULTS = {
     "slope_deg": 0.0,
     "mass_scale": 1.0,
     "pushes": [],
-    "imu_noise": {"gyro_std": 0.0, "accel_std": 0.0, "encoder_std": 0.0},
+    "sensor_noise": {"gyro_std": 0.0, "accel_std": 0.0, "encoder_std": 0.0},
     "latency_ms": 0.0,
     "seed": 1,
     "stand_s": 1.0,
@@ -75,13 +75,13 @@ def validate(raw, where="scenario"):
     s["stand_s"] = _num("stand_s", s["stand_s"], 0, 60)
     if isinstance(s["seed"], bool) or not isinstance(s["seed"], int) or s["seed"] < 0:
         raise ScenarioError(f"seed: expected a non-negative integer, got {s['seed']!r}")
-    noise = s["imu_noise"]
+    noise = s["sensor_noise"]
     if not isinstance(noise, dict):
-        raise ScenarioError("imu_noise: expected an object with gyro_std, accel_std, encoder_std")
+        raise ScenarioError("sensor_noise: expected an object with gyro_std, accel_std, encoder_std")
     for k in noise:
         if k not in NOISE_KEYS:
-            raise ScenarioError(f"imu_noise: unknown key '{k}' (allowed: {', '.join(NOISE_KEYS)})")
-    s["imu_noise"] = {k: _num(f"imu_noise.{k}", noise.get(k, 0.0), 0, 10) for k in NOISE_KEYS}
+            raise ScenarioError(f"sensor_noise: unknown key '{k}' (allowed: {', '.join(NOISE_KEYS)})")
+    s["sensor_noise"] = {k: _num(f"sensor_noise.{k}", noise.get(k, 0.0), 0, 10) for k in NOISE_KEYS}
     if not isinstance(s["pushes"], list):
         raise ScenarioError("pushes: expected a list")
     pushes = []

@@ -3,7 +3,7 @@
 #include <math.h>
 
 #include "control.h"
-#include "slope.h"
+#include "slope_internal.h"
 
 /* Targets stay q_target_margin inside the joint range: a swing foot far behind asks for
  * more ankle dorsiflexion than the ankle has (the foot then pitches a little instead of

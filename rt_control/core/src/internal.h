@@ -1,7 +1,6 @@
 /* Private to rtc_core. */
 #ifndef RTC_INTERNAL_H
 #define RTC_INTERNAL_H
-#include "rtc_gaitlib_types.h"
+#include "rtc_gaitlib.h"
 #define RTC_GAIT_MAX 64 /* most gaits the lookup scans */
-const rtc_gait *rtc_gait_at(int i);
 #endif

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "control.h"
-#include "estimate.h"
+#include "measure.h"
 #include "internal.h"
 
 void rtc_params_default(rtc_params *p) {
@@ -68,7 +68,7 @@ int rtc_init(rtc_controller *c, const rtc_params *p) {
 }
 
 void rtc_reset(rtc_controller *c) {
-  rtc_gaitgen_init(&c->gg);
+  rtc_gait_generation_init(&c->gg);
   c->mode = RTC_MODE_IDLE;
   c->mode_time = 0;
   c->v_int = 0;
@@ -136,7 +136,7 @@ static void update_mode(rtc_controller *c, const rtc_request *r) {
   if (r->mode == RTC_MODE_STAND && c->mode == RTC_MODE_WALK) c->stop_requested = 1;
   if (r->mode == RTC_MODE_WALK && c->mode != RTC_MODE_WALK) {
     set_mode(c, RTC_MODE_WALK);
-    rtc_gaitgen_init(&c->gg);
+    rtc_gait_generation_init(&c->gg);
     c->shift_t = 0;
     c->stop_requested = 0;
     c->yaw_ref = c->rpy[2];
@@ -173,7 +173,7 @@ static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
   const double v_lookup = c->v_cmd + c->p.k_v_gait * (c->v_cmd - c->v_filt[0]);
   const int swing = 1 - c->gg.stance;
   c->since_switch += c->p.dt;
-  if (rtc_gaitgen_step(&c->gg, &c->p, v_lookup, c->slope.est, c->contact[swing])) {
+  if (rtc_gait_generation_step(&c->gg, &c->p, v_lookup, c->slope.est, c->contact[swing])) {
     c->since_switch = 0;
     c->capture = 1;
     if (c->stop_requested) {
@@ -201,7 +201,7 @@ void rtc_step(rtc_controller *c, const rtc_request *r, const rtc_sensors *s, int
   c->mode_time += c->p.dt;
   c->faults |= input_faults(c, r, s, now_us);
   if (!(c->faults & (RTC_FAULT_NONFINITE | RTC_FAULT_STALE_SENSOR)) || r->mode == RTC_MODE_RESET) {
-    rtc_estimate(c, s);
+    rtc_measure(c, s);
     c->y_est += c->v_filt[1] * c->p.dt;
     if (c->mode != RTC_MODE_IDLE || r->mode != RTC_MODE_IDLE) c->faults |= state_faults(c, s);
   }

@@ -4,7 +4,7 @@
  * support exactly as on level ground). */
 #include <math.h>
 
-#include "slope.h"
+#include "slope_internal.h"
 
 double rtc_sole_pitch(const rtc_controller *c, int leg) {
   const double *R = c->tree.R[rtc_robot()->sole[leg].body];

@@ -3,7 +3,7 @@
 #include <math.h>
 
 #include "control.h"
-#include "slope.h"
+#include "slope_internal.h"
 
 static double smooth01(double x) {
   x = x < 0 ? 0 : (x > 1 ? 1 : x);
@@ -79,7 +79,7 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
 static void capture_offsets(rtc_controller *c, const rtc_request *req) {
   rtc_gait_sample g0;
   double pst[3], psw[3];
-  rtc_gait_sample_pick(&c->gg.pick, 0, &g0); /* this tick's selection (rtc_gaitgen_step) */
+  rtc_gait_sample_pick(&c->gg.pick, 0, &g0); /* this tick's selection (rtc_gait_generation_step) */
   nominal(c, req, &g0, pst, psw);
   const int st = c->gg.stance, sw = 1 - st;
   for (int i = 0; i < 3; ++i) {

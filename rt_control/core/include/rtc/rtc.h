@@ -8,6 +8,7 @@
 #include "rtc/faults.h"
 #include "rtc/kin.h"
 #include "rtc/slope.h"
+#include "rtc_gaitlib.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -118,7 +119,7 @@ typedef struct {
   int pick_status;     /* its RTC_GAIT_SLOPE_* */
   int steps;           /* steps taken since walking started */
   int just_switched;   /* 1 on the tick the stance leg changed */
-} rtc_gaitgen;
+} rtc_gait_generation;
 
 /* Gait sample at one phase, LEFT-stance convention, relative to the stance sole. */
 typedef struct {
@@ -134,7 +135,7 @@ typedef struct {
 typedef struct {
   rtc_params p;
   rtc_leg_geom leg;
-  rtc_gaitgen gg;
+  rtc_gait_generation gg;
   int mode;
   uint32_t faults;
   int64_t ticks;
@@ -187,11 +188,11 @@ void rtc_gait_sample_pick(const rtc_gait_pick *pick, double s, rtc_gait_sample *
 /* Gait library lookup at speed v (m/s), ground slope (rad) and phase s (0..1): the
  * selection above, then rtc_gait_sample_pick. Returns rtc_gait_select's status. */
 int rtc_gait_lookup(double v, double slope, double s, rtc_gait_sample *out);
-void rtc_gaitgen_init(rtc_gaitgen *g);
+void rtc_gait_generation_init(rtc_gait_generation *g);
 /* Selects the gaits for (v_lookup, slope) into g->pick, advances the phase; switches
  * stance at touchdown of the swing foot (after min_phase) or when the phase reaches 1.
  * Returns 1 on a switch. */
-int rtc_gaitgen_step(rtc_gaitgen *g, const rtc_params *p, double v_lookup, double slope,
+int rtc_gait_generation_step(rtc_gait_generation *g, const rtc_params *p, double v_lookup, double slope,
                      int swing_contact);
 
 /* Inverse Kinematics block: joint targets putting leg's sole at p (heading frame,
@@ -200,10 +201,6 @@ int rtc_gaitgen_step(rtc_gaitgen *g, const rtc_params *p, double v_lookup, doubl
  * upright, which makes the stance leg's PD hold the torso upright (stance legs). */
 void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const double v[3],
                      int world_placed, double q[5], double qd[5]);
-/* Number of gaits in the library and its static size, bytes. */
-int rtc_gaitlib_count(void);
-unsigned long rtc_gaitlib_bytes(void);
-const rtc_robot_params *rtc_robot(void);
 
 #ifdef __cplusplus
 }

@@ -1,4 +1,4 @@
-/* gaitlib_dump: prints the committed gait library (rt_control/gaitlib/cosmos_gaitlib.h,
+/* gaitlib_dump: prints the committed gait library (gaitlib/include/cosmos_gaitlib.h,
  * the header the controller is compiled with) as JSON on stdout, so the scenario analysis
  * compares the simulation with exactly the gait the controller looks up (Fig. 13-15).
  *

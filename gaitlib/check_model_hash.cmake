@@ -24,9 +24,8 @@ file(STRINGS ${HEADER} line REGEX "^#define RTC_GAITLIB_MODEL_HASH ")
 string(REGEX REPLACE ".*\"([0-9a-f]*)\".*" "\\1" have "${line}")
 if(NOT have STREQUAL want)
   message(FATAL_ERROR
-    "rt_control/gaitlib/cosmos_gaitlib.h was generated for another model (hash ${have}, "
-    "models/cosmos.xml hashes to ${want}). Regenerate it: "
-    "cmake --build build --target gaitlib_gen && build/tools/gaitlib_gen/gaitlib_gen "
-    "(or offline_opt's exporter), then rebuild.")
+    "gaitlib/include/cosmos_gaitlib.h was generated for another model (hash ${have}, "
+    "models/cosmos.xml hashes to ${want}). Re-solve the library for this model with the "
+    "command on the header's 'Regenerate:' line (gaitlib/README.md), then rebuild.")
 endif()
 file(WRITE ${STAMP} "${want}\n")

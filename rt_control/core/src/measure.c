@@ -3,8 +3,8 @@
  * with its origin at the torso frame origin (the hip centre). */
 #include <math.h>
 
-#include "estimate.h"
-#include "slope.h"
+#include "measure.h"
+#include "slope_internal.h"
 
 static void torso_attitude(rtc_controller *c, const rtc_sensors *s) {
   const rtc_robot_params *rp = rtc_robot();
@@ -46,7 +46,7 @@ static void velocity(rtc_controller *c, const rtc_sensors *s) {
   }
 }
 
-void rtc_estimate(rtc_controller *c, const rtc_sensors *s) {
+void rtc_measure(rtc_controller *c, const rtc_sensors *s) {
   torso_attitude(c, s);
   heading_kinematics(c, s);
   velocity(c, s);

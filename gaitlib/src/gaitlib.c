@@ -1,6 +1,6 @@
 /* The one translation unit that includes the generated gait library. */
 #include "cosmos_gaitlib.h"
-#include "rtc/rtc.h"
+#include "rtc_gaitlib.h"
 
 const rtc_robot_params *rtc_robot(void) { return &rtc_gaitlib_robot; }
 int rtc_gaitlib_count(void) { return RTC_GAIT_COUNT; }

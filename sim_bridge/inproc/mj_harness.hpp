@@ -9,7 +9,7 @@
 
 extern "C" {
 #include "rtc/rtc.h"
-#include "rtcd_velest.h"
+#include "rtc_velest.h"
 }
 
 namespace rtc_test {
@@ -52,7 +52,7 @@ class Harness {
   mjData* data() { return d_; }
   rtc_controller* controller() { return &ctl_; }
   void read_sensors(rtc_sensors* s);
-  // true: the velocity input comes from the invariant EKF (rtcd_velest) fed with the
+  // true: the velocity input comes from the invariant EKF (rtc_velest) fed with the
   // model's IMU, joint and ankle F/T sensors; false: MuJoCo's ground truth.
   bool use_estimator = false;
   bool shadow_estimator = false;
@@ -66,7 +66,7 @@ class Harness {
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   rtc_controller ctl_{};
-  rtcd_velest est_{};
+  rtc_velest est_{};
   int adr_q_ = 0, adr_qd_ = 0, adr_tau_ = 0, adr_quat_ = 0, adr_gyro_ = 0, adr_acc_ = 0;
   int adr_f_[2] = {0, 0}, adr_t_[2] = {0, 0}, adr_v_ = 0, adr_pos_ = 0;
 };

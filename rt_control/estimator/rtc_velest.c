@@ -1,8 +1,8 @@
-#include "rtcd_velest.h"
+#include "rtc_velest.h"
 
 #include <math.h>
 
-void rtcd_velest_params_default(rtcd_velest_params *p) {
+void rtc_velest_params_default(rtc_velest_params *p) {
   rtc_inekf_params_default(&p->ekf);
   rtc_inekf_contact_params_default(&p->contact);
   rtc_inekf_kinvel_params_default(&p->baseline);
@@ -19,7 +19,7 @@ void rtcd_velest_params_default(rtcd_velest_params *p) {
   p->contact.debounce = 5;
 }
 
-int rtcd_velest_init_with(rtcd_velest *e, const rtcd_velest_params *p) {
+int rtc_velest_init_with(rtc_velest *e, const rtc_velest_params *p) {
   if (!(p->fk_var > 0.0) || !isfinite(p->fk_var)) return -1;
   e->started = 0;
   e->last_us = 0;
@@ -32,10 +32,10 @@ int rtcd_velest_init_with(rtcd_velest *e, const rtcd_velest_params *p) {
   return rtc_inekf_init(&e->f, &p->ekf);
 }
 
-int rtcd_velest_init(rtcd_velest *e) {
-  rtcd_velest_params p;
-  rtcd_velest_params_default(&p);
-  return rtcd_velest_init_with(e, &p);
+int rtc_velest_init(rtc_velest *e) {
+  rtc_velest_params p;
+  rtc_velest_params_default(&p);
+  return rtc_velest_init_with(e, &p);
 }
 
 static int finite_all(const double *v, int n) {
@@ -77,7 +77,7 @@ static void imu_to_com(const double R[3][3], const double w[3], const double v_i
   for (int i = 0; i < 3; ++i) out[i] = v_imu[i] + R[i][0] * wr[0] + R[i][1] * wr[1] + R[i][2] * wr[2];
 }
 
-static void start(rtcd_velest *e, const rtc_sensors *s) {
+static void start(rtc_velest *e, const rtc_sensors *s) {
   double Rm[9], R[3][3], z[3] = {0, 0, 0};
   rtc_quat_to_mat(s->imu_quat, Rm);
   for (int i = 0; i < 9; ++i) R[i / 3][i % 3] = Rm[i];
@@ -85,7 +85,7 @@ static void start(rtcd_velest *e, const rtc_sensors *s) {
   e->started = 1;
 }
 
-int rtcd_velest_step(rtcd_velest *e, const rtc_sensors *s, double v_world[3]) {
+int rtc_velest_step(rtc_velest *e, const rtc_sensors *s, double v_world[3]) {
   if (!finite_all(s->q, RTC_NJ) || !finite_all(s->imu_quat, 4) || !finite_all(s->imu_gyro, 3) ||
       !finite_all(s->imu_accel, 3) || !finite_all(&s->ankle_force[0][0], 6)) {
     v_world[0] = v_world[1] = v_world[2] = NAN;

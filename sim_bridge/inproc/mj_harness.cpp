@@ -32,7 +32,7 @@ std::string Harness::init(const std::string& path, const rtc_params& p) {
   adr_pos_ = sensor_adr("gt_torso_pos");
   if (adr_q_ < 0 || adr_f_[1] < 0 || adr_v_ < 0) return "model lacks the expected sensors";
   if (rtc_init(&ctl_, &p) != 0) return "rtc_init failed";
-  if (rtcd_velest_init(&est_) != 0) return "rtcd_velest_init failed";
+  if (rtc_velest_init(&est_) != 0) return "rtc_velest_init failed";
   return "";
 }
 
@@ -61,7 +61,7 @@ void Harness::read_sensors(rtc_sensors* s) {
   }
   if (!use_estimator && !shadow_estimator) return;
   double v[3];
-  rtcd_velest_step(&est_, s, v);
+  rtc_velest_step(&est_, s, v);
   const double ex = v[0] - s->v_world[0], ey = v[1] - s->v_world[1];
   v_err_max = std::fmax(v_err_max, std::sqrt(ex * ex + ey * ey));
   v_err_sum2 += ex * ex + ey * ey;

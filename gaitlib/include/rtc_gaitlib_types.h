@@ -1,6 +1,6 @@
 /* C types of the generated gait library (cosmos_gaitlib.h): the robot parameters the
  * controller needs, exported from models/cosmos.xml, and the gaits. Written by
- * tools/gaitlib_gen (cosmos::write_gaitlib_header); never edit cosmos_gaitlib.h by hand.
+ * gaitlib/writer (cosmos::write_gaitlib_header); never edit cosmos_gaitlib.h by hand.
  * Sizes are compile-time constants so the controller needs no allocation. */
 #ifndef RTC_GAITLIB_TYPES_H
 #define RTC_GAITLIB_TYPES_H

@@ -152,7 +152,7 @@ int rtc_gait_lookup(double v, double slope, double s, rtc_gait_sample *out) {
   return status;
 }
 
-void rtc_gaitgen_init(rtc_gaitgen *g) {
+void rtc_gait_generation_init(rtc_gait_generation *g) {
   g->stance = RTC_LEFT;
   g->phase = 0;
   g->step_time = rtc_gait_at(0)->step_time;
@@ -163,7 +163,7 @@ void rtc_gaitgen_init(rtc_gaitgen *g) {
   g->just_switched = 0;
 }
 
-int rtc_gaitgen_step(rtc_gaitgen *g, const rtc_params *p, double v_lookup, double slope,
+int rtc_gait_generation_step(rtc_gait_generation *g, const rtc_params *p, double v_lookup, double slope,
                      int swing_contact) {
   rtc_gait_sample smp;
   g->pick_status = rtc_gait_select(rtc_gait_at(0), rtc_gaitlib_count(), v_lookup, slope, &g->pick);

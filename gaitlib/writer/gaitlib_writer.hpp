@@ -1,5 +1,5 @@
 // Writes the committed, generated gait-library C header
-// (rt_control/gaitlib/cosmos_gaitlib.h) that the C controller includes.
+// (gaitlib/include/cosmos_gaitlib.h) that the C controller includes.
 //
 // INTERFACE CONTRACT between offline_opt (which produces gaits) and rt_control
 // (which consumes the header). offline_opt fills GaitData and Provenance and calls
@@ -43,6 +43,7 @@ struct Provenance {
   std::string options_json;   // the config that produced it
   std::string ipopt_version;  // "" if no optimiser was involved
   std::string created_utc;
+  std::string regenerate;     // the command that writes this header again, from the repo root
 };
 
 // Writes the header atomically (temp file + rename). Robot parameters (link

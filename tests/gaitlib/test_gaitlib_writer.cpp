@@ -1,4 +1,4 @@
-// The gait-library writer contract (tools/gaitlib_gen) and the build's model-hash check.
+// The gait-library writer contract (gaitlib/writer) and the build's model-hash check.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -45,7 +45,7 @@ class WriterTest : public ::testing::Test {
     ASSERT_NE(m, nullptr) << err;
     ASSERT_EQ(cosmos::make_bootstrap_gaits(m, cosmos::BootstrapOptions{}, &gaits), "");
     prov.model_hash = cosmos::model_hash(kModel);
-    prov.generator = "gaitlib_gen bootstrap 0.1.0 (NOT optimised)";
+    prov.generator = "bootstrap_gaits 0.1.0 (NOT optimised)";
     prov.options_json = cosmos::BootstrapOptions{}.to_json();
     prov.created_utc = "test";
     path = ::testing::TempDir() + "/cosmos_gaitlib_test.h";
@@ -70,14 +70,30 @@ TEST(ModelHashTest, CommittedHeaderCarriesTheHashOfTheModelFiles) {
   EXPECT_EQ(cosmos::model_hash("/nonexistent/cosmos.xml"), "");
 }
 
-TEST_F(WriterTest, CommittedHeaderIsWhatTheGeneratorWritesForThisModel) {
-  if (std::string(RTC_GAITLIB_GENERATOR).rfind("gaitlib_gen bootstrap", 0) != 0)
-    GTEST_SKIP() << "SKIPPED: the committed header comes from " << RTC_GAITLIB_GENERATOR
-                 << ", not from the bootstrap generator; nothing to reproduce here";
+// The committed header's "Regenerate:" line must name the program that made it: a
+// bootstrap command there would overwrite the optimised gaits with bootstrap ones.
+TEST_F(WriterTest, CommittedHeaderNamesTheCommandOfItsOwnGenerator) {
+  const std::string h = slurp(COSMOS_SOURCE_DIR "/gaitlib/include/cosmos_gaitlib.h");
+  const size_t at = h.find(" * Regenerate: ");
+  ASSERT_NE(at, std::string::npos) << "the committed header has no Regenerate line";
+  const std::string line = h.substr(at, h.find('\n', at) - at);
+  const std::string gen = RTC_GAITLIB_GENERATOR;
+  if (gen.rfind("bootstrap_gaits", 0) == 0) {
+    prov.regenerate = line.substr(std::string(" * Regenerate: ").size(),
+                                  line.size() - std::string(" * Regenerate: ").size() - 3);
+    ASSERT_EQ(cosmos::write_gaitlib_header(m, prov, gaits, path), "");
+    EXPECT_EQ(without_created(slurp(path)), without_created(h));
+  } else {
+    EXPECT_NE(line.find("offline_opt"), std::string::npos) << line;
+    EXPECT_EQ(line.find("bootstrap"), std::string::npos) << line;
+  }
+}
+
+TEST_F(WriterTest, HeaderCarriesTheRegenerateCommandItWasGiven) {
+  prov.regenerate = "build/tools/bootstrap_gaits/bootstrap_gaits --out x.h";
   ASSERT_EQ(cosmos::write_gaitlib_header(m, prov, gaits, path), "");
-  EXPECT_EQ(without_created(slurp(path)),
-            without_created(slurp(COSMOS_SOURCE_DIR "/rt_control/gaitlib/cosmos_gaitlib.h")))
-      << "regenerate: build/tools/gaitlib_gen/gaitlib_gen";
+  EXPECT_NE(slurp(path).find(" * Regenerate: build/tools/bootstrap_gaits/bootstrap_gaits --out x.h */"),
+            std::string::npos);
 }
 
 TEST_F(WriterTest, EveryBootstrapGaitIsLabelledInTheProvenance) {
@@ -122,7 +138,7 @@ TEST_F(WriterTest, BuildHashCheckFailsForAHeaderOfAnotherModel) {
   const std::string stamp = ::testing::TempDir() + "/hash.ok";
   const std::string cmd = std::string(CMAKE_BIN) + " -DMODEL=" + kModel + " -DHEADER=" + path +
                           " -DSTAMP=" + stamp + " -P " COSMOS_SOURCE_DIR
-                          "/rt_control/gaitlib/check_model_hash.cmake > /dev/null 2>&1";
+                          "/gaitlib/check_model_hash.cmake > /dev/null 2>&1";
   EXPECT_NE(std::system(cmd.c_str()), 0);
   prov.model_hash = cosmos::model_hash(kModel);
   ASSERT_EQ(cosmos::write_gaitlib_header(m, prov, gaits, path), "");

@@ -3,8 +3,8 @@
  * the ankle F/T normal load. Beside it, for comparison only, the simple baseline the EKF
  * must beat (rtc_inekf_kinvel): stance-leg kinematic velocity -R (w x r_foot + J qd) with
  * R from the IMU's orientation output, low-pass filtered. No allocation; caller owns it. */
-#ifndef RTCD_VELEST_H
-#define RTCD_VELEST_H
+#ifndef RTC_VELEST_H
+#define RTC_VELEST_H
 #include "rtc/rtc.h"
 #include "rtc_inekf.h"
 #include "rtc_inekf_contact.h"
@@ -21,7 +21,7 @@ typedef struct {
   rtc_inekf_kinvel base; /* baseline (comparison only; never fed to the controller) */
   double v_baseline[3];  /* baseline torso-CoM velocity, world, m/s (0 until a stance tick) */
   int contact[RTC_INEKF_MAX_FEET]; /* detector output of the last tick [left, right] */
-} rtcd_velest;
+} rtc_velest;
 
 /* Every number of the velocity input: the library defaults, except the contact detector
  * (100 N on, 60 N off, 5-tick debounce) and the slip noise (0.01), plus the FK variance.
@@ -31,16 +31,16 @@ typedef struct {
   rtc_inekf_contact_params contact;
   rtc_inekf_kinvel_params baseline;
   double fk_var; /* m^2, foot position variance per axis, default 3e-4 */
-} rtcd_velest_params;
+} rtc_velest_params;
 
-void rtcd_velest_params_default(rtcd_velest_params *p);
+void rtc_velest_params_default(rtc_velest_params *p);
 /* Returns 0, or -1 if a block rejects its parameters (or fk_var is not > 0). */
-int rtcd_velest_init_with(rtcd_velest *e, const rtcd_velest_params *p);
-/* rtcd_velest_init_with the defaults: what the daemon runs. */
-int rtcd_velest_init(rtcd_velest *e);
+int rtc_velest_init_with(rtc_velest *e, const rtc_velest_params *p);
+/* rtc_velest_init_with the defaults: what the daemon runs. */
+int rtc_velest_init(rtc_velest *e);
 /* One tick with the sensor packet taken at s->t_us. Writes the velocity of the torso's
  * centre of mass in the world frame (m/s) to v_world, and updates e->v_baseline. Returns 0,
  * or -1 if the packet is non-finite (v_world then set to NaN so the controller faults
  * safely; the baseline holds). */
-int rtcd_velest_step(rtcd_velest *e, const rtc_sensors *s, double v_world[3]);
+int rtc_velest_step(rtc_velest *e, const rtc_sensors *s, double v_world[3]);
 #endif

@@ -215,26 +215,26 @@ class GaitGenTest : public ::testing::Test {
  protected:
   void SetUp() override {
     rtc_params_default(&p);
-    rtc_gaitgen_init(&g);
+    rtc_gait_generation_init(&g);
   }
   rtc_params p;
-  rtc_gaitgen g;
+  rtc_gait_generation g;
 };
 
 TEST_F(GaitGenTest, FallsBackToTheStepTimeWithoutTouchdown) {
   const int n = (int)std::lround(rtc_gaitlib_gaits[0].step_time / p.dt);
   int k = 0;
-  while (!rtc_gaitgen_step(&g, &p, 0.0, 0.0, 0) && k < 10 * n) ++k;
+  while (!rtc_gait_generation_step(&g, &p, 0.0, 0.0, 0) && k < 10 * n) ++k;
   EXPECT_NEAR(k + 1, n, 1);
   EXPECT_EQ(g.stance, RTC_RIGHT);
   EXPECT_EQ(g.phase, 0.0);
 }
 
 TEST_F(GaitGenTest, SwitchesAtTouchdownAfterTheMinimumPhase) {
-  while (g.phase < p.min_phase_touchdown - 0.05) ASSERT_EQ(rtc_gaitgen_step(&g, &p, 0.0, 0.0, 0), 0);
-  EXPECT_EQ(rtc_gaitgen_step(&g, &p, 0.0, 0.0, 1), 0) << "touchdown too early must be ignored";
-  while (g.phase < p.min_phase_touchdown) rtc_gaitgen_step(&g, &p, 0.0, 0.0, 0);
-  EXPECT_EQ(rtc_gaitgen_step(&g, &p, 0.0, 0.0, 1), 1);
+  while (g.phase < p.min_phase_touchdown - 0.05) ASSERT_EQ(rtc_gait_generation_step(&g, &p, 0.0, 0.0, 0), 0);
+  EXPECT_EQ(rtc_gait_generation_step(&g, &p, 0.0, 0.0, 1), 0) << "touchdown too early must be ignored";
+  while (g.phase < p.min_phase_touchdown) rtc_gait_generation_step(&g, &p, 0.0, 0.0, 0);
+  EXPECT_EQ(rtc_gait_generation_step(&g, &p, 0.0, 0.0, 1), 1);
   EXPECT_EQ(g.stance, RTC_RIGHT);
   EXPECT_EQ(g.steps, 1);
 }
