@@ -58,7 +58,8 @@ TEST(ClosedLoopTest, StandsStepsAndWalksWithTheEstimatedVelocity) {
 // instants spread over two steps (0.06 s apart; the slow gaits' steps take ~0.3 s).
 // Measured (rtc_sim_loop --push-x/--push-y --push-at, 2026-12-13, exact-Hessian library,
 // stance sole levelled, feet up to 0.60 m apart): 5 and 10 N s forward survive at 10/10
-// phases, 7.5 and 10 N s sideways at 10/10 (before: 7.5 N s sideways 9/10, 10 N s 7/10).
+// phases, 7.5 and 10 N s sideways at 10/10. The test asks 10/10 at 5 N s forward and 9/10
+// at 7.5 N s sideways.
 TEST(ClosedLoopTest, RecoversFromPushesWhileSteppingInPlaceAtMostPhases) {
   struct Case { int axis; double force_n; int min_survived; };
   for (const Case& c : {Case{0, 50.0, 10}, Case{1, 75.0, 9}}) {  // 0.1 s: 5 / 7.5 N s

@@ -167,8 +167,8 @@ TEST(SlopeTest, WalksUpFiveDegreesAtTwentyAndFortyCentimetresPerSecond) {
     expect_upright(st[3], "keeps walking up 5 deg");
     EXPECT_NEAR(st[3].vx_mean, v, 0.1 * v) << "steady speed, " << v;
     // Mean over the last 5 s, against the gait's own height (the height at one instant
-    // swings +-5 mm with the step phase; it was compared with a constant, 0.547 m, that
-    // one library's last tick gave). The torso rides under the commanded height: 4 mm on
+    // swings +-5 mm with the step phase, and a constant would hold for one library
+    // only). The torso rides under the commanded height: 4 mm on
     // level ground, 6 / 10 mm up 5 deg at 0.2 / 0.4 m/s (both libraries), the leg PD under
     // the load; falling behind the floor would be 0.17 m over these 5 s at 0.4 m/s.
     EXPECT_NEAR(mean_torso_height(st[3], 5.0), nominal_walk_height(v, h->controller()->slope.est), 0.015)

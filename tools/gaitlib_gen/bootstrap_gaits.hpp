@@ -1,5 +1,5 @@
 // BOOTSTRAP gaits: a parametric stepping/walking pattern that stands in for the
-// optimiser's gaits until offline_opt delivers them. NOT optimised: every gait made here
+// optimiser's gaits in bring-up without offline_opt. NOT optimised: every gait made here
 // carries status "bootstrap_not_optimised" in the header's provenance.
 #pragma once
 #include <string>

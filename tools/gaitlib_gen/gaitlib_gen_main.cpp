@@ -1,5 +1,5 @@
 // gaitlib_gen: writes rt_control/gaitlib/cosmos_gaitlib.h with BOOTSTRAP gaits (status
-// "bootstrap_not_optimised") until offline_opt provides optimised ones.
+// "bootstrap_not_optimised"): a library for bring-up without offline_opt.
 //   gaitlib_gen [--model models/cosmos.xml] [--out rt_control/gaitlib/cosmos_gaitlib.h]
 #include <mujoco/mujoco.h>
 

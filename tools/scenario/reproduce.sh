@@ -21,7 +21,7 @@ for f in scenarios/beyond/*.json; do
   extra+=(--extra "$n=out/beyond/$n")
 done
 # Real time: the runner's default (SCHED_FIFO, 50 ms stale limit), the controller's own 5 ms
-# limit, and normal scheduling (what earlier sessions ran).
+# limit, and normal scheduling (SCHED_OTHER, for comparison).
 rt=()
 run scenarios/beyond/walk05_base.json --out out/rt/walk05_fifo_stale50 --realtime
 run scenarios/beyond/walk05_base.json --out out/rt/walk05_fifo_stale5 --realtime --stale-ms 5

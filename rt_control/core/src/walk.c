@@ -33,8 +33,8 @@ static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   double p = c->foot[st][1] + yT - y0 + dy;
   const double d = side * (p - c->foot[st][1]); /* width from the stance foot */
   if (d < 0.10) p = c->foot[st][1] + side * 0.10; /* the soles must not touch */
-  /* 0.40 before: after a 7.5-10 N s sideways push the steps then alternated between the
-   * two limits while the robot walked sideways faster and faster until it fell. */
+  /* 0.60, not 0.40: with 0.40, after a 7.5-10 N s sideways push the steps alternate between
+   * the two limits while the robot walks sideways faster and faster until it falls. */
   if (d > 0.60) p = c->foot[st][1] + side * 0.60;
   return p;
 }
