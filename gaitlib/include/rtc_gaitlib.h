@@ -16,6 +16,8 @@ int rtc_gaitlib_count(void);
 unsigned long rtc_gaitlib_bytes(void);
 /* Gait i, 0 <= i < rtc_gaitlib_count(); the gaits are contiguous from rtc_gait_at(0). */
 const rtc_gait *rtc_gait_at(int i);
+/* Provenance of gait i (name, solver status, iterations, violation). */
+const rtc_gait_provenance *rtc_gait_provenance_at(int i);
 
 #ifdef __cplusplus
 }

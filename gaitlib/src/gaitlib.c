@@ -8,3 +8,4 @@ unsigned long rtc_gaitlib_bytes(void) {
   return (unsigned long)(sizeof rtc_gaitlib_gaits + sizeof rtc_gaitlib_robot);
 }
 const rtc_gait *rtc_gait_at(int i) { return &rtc_gaitlib_gaits[i]; }
+const rtc_gait_provenance *rtc_gait_provenance_at(int i) { return &rtc_gaitlib_provenance[i]; }

@@ -21,3 +21,8 @@ target_include_directories(rtc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_compile_options(rtc_core PRIVATE ${_rtc_warn})
 target_link_libraries(rtc_core PUBLIC rtc_kin rtc_gaitlib)
 set_target_properties(rtc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The selection of rtc_gait_select as a command, for the scenario tools (opt_vs_sim.py).
+add_executable(rtc_gait_pick tools/rtc_gait_pick.c)
+target_link_libraries(rtc_gait_pick PRIVATE rtc_core)
+target_compile_options(rtc_gait_pick PRIVATE ${_rtc_warn})

@@ -11,7 +11,9 @@ void rtc_velest_params_default(rtc_velest_params *p) {
    * lands and rolls onto its toe before lift-off. So the leg measurement gets a 1.7 cm
    * std (not the encoders' ~0.1 mm), the foot slip noise is halved, and a foot counts as
    * in contact from 100 N to 60 N held for 5 ticks (standing load here: 133 N per foot).
-   * Together they cut the walking error 3x against the library defaults. */
+   * Together they cut the walking error 3x against the library defaults. The controller's
+   * touchdown test (measure.c, fz_touchdown 40 N, no debounce) is kept apart on purpose: it
+   * must end a step on the first loaded tick, where this one must wait until the foot holds. */
   p->fk_var = 3e-4;
   p->ekf.contact_noise = 0.01;
   p->contact.f_on = 100.0;

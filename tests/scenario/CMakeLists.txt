@@ -10,6 +10,7 @@ set(_out ${CMAKE_CURRENT_BINARY_DIR})
 
 add_test(NAME scenario.validation COMMAND ${_py} ${_t}/test_validation.py ${_runner} ${CMAKE_BINARY_DIR})
 set_tests_properties(scenario.validation PROPERTIES TIMEOUT 60)
+add_test(NAME scenario.gait_pick COMMAND ${_py} ${_t}/test_gait_pick.py ${COSMOS_SOURCE_DIR}/tools/scenario ${CMAKE_BINARY_DIR})
 
 # Runs of real processes. Each check has its own ports (7851-7869).
 function(scenario_check name check scen port timeout)

@@ -5,8 +5,8 @@ Over four steps of level walking at the scenario's top speed, puts three gaits s
 - the optimiser's 4-step solution at the nearest library speed
   (offline_opt/results/library/<level|slope>_<v>.json: nodes with q, qd, u, CoG, energy);
 - the gait the controller looks up (the compiled-in gaitlib/include/cosmos_gaitlib.h,
-  printed by build/gaitlib/gaitlib_dump, mixed between library speeds as
-  rtc_gait_lookup does, and mirrored for right stance as the controller does).
+  printed by build/gaitlib/gaitlib_dump, mixed with the gaits and weights the controller's
+  rtc_gait_select picks (build/rt_control/core/rtc_gait_pick), and mirrored for right stance as the controller does).
 It also measures the period of the simulated gait in steps (the paper finds two).
 """
 import glob
@@ -142,25 +142,33 @@ def header_gaits(build):
     return json.loads(r.stdout)
 
 
-def header_lookup(lib, v):
-    """The level gait at speed v as rtc_gait_lookup mixes it (linear between the two library
-    speeds around v, clamped at the ends). Returns a dict of numpy arrays."""
-    lv = sorted((g for g in lib["gaits"] if abs(g["slope"]) < 1e-9), key=lambda g: g["target_speed"])
-    if not lv:
-        raise GaitError("the gait library has no level gait")
-    i = 0
-    while i < len(lv) - 2 and v > lv[i + 1]["target_speed"]:
-        i += 1
+def header_pick(build, v, slope=0.0):
+    """The gaits and weights the controller's rtc_gait_select mixes at (v, slope), from
+    build/rt_control/core/rtc_gait_pick (the C selection itself, not a copy of it)."""
+    exe = os.path.join(build, "rt_control", "core", "rtc_gait_pick")
+    if not os.path.exists(exe):
+        raise GaitError(f"{exe} missing: build it (cmake --build {build} --target rtc_gait_pick)")
+    r = subprocess.run([exe, repr(float(v)), repr(float(slope))], capture_output=True, text=True,
+                       timeout=30)
+    if r.returncode != 0:
+        raise GaitError(f"rtc_gait_pick exit {r.returncode}: {r.stderr.strip()}")
+    return json.loads(r.stdout)
+
+
+def header_lookup(lib, v, build, slope=0.0):
+    """The gait at speed v as the controller mixes it: rtc_gait_select's gaits and weights
+    applied to the dumped library. Returns a dict of numpy arrays."""
+    pick = header_pick(build, v, slope)
+    by_name = {g["name"]: g for g in lib["gaits"]}
     keys = ("com_x", "com_z", "q", "qd", "tau", "step_time")
-    a = {k: np.array(lv[i][k], dtype=float) for k in keys}
-    w = 0.0
-    if len(lv) > 1:
-        v0, v1 = lv[i]["target_speed"], lv[i + 1]["target_speed"]
-        w = min(max((v - v0) / (v1 - v0), 0.0), 1.0)
-        b = {k: np.array(lv[i + 1][k], dtype=float) for k in keys}
-        a = {k: a[k] * (1 - w) + b[k] * w for k in keys}
-    a["mixed"] = [lv[i]["name"]] + ([lv[i + 1]["name"]] if w > 0 else [])
-    a["weight"] = w
+    a = None
+    for name, w in zip(pick["names"], pick["w"]):
+        if name not in by_name:
+            raise GaitError(f"rtc_gait_pick names gait '{name}', which gaitlib_dump does not list")
+        g = {k: np.array(by_name[name][k], dtype=float) * w for k in keys}
+        a = g if a is None else {k: a[k] + g[k] for k in keys}
+    a["mixed"] = list(pick["names"])
+    a["weight"] = pick["w"][1] if len(pick["w"]) > 1 else 0.0
     return a
 
 
@@ -294,7 +302,7 @@ def _add_optimiser(s, top, v, sim_sh, block, series):
 def _add_header(build, v, sim_sh, block, series):
     try:
         lib = header_gaits(build)
-        g = header_lookup(lib, v)
+        g = header_lookup(lib, v, build)
     except (OSError, ValueError, KeyError, GaitError, subprocess.TimeoutExpired) as e:
         block["controller_gait"] = {"status": f"unreadable: {e}"}
         return

@@ -52,6 +52,11 @@ void rtc_measure(rtc_controller *c, const rtc_sensors *s) {
   velocity(c, s);
   for (int l = 0; l < 2; ++l) {
     c->fz[l] = -s->ankle_force[l][2]; /* force on the foot from the shank: -z is load */
+    /* Touchdown for the gait clock: a plain threshold, so the step ends on the first tick
+     * the swing foot carries load. The estimator has its own detector (rtc_inekf_contact,
+     * set in rtc_velest.c: 100 N on, 60 N off, 5-tick debounce) for another question: is
+     * the foot loaded firmly enough to be a fixed point for the filter? Debouncing here
+     * would delay every stance switch by 5 ms; a foot at 40 N still slides. */
     c->contact[l] = c->fz[l] > c->p.fz_touchdown;
   }
   rtc_slope_update(c, s);
