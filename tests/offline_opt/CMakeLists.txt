@@ -1,11 +1,8 @@
 # offline_opt NLP tests: LGL and Hermite-Simpson, config errors, NLP/Ipopt scaffold, exact derivatives
 # (Ipopt's derivative checker), a reduced-size gait solve, and the CLI's bad input.
-if(NOT TARGET cosmos_opt_nlp)
-  return()
-endif()
 add_executable(test_offline_opt
   test_lgl.cpp test_transcription.cpp test_config.cpp test_nlp_ipopt.cpp test_gait_derivatives.cpp)
-target_link_libraries(test_offline_opt PRIVATE cosmos_opt_nlp GTest::gtest_main)
+target_link_libraries(test_offline_opt PRIVATE cosmos_opt_app GTest::gtest_main)
 target_compile_definitions(test_offline_opt PRIVATE
   COSMOS_SRC="${COSMOS_SOURCE_DIR}" COSMOS_OPT_MODEL="${COSMOS_MODEL_DIR}/cosmos_opt.xml")
 include(GoogleTest)
@@ -14,9 +11,15 @@ gtest_discover_tests(test_offline_opt DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30
 # Exact Hessian (eval_h). Own binary for a longer timeout: Ipopt's second-order checker
 # asks for the Hessian once per (variable, constraint) pair, ~1 min CPU even on 1 step.
 add_executable(test_offline_opt_hessian test_gait_hessian.cpp)
-target_link_libraries(test_offline_opt_hessian PRIVATE cosmos_opt_nlp GTest::gtest_main)
+target_link_libraries(test_offline_opt_hessian PRIVATE cosmos_opt_app GTest::gtest_main)
 target_compile_definitions(test_offline_opt_hessian PRIVATE COSMOS_OPT_MODEL="${COSMOS_MODEL_DIR}/cosmos_opt.xml")
 gtest_discover_tests(test_offline_opt_hessian DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# The command line: --help and -h print the usage and exit 0.
+foreach(flag --help -h)
+  add_test(NAME offline_opt_cli_help${flag} COMMAND offline_opt ${flag})
+  set_tests_properties(offline_opt_cli_help${flag} PROPERTIES PASS_REGULAR_EXPRESSION "usage: offline_opt")
+endforeach()
 
 # The command line: bad input gives one line on stderr and exit code 2.
 set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs)
@@ -56,18 +59,14 @@ set_tests_properties(offline_opt_cli_solves_small_step_hermite_simpson PROPERTIE
 
 # Regenerates one library gait from its stored solution and compares the export with the
 # stored solution and the committed header (tests/offline_opt/test_gaitlib_regen.cpp).
-if(TARGET cosmos_gaitlib_writer)
-  set(_nlp ${COSMOS_SOURCE_DIR}/offline_opt/nlp)
-  add_executable(test_gaitlib_regen test_gaitlib_regen.cpp ${_nlp}/run.cpp ${_nlp}/export.cpp)
-  target_link_libraries(test_gaitlib_regen PRIVATE cosmos_opt_nlp cosmos_gaitlib_writer rtc_gaitlib
-    GTest::gtest_main)
-  target_compile_definitions(test_gaitlib_regen PRIVATE COSMOS_SRC="${COSMOS_SOURCE_DIR}")
-  gtest_discover_tests(test_gaitlib_regen DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
-endif()
+add_executable(test_gaitlib_regen test_gaitlib_regen.cpp)
+target_link_libraries(test_gaitlib_regen PRIVATE cosmos_opt_app rtc_gaitlib GTest::gtest_main)
+target_compile_definitions(test_gaitlib_regen PRIVATE COSMOS_SRC="${COSMOS_SOURCE_DIR}")
+gtest_discover_tests(test_gaitlib_regen DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Benchmark (prints figures, not a test): exact vs L-BFGS Hessian, docs/benchmarks.md.
 add_executable(bench_hessian bench_hessian.cpp)
-target_link_libraries(bench_hessian PRIVATE cosmos_opt_nlp)
+target_link_libraries(bench_hessian PRIVATE cosmos_opt_app)
 # MUMPS call counter (LD_PRELOAD), for the factorizations-per-iteration figure.
 include(CheckIncludeFile)
 check_include_file(dmumps_c.h COSMOS_HAVE_DMUMPS_C_H)

@@ -25,6 +25,7 @@
 
 #include "config.hpp"
 #include "gait_problem.hpp"
+#include "robot.hpp"
 #include "ipopt_adapter.hpp"
 #include "solution.hpp"
 

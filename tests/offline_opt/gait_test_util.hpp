@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "gait_problem.hpp"
+#include "robot.hpp"
 
 namespace cosmos::opt::testutil {
 

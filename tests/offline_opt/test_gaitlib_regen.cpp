@@ -203,7 +203,7 @@ TEST(GaitlibRegenTest, CommittedHeaderIsWhatTheStoredLibraryExports) {
   ASSERT_FALSE(fresh.empty());
   // The options text names the config's own header_out: compare with the committed path.
   EXPECT_TRUE(fresh == without_created(src + "/rt_control/gaitlib/cosmos_gaitlib.h"))
-      << "regenerate: (cd offline_opt/configs && ../../build/offline_opt/nlp/offline_opt "
+      << "regenerate: (cd offline_opt/configs && ../../build/offline_opt/app/offline_opt "
          "library_from_results.json --out /tmp/lib)";
 }
 

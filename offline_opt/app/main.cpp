@@ -1,0 +1,112 @@
+// offline_opt CONFIG.json --out DIR
+// Solves the gaits of CONFIG (the paper's multi-step whole-body NLP on Ipopt) and
+// writes DIR/report.json plus one trajectory JSON per gait. Exit codes: 0 all gaits
+// converged (or --help); 1 a gait did not converge (named on stderr); 2 bad input.
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "export.hpp"
+#include "run.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: offline_opt CONFIG.json --out DIR\n"
+    "Solves the gaits of CONFIG.json (offline_opt/README.md lists every key) and writes\n"
+    "DIR/report.json and DIR/<gait>.json; with \"header_out\" in CONFIG also the gait-library\n"
+    "header. Exit codes: 0 every gait converged, 1 a gait did not converge, 2 bad input.\n";
+
+int usage(const char* why) {
+  std::fprintf(stderr, "offline_opt: %s\n%s", why, kUsage);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace cosmos::opt;
+  std::string cfg_path, out_dir;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+  }
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--out") && i + 1 < argc) {
+      out_dir = argv[++i];
+    } else if (argv[i][0] == '-') {
+      return usage((std::string("unknown option ") + argv[i]).c_str());
+    } else if (cfg_path.empty()) {
+      cfg_path = argv[i];
+    } else {
+      return usage("more than one config file given");
+    }
+  }
+  if (cfg_path.empty() || out_dir.empty()) return usage("CONFIG.json and --out DIR are required");
+  Config cfg;
+  std::string err;
+  if (!load_config(cfg_path, &cfg, &err)) {
+    std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
+    return 2;
+  }
+  // One BLAS thread, whatever `threads` says: OpenBLAS's threads spin while idle (up to a
+  // third of the CPU as system time), MUMPS's fronts here are too small to gain from
+  // them (cold 1 m/s: 12.7 vs 12.9 s wall), and one thread keeps every run bit-identical.
+  set_blas_threads(1);
+  if (!check_ipopt_options(cfg.ipopt_options, &err)) {
+    std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
+    return 2;
+  }
+  cosmos::dyn::RobotModel model;
+  RobotExtras ex;
+  if (!load_robot(cfg.model, &model, &ex, &err)) {
+    std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
+    return 2;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "offline_opt: cannot create %s: %s\n", out_dir.c_str(), ec.message().c_str());
+    return 2;
+  }
+  // Outputs are rewritten after every gait, so an interrupted sweep keeps its results.
+  auto write_outputs = [&](const std::vector<GaitOutcome>& so_far) {
+    if (!err.empty()) return;
+    err = write_file_atomic(out_dir + "/" + so_far.back().spec.name + ".json",
+                            trajectory_json(so_far.back()));
+    if (err.empty()) err = write_file_atomic(out_dir + "/report.json", report_json(cfg, so_far));
+  };
+  const std::vector<GaitOutcome> out = run_all(cfg, model, ex, write_outputs);
+  if (!err.empty()) {
+    std::fprintf(stderr, "offline_opt: %s\n", err.c_str());
+    return 2;
+  }
+  int failed = 0;
+  for (const auto& o : out)
+    if (!o.converged) {
+      std::fprintf(stderr, "offline_opt: gait '%s' did not converge (%s, max violation %.2e in %s)\n",
+                   o.spec.name.c_str(), o.result.status.c_str(), o.result.max_violation,
+                   o.result.worst_set.c_str());
+      ++failed;
+    }
+  std::fprintf(stderr, "offline_opt: %zu gaits, %d failed; report %s/report.json\n", out.size(),
+               failed, out_dir.c_str());
+  if (failed) {
+    if (!cfg.header_out.empty())
+      std::fprintf(stderr, "offline_opt: header %s NOT written (previous one left intact)\n",
+                   cfg.header_out.c_str());
+    return 1;
+  }
+  if (!cfg.header_out.empty()) {
+    err = export_header(cfg, model, ex, out);
+    if (!err.empty()) {
+      std::fprintf(stderr, "offline_opt: header export failed: %s\n", err.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "offline_opt: wrote %s\n", cfg.header_out.c_str());
+  }
+  return 0;
+}
