@@ -2,29 +2,22 @@
 """Merges the report.json of library runs (e.g. a sweep split into chains that ran in
 parallel) into one DIR/report.json in library.json order, and writes DIR/summary.md:
 one row per gait with the figures the issue asks for and the left/right step mismatch
-of scripts/step_symmetry.py.
+("mirror_asymmetry_m" of the reports, as scripts/step_symmetry.py prints it).
 
 usage: library_summary.py LIBRARY_CONFIG DIR REPORT.json [REPORT.json ...]"""
 import json
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import step_symmetry  # noqa: E402
-
 
 def gait_name(g):
     return ("slope" if g.get("slope_deg", 0) else "level") + "_%.2f" % g["speed_mps"]
 
 
-def mismatch(d, name):
-    with open(os.path.join(d, name + ".json")) as f:
-        nodes = json.load(f)["nodes"]
-    a, b = step_symmetry.rel_x(nodes, 1), step_symmetry.rel_x(nodes, 2)
-    return max(max(abs(p[0] - q[0]), abs(p[1] - q[1])) for p, q in zip(a, b))
-
-
 def main(argv):
+    if len(argv) >= 2 and argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return 0
     if len(argv) < 4:
         sys.stderr.write(__doc__)
         return 2
@@ -60,7 +53,7 @@ def main(argv):
             g["name"], g["status"], g["iterations"], g["solve_time_s"],
             g["max_constraint_violation"], g["target_speed_mps"], g["achieved_speed_mps"],
             ", ".join("%.2f" % e for e in g["energy_change_per_step_j"]),
-            ", ".join("%.3f" % t for t in g["step_times_s"]), mismatch(d, g["name"])))
+            ", ".join("%.3f" % t for t in g["step_times_s"]), g["mirror_asymmetry_m"]))
     with open(os.path.join(d, "summary.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

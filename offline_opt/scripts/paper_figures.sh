@@ -7,10 +7,14 @@
 # also installs the Debian packages) only if offline_opt is not there. About 40 s of
 # solving on two cores. Exit: 0 when every gait converged and every figure was written.
 set -euo pipefail
+if [ "${1:-}" = "-h" ] || [ "${1:-}" = "--help" ]; then
+  sed -n '2,8s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
+  exit 0
+fi
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${COSMOS_BUILD:-$top/build}"
 out="${1:-$top/out/paper_figures}"
-exe="$build/offline_opt/nlp/offline_opt"
+exe="$build/offline_opt/app/offline_opt"
 [ -x "$exe" ] || COSMOS_BUILD="$build" "$top/scripts/build.sh"
 mkdir -p "$out"
 "$exe" "$top/offline_opt/configs/level_1mps.json" --out "$out/level_1mps"

@@ -66,6 +66,9 @@ def main(dirs):
 
 
 if __name__ == "__main__":
+    if len(sys.argv) >= 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        sys.exit(0)
     if len(sys.argv) < 2:
         sys.stderr.write(__doc__)
         sys.exit(2)
