@@ -3,7 +3,6 @@
 // post-impact velocity.
 #include "gait_problem.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 

@@ -3,7 +3,6 @@
 // (nlp/lgl_defect.hpp) or with Hermite-Simpson (nlp/hs_defect.hpp).
 #include "gait_problem.hpp"
 
-
 #include "hs_defect.hpp"
 #include "lgl_defect.hpp"
 #include "terms.hpp"

@@ -2,7 +2,6 @@
 // step (set "dynamics"): the stance wrench λ acts at the stance sole.
 #include "gait_problem.hpp"
 
-
 #include <algorithm>
 
 #include "blocks.hpp"

@@ -3,7 +3,6 @@
 // the motion (start_of_motion.cpp) every step goes from v t_s behind to v t_s ahead.
 #include "gait_problem.hpp"
 
-
 #include "blocks.hpp"
 #include "terms.hpp"
 

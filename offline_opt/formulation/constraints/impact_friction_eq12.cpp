@@ -2,7 +2,6 @@
 // centre of pressure in the sole too (set "impact_friction").
 #include "gait_problem.hpp"
 
-
 #include <cmath>
 
 #include "terms.hpp"

@@ -3,7 +3,6 @@
 // q̇+ is the next step's q̇ at node 0.
 #include "gait_problem.hpp"
 
-
 #include "blocks.hpp"
 #include "terms.hpp"
 

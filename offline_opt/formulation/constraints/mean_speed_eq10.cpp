@@ -2,7 +2,6 @@
 // and lateral = 0 over the whole motion (set "mean_speed").
 #include "gait_problem.hpp"
 
-
 #include "terms.hpp"
 
 namespace cosmos::opt {

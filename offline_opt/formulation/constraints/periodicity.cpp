@@ -2,7 +2,6 @@
 // the state at step starts, every coordinate but x (set "periodicity").
 #include "gait_problem.hpp"
 
-
 #include "terms.hpp"
 
 namespace cosmos::opt {

@@ -2,7 +2,6 @@
 // this one ends (set "position_continuity").
 #include "gait_problem.hpp"
 
-
 #include "terms.hpp"
 
 namespace cosmos::opt {

@@ -3,7 +3,6 @@
 // "stability_criterion").
 #include "gait_problem.hpp"
 
-
 #include "blocks.hpp"
 #include "terms.hpp"
 

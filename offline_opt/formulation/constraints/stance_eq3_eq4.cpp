@@ -3,7 +3,6 @@
 // ("stance_velocity0") and J q̈ + J̇ q̇ = 0 at every node ("stance_acceleration").
 #include "gait_problem.hpp"
 
-
 #include "blocks.hpp"
 #include "terms.hpp"
 

@@ -3,7 +3,6 @@
 // pressure inside the sole box (set "stance_wrench"; README: deviation from the paper).
 #include "gait_problem.hpp"
 
-
 #include <cmath>
 
 #include "terms.hpp"

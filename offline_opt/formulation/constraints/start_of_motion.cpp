@@ -5,7 +5,6 @@
 // staggered 0.4 m apart.
 #include "gait_problem.hpp"
 
-
 #include <cmath>
 
 #include "blocks.hpp"

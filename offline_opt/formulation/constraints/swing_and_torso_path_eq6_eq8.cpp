@@ -4,7 +4,6 @@
 // pitch, is a variable bound (variables.cpp).
 #include "gait_problem.hpp"
 
-
 #include <cmath>
 
 #include "blocks.hpp"

@@ -2,7 +2,6 @@
 // tangential velocity and a non-positive normal one (set "touchdown").
 #include "gait_problem.hpp"
 
-
 #include "blocks.hpp"
 #include "terms.hpp"
 

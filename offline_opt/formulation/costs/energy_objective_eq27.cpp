@@ -4,7 +4,6 @@
 // "energy_reference").
 #include "gait_problem.hpp"
 
-
 #include <algorithm>
 
 #include "blocks.hpp"

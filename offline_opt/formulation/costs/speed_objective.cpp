@@ -2,7 +2,6 @@
 // target, summed with the quadrature weights (cost "speed_mse"), instead of eq. (27).
 #include "gait_problem.hpp"
 
-
 #include "costs/node_quadrature_cost.hpp"
 #include "terms.hpp"
 

@@ -2,7 +2,6 @@
 // energy objective alone leaves the torques' null space free): weight sum_s sum_k w_k |u_sk|^2.
 #include "gait_problem.hpp"
 
-
 #include "terms.hpp"
 
 namespace cosmos::opt {
