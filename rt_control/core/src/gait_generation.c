@@ -8,7 +8,7 @@
 /* The library holds families of gaits, one per ground slope, each in speed order (the
  * writer sorts by slope, then speed). Positions in every gait are in the optimiser's
  * world frame, relative to the stance sole: z vertical, x horizontal along the walk, so a
- * slope gait's swing foot already lands x * tan(slope) higher (offline_opt/nlp/export.cpp).
+ * slope gait's swing foot already lands x * tan(slope) higher (offline_opt/app/export.cpp).
  * Fills idx with the gaits of slope `slope` (to 1e-9 rad); returns their count, or -1 if
  * the family is unusable (speeds not strictly increasing, a step time not positive). */
 static int family(const rtc_gait *lib, int n, double slope, int idx[RTC_GAIT_MAX]) {
