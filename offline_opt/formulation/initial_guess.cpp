@@ -1,4 +1,4 @@
-// Physically sensible initial guess (a zero guess leaves Ipopt many more iterations: Drake's experience with Ipopt, and measured here):
+// Physically sensible initial guess (Drake found that a zero guess makes Ipopt look slow):
 // the torso moves at the target speed at a standing height, the stance sole stays
 // put, the swing sole travels on a raised cosine with clearance, legs by planar IK;
 // velocities and accelerations by the transcription's D (so the defects hold exactly),
