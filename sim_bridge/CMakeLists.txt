@@ -49,3 +49,5 @@ target_compile_definitions(sim_bench PRIVATE
   NULL_CMD_EXE="$<TARGET_FILE:null_cmd>")
 target_link_libraries(sim_bench PRIVATE sim_bridge_core)
 add_dependencies(sim_bench sim_bridge null_cmd)
+
+add_subdirectory(openloop)
