@@ -143,8 +143,9 @@ int main(int argc, char** argv) {
     std::printf("# %s, from node 0 of step %d (%s stance), step %.4f s, %d MuJoCo steps\n",
                 sol.name.c_str(), o.start_step, sol.steps[o.start_step].left_stance ? "left" : "right",
                 r.step_end_t, r.sim_steps);
-    std::printf("# t=0 mapping: CoG %.3g m, stance sole %.3g m, swing sole %.3g m from the optimiser's\n",
-                r.t0_com_err, r.t0_stance_err, r.t0_swing_err);
+    std::printf("# t=0 mapping: CoG %.3g m, stance sole %.3g m, swing sole %.3g m, CoG velocity %.3g m/s, "
+                "swing sole velocity %.3g m/s from the optimiser's\n",
+                r.t0_com_err, r.t0_stance_err, r.t0_swing_err, r.t0_vcom_err, r.t0_swing_vel_err);
     std::printf("%7s %4s %8s %7s %7s %7s %8s %8s %8s %8s %8s %8s %7s %7s\n", "t_ms", "step", "dCoG_mm",
                 "dx_mm", "dy_mm", "dz_mm", "pitch_d", "qrms_d", "slip_mm", "sink_mm", "rot_d", "swdz_mm",
                 "Fz_sim", "Fz_opt");
@@ -158,9 +159,9 @@ int main(int argc, char** argv) {
   const ol::Row& z = r.rows.back();
   auto ms = [](double t) { return t < 0 ? std::string("never") : std::to_string(int(std::lround(t * 1e3))) + "ms"; };
   std::printf("summary: %s step %d: CoG err 1cm at %s, 5cm at %s; at step end (%.0f ms) CoG %.1f mm, "
-              "pitch %.2f deg, q rms %.2f deg, slip %.1f mm, swing dz %.1f mm; at %.0f ms CoG %.1f mm\n",
+              "pitch %.2f deg, q rms %.2f deg, slip %.1f mm, foot rot %.2f deg, swing dz %.1f mm; at %.0f ms CoG %.1f mm\n",
               sol.name.c_str(), o.start_step, ms(r.t_1cm).c_str(), ms(r.t_5cm).c_str(),
-              r.step_end_t * 1e3, e.com_err * 1e3, e.pitch_err * deg, e.q_rms * deg, e.slip * 1e3,
+              r.step_end_t * 1e3, e.com_err * 1e3, e.pitch_err * deg, e.q_rms * deg, e.slip * 1e3, e.rot * deg,
               e.swing_dz * 1e3, z.t * 1e3, z.com_err * 1e3);
   return 0;
 }

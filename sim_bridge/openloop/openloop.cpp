@@ -95,8 +95,10 @@ bool load_solution(const std::string& path, Solution* out, std::string* err) {
         !jn.contains("t") || !jn["t"].is_number() || !read_array(jn, "q", &n.q) ||
         !read_array(jn, "qd", &n.qd) || !read_array(jn, "u", &n.u) ||
         !read_array(jn, "lambda", &n.lambda) || !read_array(jn, "com", &n.com) ||
-        !read_array(jn, "lsole", &n.lsole) || !read_array(jn, "rsole", &n.rsole))
-      return fail(err, path + ": a node lacks step, t, q[16], qd[16], u[10], lambda[6], com, lsole or rsole");
+        !read_array(jn, "lsole", &n.lsole) || !read_array(jn, "rsole", &n.rsole) ||
+        !read_array(jn, "vcom", &n.vcom) || !read_array(jn, "lsole_v", &n.lsole_v) ||
+        !read_array(jn, "rsole_v", &n.rsole_v))
+      return fail(err, path + ": a node lacks one of step, t, q, qd, u, lambda, com, vcom, lsole(_v), rsole(_v)");
     n.t = jn["t"].get<double>();
     const int k = jn["step"].get<int>();
     if (k != int(s.steps.size()) - 1) {
@@ -298,6 +300,12 @@ bool replay(const Solution& sol, const Options& o, Result* out, std::string* err
       r.t0_com_err = dist3(cs, n0.com.data());
       r.t0_stance_err = dist3(ps, (stance == 0 ? n0.lsole : n0.rsole).data());
       r.t0_swing_err = dist3(d->site_xpos + 3 * site_s[swing], (swing == 0 ? n0.lsole : n0.rsole).data());
+      // Velocities check the free joint's body-frame angular velocity as well.
+      mj_subtreeVel(m, d);
+      r.t0_vcom_err = dist3(d->subtree_linvel + 3 * torso_s, n0.vcom.data());
+      mjtNum v6[6];
+      mj_objectVelocity(m, d, mjOBJ_SITE, site_s[swing], v6, 0);
+      r.t0_swing_vel_err = dist3(v6 + 3, (swing == 0 ? n0.lsole_v : n0.rsole_v).data());
     }
     if (r.t_1cm < 0 && row.com_err >= 0.01) r.t_1cm = row.t;
     if (r.t_5cm < 0 && row.com_err >= 0.05) r.t_5cm = row.t;

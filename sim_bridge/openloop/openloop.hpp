@@ -19,7 +19,8 @@ struct Node {
   std::array<double, kNq> q{}, qd{};
   std::array<double, kNu> u{};
   std::array<double, 6> lambda{};  // stance wrench at the stance sole: force, moment (world)
-  std::array<double, 3> com{}, lsole{}, rsole{};
+  std::array<double, 3> com{}, lsole{}, rsole{};  // m
+  std::array<double, 3> vcom{}, lsole_v{}, rsole_v{};  // m/s
 };
 
 struct Step {
@@ -103,6 +104,7 @@ struct Result {
   double t0_com_err = 0;     // sim CoG at t=0 vs the JSON's node-0 CoG, m (mapping check)
   double t0_stance_err = 0;  // sim stance sole at t=0 vs the JSON's, m
   double t0_swing_err = 0;   // sim swing sole at t=0 vs the JSON's, m
+  double t0_vcom_err = 0, t0_swing_vel_err = 0;  // the same for velocities, m/s
   double t_1cm = -1, t_5cm = -1;  // first time the CoG error reaches 1 / 5 cm (-1: never)
   double step_end_t = 0;          // duration of the first replayed step, s
   Row at_step_end;                // the row nearest the first step's end

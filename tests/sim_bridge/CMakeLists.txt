@@ -29,3 +29,11 @@ gtest_discover_tests(test_sim_can_motors TEST_PREFIX "sim_bridge.")
 gtest_discover_tests(test_bridge_run TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 300)
 gtest_discover_tests(test_bridge_bad_input TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 120)
 gtest_discover_tests(test_bridge_video TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 300)
+
+add_executable(test_openloop test_openloop.cpp)
+target_compile_definitions(test_openloop PRIVATE
+  COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}" COSMOS_SOURCE_DIR="${COSMOS_SOURCE_DIR}"
+  OPENLOOP_EXE="$<TARGET_FILE:openloop_replay>")
+target_link_libraries(test_openloop PRIVATE sim_openloop GTest::gtest_main)
+add_dependencies(test_openloop openloop_replay)
+gtest_discover_tests(test_openloop TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 60)
