@@ -33,6 +33,8 @@ const char* const kUsage =
     "  --friction MU       sliding friction of every geom\n"
     "  --armature A        armature of every leg joint (the optimiser uses the model's)\n"
     "  --damping B         damping of every leg joint\n"
+    "  --sole-scale K      sole boxes K times longer and wider (the optimiser's CoP bound\n"
+    "                      then lies inside MuJoCo's sole)\n"
     "  --wrench            contact off; the optimiser's stance wrench pushes the stance foot\n"
     "  --summary           print only the summary line\n"
     "Exit: 0 done, 2 bad input.\n";
@@ -124,6 +126,8 @@ int main(int argc, char** argv) {
       o.friction = x;
     } else if (a == "--armature" && parse_num(v, &x) && x >= 0) {
       o.armature = x;
+    } else if (a == "--sole-scale" && parse_num(v, &x) && x > 0.1 && x < 10) {
+      o.sole_scale = x;
     } else if (a == "--damping" && parse_num(v, &x) && x >= 0) {
       o.damping = x;
     } else {

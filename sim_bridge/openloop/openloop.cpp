@@ -230,6 +230,14 @@ bool replay(const Solution& sol, const Options& o, Result* out, std::string* err
     if (o.damping >= 0) m->dof_damping[m->jnt_dofadr[j]] = o.damping;
   }
   if (o.wrench) m->opt.disableflags |= mjDSBL_CONTACT;
+  if (o.sole_scale > 0)
+    for (const char* name : {"l_sole", "r_sole"}) {
+      const int g = mj_name2id(m, mjOBJ_GEOM, name);
+      if (g < 0 || m->geom_type[g] != mjGEOM_BOX) return fail(err, "--sole-scale: no box geom " + std::string(name));
+      m->geom_size[3 * g] *= o.sole_scale;
+      m->geom_size[3 * g + 1] *= o.sole_scale;
+      m->geom_rbound[g] = mju_norm3(m->geom_size + 3 * g);  // broadphase bound of a box
+    }
 
   int act[kNu];
   for (int a = 0; a < kNu; ++a) {

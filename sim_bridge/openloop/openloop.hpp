@@ -81,6 +81,7 @@ struct Options {
   double friction = -1;                // sliding friction of every geom
   double armature = -1, damping = -1;  // every leg joint
   int noslip = -1;
+  double sole_scale = -1;  // sole boxes' length and width times this (CoP margin test)
   // Contact off; the optimiser's stance wrench is applied to the stance foot instead, so
   // the remaining drift is the integrator's and the model's, not the contact's.
   bool wrench = false;
