@@ -143,6 +143,9 @@ int main(int argc, char** argv) {
   if (!ol::replay(sol, o, &r, &err)) return bad(err);
 
   const double deg = 180 / M_PI;
+  if (r.t0_stance_tilt > 0.5 / deg)  // the simulator's floor is level
+    std::fprintf(stderr, "openloop_replay: warning: the stance sole is %.1f deg from level at t=0: "
+                 "a slope gait, replayed on MuJoCo's level floor\n", r.t0_stance_tilt * deg);
   if (!summary_only) {
     std::printf("# %s, from node 0 of step %d (%s stance), step %.4f s, %d MuJoCo steps\n",
                 sol.name.c_str(), o.start_step, sol.steps[o.start_step].left_stance ? "left" : "right",

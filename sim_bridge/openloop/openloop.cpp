@@ -308,6 +308,7 @@ bool replay(const Solution& sol, const Options& o, Result* out, std::string* err
       r.t0_com_err = dist3(cs, n0.com.data());
       r.t0_stance_err = dist3(ps, (stance == 0 ? n0.lsole : n0.rsole).data());
       r.t0_swing_err = dist3(d->site_xpos + 3 * site_s[swing], (swing == 0 ? n0.lsole : n0.rsole).data());
+      r.t0_stance_tilt = std::acos(std::clamp(d->site_xmat[9 * site_s[stance] + 8], -1.0, 1.0));
       // Velocities check the free joint's body-frame angular velocity as well.
       mj_subtreeVel(m, d);
       r.t0_vcom_err = dist3(d->subtree_linvel + 3 * torso_s, n0.vcom.data());

@@ -106,6 +106,7 @@ struct Result {
   double t0_stance_err = 0;  // sim stance sole at t=0 vs the JSON's, m
   double t0_swing_err = 0;   // sim swing sole at t=0 vs the JSON's, m
   double t0_vcom_err = 0, t0_swing_vel_err = 0;  // the same for velocities, m/s
+  double t0_stance_tilt = 0;  // stance sole's tilt from level at t=0, rad (slope gaits)
   double t_1cm = -1, t_5cm = -1;  // first time the CoG error reaches 1 / 5 cm (-1: never)
   double step_end_t = 0;          // duration of the first replayed step, s
   Row at_step_end;                // the row nearest the first step's end
