@@ -53,3 +53,5 @@ add_dependencies(sim_bench sim_bridge null_cmd)
 # The controller and MuJoCo in one process, stepped together (no LCM): the harness of the
 # closed-loop tests and the rtc_sim_loop tuning tool.
 add_subdirectory(inproc)
+# An optimised step played open loop in MuJoCo: how far the two models disagree.
+add_subdirectory(openloop)
