@@ -148,7 +148,7 @@ TEST(GaitlibRegenTest, RegeneratedGaitMatchesTheStoredSolutionExport) {
 
 TEST(GaitlibRegenTest, RegeneratedGaitMatchesTheCommittedHeader) {
   if (std::strncmp(RTC_GAITLIB_GENERATOR, "offline_opt", 11) != 0)
-    GTEST_SKIP() << "SKIPPED: the committed rt_control/gaitlib/cosmos_gaitlib.h holds "
+    GTEST_SKIP() << "SKIPPED: the committed gaitlib/include/cosmos_gaitlib.h holds "
                  << RTC_GAITLIB_GENERATOR << ", not optimised gaits: nothing to compare";
   int idx = -1;
   for (int i = 0; i < RTC_GAIT_COUNT; ++i)
@@ -202,7 +202,7 @@ TEST(GaitlibRegenTest, CommittedHeaderIsWhatTheStoredLibraryExports) {
   const std::string fresh = without_created(cfg.header_out);
   ASSERT_FALSE(fresh.empty());
   // The options text names the config's own header_out: compare with the committed path.
-  EXPECT_TRUE(fresh == without_created(src + "/rt_control/gaitlib/cosmos_gaitlib.h"))
+  EXPECT_TRUE(fresh == without_created(src + "/gaitlib/include/cosmos_gaitlib.h"))
       << "regenerate: (cd offline_opt/configs && ../../build/offline_opt/app/offline_opt "
          "library_from_results.json --out /tmp/lib)";
 }

@@ -103,16 +103,21 @@ def _gait(name, v, knee_l, knee_r, step_time=0.4):
 
 
 class ControllerGaitTest(unittest.TestCase):
-    def test_lookup_mixes_the_two_speeds_around_v_and_clamps_outside(self):
+    def test_lookup_mixes_the_picked_gaits_by_their_weights(self):
+        # The selection itself is rtc_gait_select's (C, tests/rt_control GaitSelectTest and
+        # tests/scenario/test_gait_pick.py); here only the mix of a given pick.
         lib = {"gaits": [_gait("a", 0.0, 1.0, 2.0), _gait("b", 0.4, 3.0, 4.0, 0.3)]}
-        g = opt_vs_sim.header_lookup(lib, 0.1)
+        pick = {"names": ["a", "b"], "w": [0.75, 0.25]}
+        g = opt_vs_sim.header_lookup(lib, 0.1, None, pick=pick)
         self.assertAlmostEqual(g["weight"], 0.25)
         self.assertAlmostEqual(g["qd"][0, opt_vs_sim.L_KNEE], 1.5)
         self.assertAlmostEqual(float(g["step_time"]), 0.375)
-        self.assertAlmostEqual(opt_vs_sim.header_lookup(lib, 0.9)["qd"][0, opt_vs_sim.L_KNEE], 3.0)
+        with self.assertRaises(opt_vs_sim.GaitError):
+            opt_vs_sim.header_lookup(lib, 0.1, None, pick={"names": ["c"], "w": [1.0]})
 
     def test_right_stance_steps_show_the_swing_knee_as_the_left_knee(self):
-        g = opt_vs_sim.header_lookup({"gaits": [_gait("a", 0.0, 1.0, 2.0)]}, 0.0)
+        g = opt_vs_sim.header_lookup({"gaits": [_gait("a", 0.0, 1.0, 2.0)]}, 0.0, None,
+                                     pick={"names": ["a"], "w": [1.0]})
         h = opt_vs_sim.header_series(g, 4)
         self.assertEqual(list(h["knee_qd"][h["step"] == 0][:1]), [1.0])
         self.assertEqual(list(h["knee_qd"][h["step"] == 1][:1]), [2.0])

@@ -155,10 +155,11 @@ def header_pick(build, v, slope=0.0):
     return json.loads(r.stdout)
 
 
-def header_lookup(lib, v, build, slope=0.0):
+def header_lookup(lib, v, build, slope=0.0, pick=None):
     """The gait at speed v as the controller mixes it: rtc_gait_select's gaits and weights
-    applied to the dumped library. Returns a dict of numpy arrays."""
-    pick = header_pick(build, v, slope)
+    (header_pick, or `pick` when given) applied to the dumped library. Returns a dict of
+    numpy arrays."""
+    pick = pick or header_pick(build, v, slope)
     by_name = {g["name"]: g for g in lib["gaits"]}
     keys = ("com_x", "com_z", "q", "qd", "tau", "step_time")
     a = None
