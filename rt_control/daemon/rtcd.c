@@ -150,9 +150,13 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   if (prime_receive_pool(d, err, errlen) != 0) return -1;
   /* Lockstep: the motors' peer (sim_bridge) answers after stepping, so wait for it. */
   snprintf(d->ch_mot, sizeof d->ch_mot, "%sMOTOR_STATUS", cfg->prefix);
-  return rtcd_motors_init(&d->mot, cfg->motor_backend, cfg->can,
-                          cfg->can_ops ? cfg->can_ops : &rtc_can_socketcan_ops, cfg->can_ctx,
-                          cfg->lockstep ? 500 : 0, err, errlen);
+  if (rtcd_motors_init(&d->mot, cfg->motor_backend, cfg->can,
+                       cfg->can_ops ? cfg->can_ops : &rtc_can_socketcan_ops, cfg->can_ctx,
+                       cfg->lockstep ? 500 : 0, err, errlen) != 0)
+    return -1;
+  /* CAN safe state: the motors that still answer get the controller's own damping gain. */
+  d->mot.drv.cfg.damp_kd = d->ctl.p.kd_damp;
+  return 0;
 }
 
 void rtcd_destroy(rtcd *d) {

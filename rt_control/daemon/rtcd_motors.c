@@ -110,8 +110,13 @@ void rtcd_motors_read(rtcd_motors *m, rtc_sensors *s) {
   }
 }
 
-static void zero_output(rtc_output *out) {
-  for (int j = 0; j < RTC_NJ; ++j) out->tau_ff[j] = out->kp[j] = out->kd[j] = out->qd_des[j] = 0;
+/* What the motors got: the safe state's damping, or zero (commanded off; or no fault
+ * but not ready: zero torque). */
+static void mirror_output(const rtc_can *drv, uint32_t faults, rtc_output *out) {
+  for (int j = 0; j < RTC_NJ; ++j) {
+    out->tau_ff[j] = out->kp[j] = out->qd_des[j] = 0;
+    out->kd[j] = faults && !rtc_can_motor_lost(drv, j) ? drv->cfg.damp_kd : 0;
+  }
 }
 
 uint32_t rtcd_motors_write(rtcd_motors *m, rtc_output *out, int ready) {
@@ -122,7 +127,7 @@ uint32_t rtcd_motors_write(rtcd_motors *m, rtc_output *out, int ready) {
   else
     m->faults = rtc_can_tick(&m->drv, zeros, NULL, NULL, NULL, NULL, m->meas);
   if (m->faults || !ready) {
-    zero_output(out);
+    mirror_output(&m->drv, m->faults, out);
     m->zero_ticks++;
   }
   return m->faults;

@@ -10,8 +10,10 @@
  * Motor table: joint i (docs/CONVENTIONS.md order) is motor id i + 1, actuator type
  * "cosmos", spread over the interfaces in order, as evenly as possible (10 motors on
  * 4 buses: 3, 3, 2, 2). The driver's bus-load check refuses more than 3 per 1 Mbit/s
- * bus at 1 kHz. Any latched CAN fault sends zero torque to every motor (rtc_can) and
- * the daemon's output mirrors that. Allocation-free after rtcd_motors_init. */
+ * bus at 1 kHz. Any latched CAN fault sends the driver's safe state (rtc_can): every
+ * motor that still answers is damped (kp 0, kd = the controller's kd_damp, tau_ff 0),
+ * every lost one (no reply, driver error, its bus lost) is commanded off (FD); the
+ * daemon's output mirrors that. Allocation-free after rtcd_motors_init. */
 #ifndef RTCD_MOTORS_H
 #define RTCD_MOTORS_H
 #include <stdint.h>
@@ -28,7 +30,7 @@ typedef struct {
   rtc_can drv;               /* CAN only */
   rtc_can_meas meas[RTC_NJ]; /* after the last write */
   uint32_t faults;           /* driver faults latched at the last write (RTC_CAN_FAULT_*) */
-  int64_t zero_ticks;        /* ticks sent as zero torque (fault, or motors not ready) */
+  int64_t zero_ticks;        /* ticks sent as the safe state (fault) or zero torque (not ready) */
   int wait_ms;               /* read: wait up to this long for outstanding replies */
 } rtcd_motors;
 
@@ -47,9 +49,10 @@ int rtcd_motors_ready(const rtcd_motors *m);
 /* CAN: drains the replies (waiting up to wait_ms for outstanding ones) and writes
  * each motor's latest q (rad), qd (rad/s), tau (N·m) into s. LCM: nothing. */
 void rtcd_motors_read(rtcd_motors *m, rtc_sensors *s);
-/* CAN: sends out (or zero torque if !ready) to every motor; on a latched fault
- * zeroes out's tau_ff/kp/kd/qd_des to mirror what the motors got. Returns the
- * latched driver faults. LCM: 0. */
+/* CAN: sends out (or zero torque if !ready) to every motor; on a latched fault out
+ * mirrors what the motors got: damped ones tau_ff 0, kp 0, kd damp_kd, qd_des 0; lost
+ * ones (commanded off) all 0. Not ready and no fault: all 0. Returns the latched driver
+ * faults. LCM: 0. */
 uint32_t rtcd_motors_write(rtcd_motors *m, rtc_output *out, int ready);
 /* Fills a MOTOR_STATUS message. fault[i] = motor i's RTC_CAN_MFAULT_* bits | the
  * driver's RTC_CAN_FAULT_* bits << 8. */

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <linux/can/error.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -61,6 +62,34 @@ class RtcCanTest : public ::testing::TestWithParam<bool> {
     uint8_t z[8];
     mitcan_pack_zero_torque(mitcan_range_get(cfg.motor[i].type), z);
     return f.can_dlc == 8 && std::memcmp(f.data, z, 8) == 0;
+  }
+  // The safe state's damping command: kp 0, kd = cfg.damp_kd, tau_ff 0, v_des 0
+  // (each within half an LSB), not a special frame.
+  bool IsDamping(const can_frame &f, int i) {
+    const mitcan_range *r = mitcan_range_get(cfg.motor[i].type);
+    mitcan_cmd c;
+    if (f.can_dlc != 8 || mitcan_special_kind(f.data, 8) != MITCAN_SPECIAL_NONE ||
+        mitcan_unpack_cmd(r, f.data, 8, &c) != 0)
+      return false;
+    const double lsb_kd = (r->kd_max - r->kd_min) / 4095.0, lsb_t = (r->t_max - r->t_min) / 4095.0,
+                 lsb_v = (r->v_max - r->v_min) / 4095.0;
+    return c.kp == 0.0 && std::fabs(c.kd - cfg.damp_kd) <= 0.5 * lsb_kd &&
+           std::fabs(c.t) <= 0.5 * lsb_t && std::fabs(c.v) <= 0.5 * lsb_v;
+  }
+  // Commanded off: the exit-motor-mode frame (FD).
+  static bool IsOff(const can_frame &f) {
+    return f.can_dlc == 8 && mitcan_special_kind(f.data, 8) == MITCAN_SPECIAL_EXIT;
+  }
+  // Every motor in `off` gets FD, every other one the damping command.
+  void ExpectSafeState(const std::vector<int> &off) {
+    for (int i = 0; i < 10; ++i) {
+      const bool want_off = std::find(off.begin(), off.end(), i) != off.end();
+      const can_frame f = LastTx(i);
+      EXPECT_EQ(rtc_can_motor_lost(&d, i), want_off ? 1 : 0) << i;
+      if (want_off) EXPECT_TRUE(IsOff(f)) << "motor " << i << " should be commanded off";
+      else EXPECT_TRUE(IsDamping(f, i)) << "motor " << i << " should be damped";
+      EXPECT_FALSE(IsZeroTorque(f, i)) << i;
+    }
   }
 
   rtc_can_cfg cfg;
@@ -195,7 +224,7 @@ TEST_P(RtcCanTest, MatchesRepliesToMotorsById) {
   EXPECT_EQ(rtc_can_outstanding(&d), 10u);  // the last tick's replies are due
 }
 
-TEST_P(RtcCanTest, MissingReplyLatchesFaultWithinThreeTicksAndZeroesAllTorques) {
+TEST_P(RtcCanTest, MissingReplyLatchesFaultWithinThreeTicksDampsOthersAndSwitchesItOff) {
   Enable();
   for (int k = 0; k < 5; ++k) ASSERT_EQ(Tick(), 0u);
   bus.silent.insert(5);  // motor index 4 stops answering from this command on
@@ -211,9 +240,15 @@ TEST_P(RtcCanTest, MissingReplyLatchesFaultWithinThreeTicksAndZeroesAllTorques) 
   EXPECT_EQ(d.motor[4].st.fault_unanswered_tick, first_unanswered);
   EXPECT_EQ(meas[4].faults, static_cast<uint32_t>(RTC_CAN_MFAULT_NO_REPLY));
   EXPECT_EQ(meas[3].faults, 0u);
-  for (int i = 0; i < 10; ++i) EXPECT_TRUE(IsZeroTorque(LastTx(i), i)) << i;
-  Tick();  // stays latched
-  for (int i = 0; i < 10; ++i) EXPECT_TRUE(IsZeroTorque(LastTx(i), i)) << i;
+  ExpectSafeState({4});
+  const size_t sent = bus.buses[1].tx.size();
+  Tick();  // stays latched: the silent motor keeps getting FD, the others damping
+  ExpectSafeState({4});
+  EXPECT_EQ(bus.buses[1].tx.size(), sent + 3);
+  bus.silent.clear();  // it answers again: still latched until a deliberate reset
+  Tick();
+  Tick();
+  ExpectSafeState({4});
 }
 
 TEST_P(RtcCanTest, ToleratesOneLateReplyBelowTheMissLimit) {
@@ -249,7 +284,8 @@ TEST_P(RtcCanTest, BusOffErrorFramePutsDriverInSafeState) {
   EXPECT_TRUE(f & RTC_CAN_FAULT_BUS_OFF);
   EXPECT_EQ(d.bus[2].st.err_frames, 1u);
   EXPECT_TRUE(d.bus[2].st.err_classes & CAN_ERR_BUSOFF);
-  for (int i = 0; i < 10; ++i) EXPECT_TRUE(IsZeroTorque(LastTx(i), i)) << i;
+  EXPECT_EQ(d.bus[2].faults, static_cast<uint32_t>(RTC_CAN_FAULT_BUS_OFF));
+  ExpectSafeState({6, 7});  // bus 2 is lost: its motors off, the rest damped
 }
 
 TEST_P(RtcCanTest, ControllerWarningWarnsButPassiveStateFaults) {
@@ -304,7 +340,24 @@ TEST_P(RtcCanTest, NonFiniteTorqueLatchesBadInputAndZeroesAll) {
   tau[6] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(Tick(), static_cast<uint32_t>(RTC_CAN_FAULT_BAD_INPUT));
   EXPECT_EQ(d.motor[6].st.faults, static_cast<uint32_t>(RTC_CAN_MFAULT_BAD_INPUT));
-  for (int i = 0; i < 10; ++i) EXPECT_TRUE(IsZeroTorque(LastTx(i), i)) << i;
+  ExpectSafeState({});  // every motor still answers: all damped
+}
+
+TEST_P(RtcCanTest, SafeStateUsesTheConfiguredDampingGain) {
+  rtc_can_close(&d);
+  cfg.damp_kd = 4.5;
+  bus = FakeBus();
+  ASSERT_EQ(rtc_can_init(&d, &cfg, GetParam() ? &kFakeOpsBatched : &kFakeOps, &bus, msg, sizeof msg),
+            RTC_CAN_OK) << msg;
+  Enable();
+  Tick();
+  bus.silent.insert(1);
+  for (int k = 0; k < 5; ++k) Tick();
+  ExpectSafeState({0});
+  cfg.damp_kd = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(rtc_can_check_config(&cfg, msg, sizeof msg), RTC_CAN_EINVAL);
+  cfg.damp_kd = -1;
+  EXPECT_EQ(rtc_can_check_config(&cfg, msg, sizeof msg), RTC_CAN_EINVAL);
 }
 
 TEST_P(RtcCanTest, ResetClearsLatchedFaults) {
@@ -312,9 +365,16 @@ TEST_P(RtcCanTest, ResetClearsLatchedFaults) {
   bus.buses[0].rx.push_back(FakeBus::Frame(CAN_ERR_FLAG | CAN_ERR_BUSOFF, {0, 0, 0, 0, 0, 0, 0, 0}));
   EXPECT_NE(Tick(), 0u);
   EXPECT_NE(Tick(), 0u);
+  ExpectSafeState({0, 1, 2});
   rtc_can_reset_faults(&d);
+  // Motors 0..2 were commanded off: the deliberate reset re-enables (FC) first.
+  EXPECT_EQ(Tick(), 0u);
+  for (int i = 0; i < 10; ++i)
+    EXPECT_EQ(mitcan_special_kind(LastTx(i).data, 8), MITCAN_SPECIAL_ENTER) << i;
   EXPECT_EQ(Tick(), 0u);
   EXPECT_FALSE(IsZeroTorque(LastTx(0), 0));
+  EXPECT_FALSE(IsDamping(LastTx(0), 0));
+  EXPECT_FALSE(IsOff(LastTx(0)));
 }
 
 TEST_P(RtcCanTest, MotorErrorCodeInReplyLatchesFault) {
@@ -330,6 +390,7 @@ TEST_P(RtcCanTest, MotorErrorCodeInReplyLatchesFault) {
   Tick();
   EXPECT_EQ(Tick(), static_cast<uint32_t>(RTC_CAN_FAULT_MOTOR_ERROR));
   EXPECT_EQ(meas[0].error, MITCAN_ERR_OVER_TEMP);
+  ExpectSafeState({0, 1, 2, 3, 4, 5, 6, 7, 8, 9});  // every driver reported the error
 }
 
 TEST_P(RtcCanTest, CountsKernelDropsAndSendFailures) {
@@ -343,12 +404,16 @@ TEST_P(RtcCanTest, CountsKernelDropsAndSendFailures) {
   EXPECT_TRUE(d.warns & RTC_CAN_WARN_TX_FULL);
   bus.buses[2].send_error = -ENETDOWN;
   EXPECT_TRUE(Tick() & RTC_CAN_FAULT_SEND);
+  bus.buses[2].send_error = 0;
+  Tick();
+  ExpectSafeState({6, 7});  // the bus that failed a write counts as lost
 }
 
 TEST_P(RtcCanTest, RecvErrorLatchesFault) {
   Enable();
   bus.buses[0].rx_errors.push_back(-ENETDOWN);
   EXPECT_TRUE(Tick() & RTC_CAN_FAULT_RECV);
+  ExpectSafeState({0, 1, 2});
 }
 
 TEST_P(RtcCanTest, ZeroIsRefusedWhileEnabledAndSentWhenDisabled) {

@@ -1,11 +1,15 @@
 // The daemon's motor backend (--motors lcm|can) on the host: the motor table, backend
-// selection, joint state from the motors' replies, and a CAN fault -> zero torque to
-// every motor. The CAN side is the driver's fake bus (tests/can/fake_bus.h): the host
-// kernel has no AF_CAN (real sockets fail with EAFNOSUPPORT); the VM test uses real vcan.
+// selection, joint state from the motors' replies, and a CAN fault -> the safe state (the
+// lost motor commanded off, every other one damped). The CAN side is the driver's fake bus
+// (tests/can/fake_bus.h): the host kernel has no AF_CAN (real sockets fail with
+// EAFNOSUPPORT); the VM test uses real vcan.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <map>
+#include <set>
+#include <utility>
 
 #include <linux/can/error.h>
 
@@ -111,6 +115,28 @@ class DaemonCanTest : public ::testing::Test {
     }
     return zero;
   }
+  // The safe state in the last frame of every motor: commanded off (FD) or damped (kp 0,
+  // kd = the controller's kd_damp, tau_ff 0). Returns {off, damped}; *off_ids the ids off.
+  std::pair<int, int> SafeStateOfLastFrames(std::set<int>* off_ids) {
+    int off = 0, damped = 0;
+    const double lsb_kd = (bus_.range->kd_max - bus_.range->kd_min) / 4095.0;
+    for (const auto& b : bus_.buses) {
+      std::map<int, can_frame> last;
+      for (const auto& f : b.tx) last[f.can_id] = f;
+      for (const auto& kv : last) {
+        mitcan_cmd cmd;
+        if (mitcan_special_kind(kv.second.data, kv.second.can_dlc) == MITCAN_SPECIAL_EXIT) {
+          ++off;
+          off_ids->insert(kv.first);
+          continue;
+        }
+        mitcan_unpack_cmd(bus_.range, kv.second.data, kv.second.can_dlc, &cmd);
+        if (std::fabs(cmd.t) < 0.2 && cmd.kp == 0 && std::fabs(cmd.kd - d.ctl.p.kd_damp) <= lsb_kd)
+          ++damped;
+      }
+    }
+    return {off, damped};
+  }
   const char* url_ = "udpm://239.255.76.67:7794?ttl=0";  // rt_control tests: 7750-7799
   static rtcd d;
   bool inited_ = false;
@@ -154,7 +180,7 @@ TEST_F(DaemonCanTest, CanBackendSendsFramesUsesTheRepliesAndPublishesNoCmd) {
   EXPECT_LT(CountZeroTorqueLastCommands(), 10);
 }
 
-TEST_F(DaemonCanTest, SilentMotorLatchesWithinThreeTicksAndZeroesEveryTorque) {
+TEST_F(DaemonCanTest, SilentMotorLatchesWithinThreeTicksIsSwitchedOffAndTheOthersDamped) {
   Init(RTCD_MOTORS_CAN);
   for (int k = 0; k < 20; ++k) Tick(k);
   ASSERT_EQ(d.mot.faults, 0u);
@@ -164,10 +190,14 @@ TEST_F(DaemonCanTest, SilentMotorLatchesWithinThreeTicksAndZeroesEveryTorque) {
   EXPECT_LE(k - 20, 4);  // silent from tick 20: the reply due at 21..23 is missing
   EXPECT_TRUE(d.mot.faults & RTC_CAN_FAULT_NO_REPLY);
   for (int i = 0; i < 3; ++i) Tick(k++);
-  EXPECT_EQ(CountZeroTorqueLastCommands(), 10);
-  for (int j = 0; j < RTC_NJ; ++j) {
+  std::set<int> off;
+  EXPECT_EQ(SafeStateOfLastFrames(&off), std::make_pair(1, 9));  // not limp: nine damped
+  EXPECT_EQ(off, std::set<int>{4});
+  EXPECT_EQ(CountZeroTorqueLastCommands(), 0);
+  for (int j = 0; j < RTC_NJ; ++j) {  // the output mirrors it
     EXPECT_EQ(d.out.tau_ff[j], 0.0);
     EXPECT_EQ(d.out.kp[j], 0.0);
+    EXPECT_EQ(d.out.kd[j], j == 3 ? 0.0 : d.ctl.p.kd_damp) << j;
   }
   cosmos_motor_status_t s;
   rtcd_motors_status(&d.mot, 0, &s);
@@ -191,7 +221,7 @@ TEST_F(DaemonCanTest, ResetRequestClearsTheCanFaultOnceTheMotorAnswersAgain) {
   EXPECT_EQ(d.mot.faults, 0u);
 }
 
-TEST_F(DaemonCanTest, BusOffErrorFrameZeroesEveryTorque) {
+TEST_F(DaemonCanTest, BusOffErrorFrameSwitchesThatBusOffAndDampsTheRest) {
   Init(RTCD_MOTORS_CAN);
   for (int k = 0; k < 10; ++k) Tick(k);
   can_frame e{};
@@ -201,7 +231,9 @@ TEST_F(DaemonCanTest, BusOffErrorFrameZeroesEveryTorque) {
   Tick(10);
   Tick(11);
   EXPECT_TRUE(d.mot.faults & RTC_CAN_FAULT_BUS_OFF);
-  EXPECT_EQ(CountZeroTorqueLastCommands(), 10);
+  std::set<int> off;
+  EXPECT_EQ(SafeStateOfLastFrames(&off), std::make_pair(3, 7));
+  EXPECT_EQ(off, (std::set<int>{4, 5, 6}));  // bus 1 holds motors 4, 5, 6
   cosmos_motor_status_t s;
   rtcd_motors_status(&d.mot, 0, &s);
   EXPECT_EQ(s.bus_state[1], 3);

@@ -6,9 +6,11 @@
  *
  * Each rtc_can_tick(): drain the replies that arrived since the last tick,
  * match them to motors by id, supervise (missing replies, error frames), then
- * send exactly one frame per motor: the MIT command, or the zero-torque
- * command once any fault is latched. Faults stay latched until
- * rtc_can_reset_faults(). All storage is in the caller-owned rtc_can struct;
+ * send exactly one frame per motor: the MIT command, or, once any fault is
+ * latched, the safe state: every motor that still answers is damped (MIT
+ * command kp 0, kd = cfg.damp_kd, tau_ff 0) and every lost motor (no reply,
+ * driver error, or on a bus with a bus fault) is commanded off (FD, exit
+ * motor mode). Faults stay latched until rtc_can_reset_faults(). All storage is in the caller-owned rtc_can struct;
  * tick does no allocation, no printing and never blocks.
  *
  * The socket calls go through rtc_can_ops so that host tests can run the state
@@ -33,6 +35,7 @@ extern "C" {
 #define RTC_CAN_RX_BATCH 16       /* frames per recv_many call */
 #define RTC_CAN_MAX_LOAD 0.80     /* bus-load limit, fraction of bitrate */
 #define RTC_CAN_DEFAULT_MISS_TICKS 3
+#define RTC_CAN_DEFAULT_DAMP_KD 3.0 /* N·m·s/rad, = rtc_params_default's kd_damp */
 
 /* Worst-case bits on the wire of a classic standard-id frame with n data
  * bytes, bit stuffing and the 3-bit interframe space included:
@@ -60,9 +63,12 @@ typedef struct {
   int miss_ticks;     /* this many ticks in a row without an expected reply
                          latch RTC_CAN_MFAULT_NO_REPLY; >= 1 */
   uint16_t master_id; /* CAN id replies are sent with (firmware CAN_MASTER) */
+  double damp_kd;     /* safe state: damping gain of the motors that still
+                         answer, N·m·s/rad, finite and >= 0 */
 } rtc_can_cfg;
 
-/* Fills cfg with no buses or motors, 1 kHz, miss_ticks 3, master id 0. */
+/* Fills cfg with no buses or motors, 1 kHz, miss_ticks 3, master id 0,
+ * damp_kd RTC_CAN_DEFAULT_DAMP_KD. */
 void rtc_can_cfg_default(rtc_can_cfg *cfg);
 
 typedef enum {
@@ -200,6 +206,7 @@ typedef struct {
   uint64_t oldest_tick; /* tick that sent the oldest unanswered frame */
   uint32_t miss;        /* consecutive ticks with a reply due but none came */
   uint8_t got_reply;    /* reply matched during the current tick */
+  uint8_t off_sent;     /* the safe state commanded it off (FD) */
   mitcan_reply last;
   rtc_can_motor_stats st;
 } rtc_can_motor;
@@ -208,6 +215,8 @@ typedef struct {
   int fd;
   rtc_can_bus_stats st;
   uint8_t last_ctrl;
+  uint32_t faults; /* RTC_CAN_FAULT_* latched on this bus (bus-off, controller,
+                      send, recv): its motors count as lost */
 } rtc_can_bus;
 
 /* The driver. Caller-owned; fields are read-only outside rtc_can.c. */
@@ -245,7 +254,9 @@ rtc_can_err rtc_can_request_seq(rtc_can *d, rtc_can_request req);
  * tau is required (N·m), q_des (rad), qd_des (rad/s), kp (N·m/rad) and kd
  * (N·m·s/rad) may be NULL for zero. meas (n_motors long) may be NULL.
  * Returns the latched RTC_CAN_FAULT_* mask: 0 means the commands were sent as
- * given; non-zero means every motor got the zero-torque command. */
+ * given; non-zero means the safe state was sent: rtc_can_motor_lost(d, i)
+ * motors got FD (off), the others the damping command (kp 0, kd damp_kd,
+ * tau_ff 0, p_des 0, v_des 0). */
 uint32_t rtc_can_tick(rtc_can *d, const double *tau, const double *q_des,
                       const double *qd_des, const double *kp, const double *kd,
                       rtc_can_meas *meas);
@@ -259,7 +270,18 @@ int rtc_can_receive(rtc_can *d);
 /* The socket of bus b (for poll()), or -1. */
 int rtc_can_fd(const rtc_can *d, int b);
 
-/* Clears latched faults, warnings and miss counters. */
+/* 1 if motor i counts as lost: it latched no-reply or a driver error, or its
+ * bus latched a bus fault. While any fault is latched a lost motor is
+ * commanded off and the others are damped. */
+int rtc_can_motor_lost(const rtc_can *d, int i);
+
+/* The safe-state command of motor i (the damping command, or FD if lost)
+ * into out. */
+void rtc_can_safe_frame(const rtc_can *d, int i, uint8_t out[MITCAN_CMD_LEN]);
+
+/* Clears latched faults, warnings and miss counters (a deliberate local act:
+ * nothing in the driver calls it). If the safe state commanded motors off
+ * while enabled, the next tick re-sends the enable sequence (FC). */
 void rtc_can_reset_faults(rtc_can *d);
 
 /* Replies still missing: sum over motors of frames sent minus replies. */

@@ -18,6 +18,7 @@ void rtc_can_cfg_default(rtc_can_cfg *cfg) {
   cfg->rate_hz = 1000.0;
   cfg->miss_ticks = RTC_CAN_DEFAULT_MISS_TICKS;
   cfg->master_id = 0;
+  cfg->damp_kd = RTC_CAN_DEFAULT_DAMP_KD;
 }
 
 const char *rtc_can_fault_name(uint32_t bit) {
@@ -121,8 +122,9 @@ rtc_can_err rtc_can_check_config(const rtc_can_cfg *c, char *msg, size_t n) {
         RTC_CAN_MAX_BUSES, RTC_CAN_MAX_MOTORS, c->n_buses, c->n_motors);
     return RTC_CAN_EINVAL;
   }
-  if (!(c->rate_hz > 0.0) || c->miss_ticks < 1 || c->master_id > CAN_SFF_MASK) {
-    say(msg, n, "rate_hz must be > 0, miss_ticks >= 1, master id <= 2047");
+  if (!(c->rate_hz > 0.0) || c->miss_ticks < 1 || c->master_id > CAN_SFF_MASK ||
+      !(c->damp_kd >= 0.0 && c->damp_kd < 1e9)) {
+    say(msg, n, "rate_hz must be > 0, miss_ticks >= 1, master id <= 2047, damp_kd finite >= 0");
     return RTC_CAN_EINVAL;
   }
   rtc_can_err e = check_buses(c, msg, n);
@@ -287,6 +289,7 @@ static void on_frame(rtc_can *d, int b, const struct can_frame *f) {
     d->bus[b].st.err_classes |= e.classes;
     if (e.classes & CAN_ERR_CRTL) d->bus[b].last_ctrl = e.ctrl;
     d->faults |= e.faults;
+    d->bus[b].faults |= e.faults;
     d->warns |= e.warns;
     return;
   }
@@ -309,7 +312,7 @@ static void receive_bus_each(rtc_can *d, int b) {
     note_drops(d, bus, drops);
     if (r == 0) return;
     if (r == -EMSGSIZE) { ++bus->st.rx; ++bus->st.rx_malformed; continue; }
-    if (r < 0) { d->faults |= RTC_CAN_FAULT_RECV; return; }
+    if (r < 0) { d->faults |= RTC_CAN_FAULT_RECV; bus->faults |= RTC_CAN_FAULT_RECV; return; }
     on_frame(d, b, &f);
   }
 }
@@ -323,7 +326,7 @@ static void receive_bus_many(rtc_can *d, int b) {
     uint32_t drops = bus->st.kernel_drops;
     int r = d->ops->recv_many(d->ops_ctx, bus->fd, f, bad, RTC_CAN_RX_BATCH, &drops);
     note_drops(d, bus, drops);
-    if (r < 0) { d->faults |= RTC_CAN_FAULT_RECV; return; }
+    if (r < 0) { d->faults |= RTC_CAN_FAULT_RECV; bus->faults |= RTC_CAN_FAULT_RECV; return; }
     if (r > RTC_CAN_RX_BATCH) r = RTC_CAN_RX_BATCH;
     for (int k = 0; k < r; ++k) {
       if (bad[k]) { ++bus->st.rx; ++bus->st.rx_malformed; }
@@ -352,8 +355,22 @@ static void supervise(rtc_can *d) {
 
 static double at(const double *a, int i) { return a ? a[i] : 0.0; }
 
-/* Packs every motor's frame: commands if no fault, else zero torque. A
- * non-finite input latches a fault, so then every motor gets zero torque. */
+int rtc_can_motor_lost(const rtc_can *d, int i) {
+  return (d->motor[i].st.faults & (RTC_CAN_MFAULT_NO_REPLY | RTC_CAN_MFAULT_MOTOR_ERROR)) ||
+         d->bus[d->cfg.motor[i].bus].faults;
+}
+
+void rtc_can_safe_frame(const rtc_can *d, int i, uint8_t out[MITCAN_CMD_LEN]) {
+  if (rtc_can_motor_lost(d, i)) {
+    mitcan_pack_special(MITCAN_SPECIAL_EXIT, out);
+    return;
+  }
+  const mitcan_cmd damp = {0.0, 0.0, 0.0, d->cfg.damp_kd, 0.0};
+  (void)mitcan_pack_cmd(d->motor[i].range, &damp, out);
+}
+
+/* Packs every motor's frame: commands if no fault, else the safe state. A
+ * non-finite input latches a fault, so then every motor gets the safe state. */
 static void build_commands(rtc_can *d, const double *tau, const double *q,
                            const double *qd, const double *kp, const double *kd,
                            uint8_t out[][MITCAN_CMD_LEN]) {
@@ -368,7 +385,8 @@ static void build_commands(rtc_can *d, const double *tau, const double *q,
   }
   if (!d->faults) return;
   for (int i = 0; i < d->cfg.n_motors; ++i) {
-    mitcan_pack_zero_torque(d->motor[i].range, out[i]);
+    rtc_can_safe_frame(d, i, out[i]);
+    if (rtc_can_motor_lost(d, i)) d->motor[i].off_sent = 1;
   }
 }
 
@@ -381,7 +399,10 @@ static void sent_ok(rtc_can *d, rtc_can_bus *bus, int i) {
 static void sent_fail(rtc_can *d, rtc_can_bus *bus, int err) {
   ++bus->st.tx_fail;
   if (err == -EAGAIN || err == -ENOBUFS) d->warns |= RTC_CAN_WARN_TX_FULL;
-  else d->faults |= RTC_CAN_FAULT_SEND;
+  else {
+    d->faults |= RTC_CAN_FAULT_SEND;
+    bus->faults |= RTC_CAN_FAULT_SEND;
+  }
 }
 
 /* Writes n frames of bus b (motors idx[]): one call per frame, or batches;
@@ -483,13 +504,19 @@ int rtc_can_fd(const rtc_can *d, int b) {
 }
 
 void rtc_can_reset_faults(rtc_can *d) {
+  int reenable = 0;
   d->faults = 0;
   d->warns = 0;
+  for (int b = 0; b < d->cfg.n_buses; ++b) d->bus[b].faults = 0;
   for (int i = 0; i < d->cfg.n_motors; ++i) {
+    reenable |= d->motor[i].off_sent;
+    d->motor[i].off_sent = 0;
     d->motor[i].st.faults = 0;
     d->motor[i].miss = 0;
     d->motor[i].outstanding = 0;
   }
+  if (reenable && d->mode == RTC_CAN_ENABLED && d->pending == RTC_CAN_REQ_NONE)
+    d->pending = RTC_CAN_REQ_ENABLE;
 }
 
 uint64_t rtc_can_outstanding(const rtc_can *d) {

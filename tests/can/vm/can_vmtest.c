@@ -5,7 +5,7 @@
  *       [--inject-at SEC]
  *       [--expect-badlen N] [--expect-unknown N] [--expect-malformed N]
  *       [-- INJECT-COMMAND ARGS...]
- *   can_vmtest check-dump CASE FILE --bus ... [--expect-safe]
+ *   can_vmtest check-dump CASE FILE --bus ... [--expect-safe [--expect-off ID,ID]]
  *   can_vmtest sched fifo:PRIO|idle -- PROGRAM ARGS...   (busybox has no chrt)
  *   can_vmtest sched fifo:PRIO|idle --pid PID        (e.g. ksoftirqd/0)
  *
@@ -18,6 +18,9 @@
  * CASE is stream, silent, malformed or busoff. Motor i (in --bus order) gets a
  * deterministic command pattern, so that check-dump can decode the frames
  * candump captured and compare each with what the driver was asked to send.
+ * --expect-safe (check-dump): once a fault latched, the safe state only: the
+ * motors named by --expect-off get FD (off) every tick, every other motor the
+ * damping command (kp 0, kd = the driver's damp_kd, tau_ff 0).
  * Prints "VMTEST PASS CASE ..." or "VMTEST FAIL CASE reason" and exits 0/1. */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -48,6 +51,8 @@ typedef struct {
   int fifo; /* > 0: SCHED_FIFO priority of the loop */
   long warmup; /* real time: lockstep ticks before the timed loop */
   long expect_badlen, expect_unknown, expect_malformed;
+  int n_off;
+  int off_id[RTC_CAN_MAX_MOTORS]; /* check-dump --expect-off */
   char **inject_argv;
 } opts;
 
@@ -112,6 +117,12 @@ static int parse(opts *o, int argc, char **argv) {
     else if (!strcmp(a, "--expect-badlen")) o->expect_badlen = atol(v);
     else if (!strcmp(a, "--expect-unknown")) o->expect_unknown = atol(v);
     else if (!strcmp(a, "--expect-malformed")) o->expect_malformed = atol(v);
+    else if (!strcmp(a, "--expect-off")) {
+      char buf[128];
+      snprintf(buf, sizeof buf, "%s", v);
+      for (char *t = strtok(buf, ","); t && o->n_off < RTC_CAN_MAX_MOTORS; t = strtok(NULL, ","))
+        o->off_id[o->n_off++] = atoi(t);
+    }
     else return -1;
   }
   return o->cfg.n_motors > 0 ? 0 : -1;
@@ -372,7 +383,7 @@ static int check_clean(const rtc_can *d, char *why, size_t n) {
 }
 
 static int judge(const opts *o, const rtc_can *d, const run_log *lg) {
-  char why[256] = "";
+  char why[512] = "";
   rtc_can_bus_stats t;
   totals(d, &t);
   int ok = 1;
@@ -451,7 +462,10 @@ static int run(const opts *o) {
 /* ---- check-dump: decode what candump -L captured ---- */
 
 typedef struct {
-  long frames, cmds, mismatches, zeros, nonzero_after_zero;
+  long frames, cmds, mismatches, zeros;
+  long damps;           /* safe state: damping commands */
+  long offs;            /* FD frames after the first command */
+  long cmd_after_safe;  /* pattern commands after the safe state began */
   int first_zero, second_enter, last_special;
 } dump_motor;
 
@@ -500,38 +514,67 @@ static int matches_pattern(int i, long n, const uint8_t *data) {
          fabs(got.t - want.t) <= h * (r->t_max - r->t_min) / 4095.0;
 }
 
-static void dump_frame(dump_motor *m, int i, const uint8_t *data, int len) {
+/* The driver's safe-state damping command: kp 0, kd = damp_kd, tau_ff 0. */
+static int is_damping(const rtc_can_cfg *c, const uint8_t *data) {
+  const mitcan_range *r = mitcan_range_get(TYPE);
+  mitcan_cmd got;
+  mitcan_unpack_cmd(r, data, 8, &got);
+  return got.kp == 0.0 && fabs(got.kd - c->damp_kd) <= 0.5001 * (r->kd_max - r->kd_min) / 4095.0 &&
+         fabs(got.t) <= 0.5001 * (r->t_max - r->t_min) / 4095.0;
+}
+
+static void dump_frame(const rtc_can_cfg *c, dump_motor *m, int i, const uint8_t *data, int len) {
   mitcan_special s = mitcan_special_kind(data, (size_t)len);
   if (m->frames == 0) m->first_zero = s == MITCAN_SPECIAL_ZERO;
   if (m->frames == 1) m->second_enter = s == MITCAN_SPECIAL_ENTER;
   ++m->frames;
   m->last_special = s;
+  if (s == MITCAN_SPECIAL_EXIT && m->cmds > 0) ++m->offs;
   if (s != MITCAN_SPECIAL_NONE || len != 8) return;
   if (is_zero_torque(data)) { ++m->zeros; return; }
-  if (m->zeros) ++m->nonzero_after_zero;
+  if (is_damping(c, data)) { ++m->damps; return; }
+  if (m->damps || m->offs) ++m->cmd_after_safe;
   if (!matches_pattern(i, m->cmds++, data)) ++m->mismatches;
 }
 
+static int expected_off(const opts *o, int i) {
+  for (int k = 0; k < o->n_off; ++k) if (o->off_id[k] == o->cfg.motor[i].id) return 1;
+  return 0;
+}
+
 static int judge_dump(const opts *o, const dump_motor *dm) {
-  char why[256];
+  char why[512];
   const char *name = "candump";
   for (int i = 0; i < o->cfg.n_motors; ++i) {
     const dump_motor *m = &dm[i];
+    /* Safe state: an expected-off motor gets FD every tick (>= 2 with the final
+     * disable) and no damping; the others damping, and only the final FD. */
+    const int off = expected_off(o, i);
     int ok = m->first_zero && m->second_enter && m->last_special == MITCAN_SPECIAL_EXIT &&
-             m->cmds > 0 && m->mismatches == 0 &&
-             (o->expect_safe ? (m->zeros > 0 && m->nonzero_after_zero == 0)
-                             : (m->zeros == 0 && m->cmds == dm[0].cmds));
+             m->cmds > 0 && m->mismatches == 0 && m->zeros == 0 && m->cmd_after_safe == 0 &&
+             (o->expect_safe ? (off ? (m->offs >= 2 && m->damps == 0) : (m->damps > 0 && m->offs == 1))
+                             : (m->damps == 0 && m->offs == 1 && m->cmds == dm[0].cmds));
     if (!ok) {
-      snprintf(why, sizeof why, "%s: motor %d: %ld frames, FE first %d, FC second %d, FD last %d, "
-               "%ld commands, %ld mismatches, %ld zero-torque, %ld non-zero after zero", o->name, i,
-               m->frames, m->first_zero, m->second_enter, m->last_special == MITCAN_SPECIAL_EXIT,
-               m->cmds, m->mismatches, m->zeros, m->nonzero_after_zero);
+      snprintf(why, sizeof why, "%s: motor %d (id %u, expected %s): %ld frames, FE first %d, FC second %d, "
+               "FD last %d, %ld commands, %ld mismatches, %ld zero-torque, %ld damping, %ld FD, "
+               "%ld commands after the safe state", o->name, i, o->cfg.motor[i].id,
+               o->expect_safe ? (off ? "off" : "damped") : "commands", m->frames, m->first_zero,
+               m->second_enter, m->last_special == MITCAN_SPECIAL_EXIT, m->cmds, m->mismatches,
+               m->zeros, m->damps, m->offs, m->cmd_after_safe);
       return result(name, 0, why);
     }
   }
+  long damped = 0, offs = 0;
+  for (int i = 0; i < o->cfg.n_motors; ++i) {
+    if (expected_off(o, i)) offs += dm[i].offs; else damped += dm[i].damps;
+  }
+  char tail[160] = "";
+  if (o->expect_safe)
+    snprintf(tail, sizeof tail, ", then the safe state only: %d motor(s) off (%ld FD frames), the "
+             "other %d damped (%ld kp=0 kd=%.1f frames)", o->n_off, offs, o->cfg.n_motors - o->n_off,
+             damped, o->cfg.damp_kd);
   snprintf(why, sizeof why, "%s: %d motors, FE (zero) then FC (enable) first, FD last, %ld command frames each decode to "
-           "the commanded pattern within half an LSB%s", o->name, o->cfg.n_motors, dm[0].cmds,
-           o->expect_safe ? ", then only zero-torque frames" : "");
+           "the commanded pattern within half an LSB%s", o->name, o->cfg.n_motors, dm[0].cmds, tail);
   return result(name, 1, why);
 }
 
@@ -547,7 +590,7 @@ static int check_dump(const opts *o) {
     int len, i;
     if (parse_dump_line(line, ifname, &id, data, &len) || (i = motor_of(&o->cfg, ifname, id)) < 0) continue;
     ++lines;
-    dump_frame(&dm[i], i, data, len);
+    dump_frame(&o->cfg, &dm[i], i, data, len);
   }
   fclose(f);
   printf("VMTEST INFO candump %s: %ld command frames read\n", o->name, lines);

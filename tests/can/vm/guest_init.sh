@@ -79,13 +79,15 @@ run_case() {
 }
 
 run_case stream "" "" -- --seconds $STREAM_SECONDS --warmup 200 $REALTIME
-# Motor 5 answers FE, FC and 48 warm-up commands, then 50 real-time ones.
-run_case silent "--silent-id 5 --silent-after 100" "--expect-safe" -- \
+# Motor 5 answers FE, FC and 48 warm-up commands, then 50 real-time ones. Then the
+# safe state: motor 5 commanded off (FD), the other nine damped.
+run_case silent "--silent-id 5 --silent-after 100" "--expect-safe --expect-off 5" -- \
   --seconds 2 --warmup 48 $REALTIME --silent-id 5
 run_case malformed "" "" -- --seconds 2 --warmup 48 $REALTIME \
   --inject-at 0.3 --expect-badlen 3 --expect-unknown 3 --expect-malformed 1 \
   -- /bin/sh /inject_malformed.sh
-run_case busoff "" "--expect-safe" -- --seconds 2 --warmup 48 $REALTIME \
+# Bus-off on vcan1: its motors 4, 5, 6 commanded off, the other seven damped.
+run_case busoff "" "--expect-safe --expect-off 4,5,6" -- --seconds 2 --warmup 48 $REALTIME \
   --inject-at 0.3 -- /usr/bin/cansend vcan1 20000040#0000000000000000
 # 5. The MuJoCo robot with sim_bridge as the CAN motors, controlled by rt_control over
 # vcan in lockstep (LCM carries STATE: IMU, ankle F/T; joints go over CAN): stand 2 s,
