@@ -5,6 +5,7 @@
  *       [--inject-at SEC]
  *       [--expect-badlen N] [--expect-unknown N] [--expect-malformed N]
  *       [-- INJECT-COMMAND ARGS...]
+ *       [--expect-rate HZ]
  *   can_vmtest check-dump CASE FILE --bus ... [--expect-safe [--expect-off ID,ID]]
  *   can_vmtest sched fifo:PRIO|idle -- PROGRAM ARGS...   (busybox has no chrt)
  *   can_vmtest sched fifo:PRIO|idle --pid PID        (e.g. ksoftirqd/0)
@@ -18,6 +19,12 @@
  * CASE is stream, silent, malformed or busoff. Motor i (in --bus order) gets a
  * deterministic command pattern, so that check-dump can decode the frames
  * candump captured and compare each with what the driver was asked to send.
+ * --expect-rate HZ (stream): FAIL unless every grid point was ticked (no late
+ * wake-up, none skipped) and the achieved rate is >= 0.999 HZ. The script runs
+ * it under qemu's instruction-counted clock (-icount), where it checks the
+ * driver's 1 ms schedule, deadlines and miss rule at 1 kHz of GUEST time,
+ * deterministically; it says nothing about the host's wall-clock latency.
+ *
  * --expect-safe (check-dump): once a fault latched, the safe state only: the
  * motors named by --expect-off get FD (off) every tick, every other motor the
  * damping command (kp 0, kd = the driver's damp_kd, tau_ff 0).
@@ -51,6 +58,7 @@ typedef struct {
   int fifo; /* > 0: SCHED_FIFO priority of the loop */
   long warmup; /* real time: lockstep ticks before the timed loop */
   long expect_badlen, expect_unknown, expect_malformed;
+  double expect_rate; /* > 0 (stream): assert this rate, no grid point skipped */
   int n_off;
   int off_id[RTC_CAN_MAX_MOTORS]; /* check-dump --expect-off */
   char **inject_argv;
@@ -117,6 +125,7 @@ static int parse(opts *o, int argc, char **argv) {
     else if (!strcmp(a, "--expect-badlen")) o->expect_badlen = atol(v);
     else if (!strcmp(a, "--expect-unknown")) o->expect_unknown = atol(v);
     else if (!strcmp(a, "--expect-malformed")) o->expect_malformed = atol(v);
+    else if (!strcmp(a, "--expect-rate")) o->expect_rate = atof(v);
     else if (!strcmp(a, "--expect-off")) {
       char buf[128];
       snprintf(buf, sizeof buf, "%s", v);
@@ -396,6 +405,16 @@ static int judge(const opts *o, const rtc_can *d, const run_log *lg) {
                "motors in %.1f s, 0 lost replies, every reply within %u ticks (limit %d)",
                d->cfg.rate_hz, hz, lg->ticks, d->cfg.n_motors, lg->wall_s, lg->max_miss + 1,
                d->cfg.miss_ticks);
+      if (o->expect_rate > 0 && (lg->skipped > 0 || lg->overruns > 0 || hz < 0.999 * o->expect_rate)) {
+        ok = 0;
+        snprintf(why, sizeof why, "%.0f Hz asserted, %.1f Hz achieved in guest time: %ld grid points "
+                 "skipped after %ld late wake-ups (of %ld ticks)", o->expect_rate, hz, lg->skipped,
+                 lg->overruns, lg->ticks);
+      } else if (o->expect_rate > 0) {
+        char tail[128];
+        snprintf(tail, sizeof tail, "; ASSERTED %.0f Hz, no grid point skipped", o->expect_rate);
+        strncat(why, tail, sizeof why - strlen(why) - 1);
+      }
       if (hz < 0.95 * d->cfg.rate_hz) {
         printf("VMTEST INFO %s: %.0f Hz real time NOT sustained in this VM: %.0f Hz achieved, "
                "%ld grid points skipped (late wake-ups; TCG on a shared host)\n", o->name,

@@ -9,6 +9,15 @@ mount -t devtmpfs devtmpfs /dev 2>/dev/null
 mkdir -p /tmp
 echo "VMTEST BOOTED kernel $(uname -r), $(grep -c ^processor /proc/cpuinfo) cpus"
 . /vmtest.conf
+# The host's qemu line says which clock this boot runs on (run_vm_test.sh):
+# vmtest=icount: the instruction-counted clock, guest time advances with guest
+#   instructions: the cases' 1 kHz deadlines hold or fail by what the guest runs,
+#   deterministically (the logic at 1 kHz of GUEST time, not the host's latency);
+# vmtest=wallclock: plain TCG on the host's clock: only the stream case, printed
+#   as a figure (WALLCLOCK lines), never judged.
+CLOCK=icount
+case " $(cat /proc/cmdline) " in *" vmtest=wallclock "*) CLOCK=wallclock ;; esac
+echo "VMTEST INFO clock: $CLOCK"
 for m in can can-raw can-dev vcan; do
   insmod /lib/modules/$m.ko || echo "VMTEST FAIL setup insmod $m.ko"
 done
@@ -41,6 +50,9 @@ DUMP="vcan0,001:7FF,002:7FF,003:7FF vcan1,004:7FF,005:7FF,006:7FF vcan2,007:7FF,
 # candump must not drop frames when the guest is starved of CPU: 8 MB buffer.
 echo 8388608 > /proc/sys/net/core/rmem_max
 
+# Guest time at the start of a case (under icount: ~ the guest instructions run so far).
+uptime_info() { echo "VMTEST INFO guest time $(cut -d' ' -f1 /proc/uptime) s: start of $1"; }
+
 # Waits (up to 60 s) until the four emulators have bound their sockets.
 wait_ready() {
   n=0
@@ -62,6 +74,7 @@ settle() {
 # run_case NAME EMU1_EXTRA CHECK_EXTRA -- can_vmtest run args...
 run_case() {
   name=$1; emu1=$2; check=$3; shift 4
+  uptime_info "$name"
   rm -f /tmp/ready?
   $EMU --if vcan0 --ids 1,2,3 --ready-file /tmp/ready0 > /tmp/emu0.log & e0=$!
   $EMU --if vcan1 --ids 4,5,6 --ready-file /tmp/ready1 $emu1 > /tmp/emu1.log & e1=$!
@@ -78,7 +91,16 @@ run_case() {
   can_vmtest check-dump $name /tmp/dump_$name.log $BUSES $check
 }
 
-run_case stream "" "" -- --seconds $STREAM_SECONDS --warmup 200 $REALTIME
+if [ "$CLOCK" = wallclock ]; then
+  run_case stream "" "" -- --seconds $WALL_SECONDS --warmup 200 $REALTIME 2>&1 |
+    sed -E 's/^VMTEST (PASS|FAIL|INFO) /VMTEST WALLCLOCK \1 /'
+  echo "VMTEST DONE"
+  poweroff -f
+fi
+
+# 1. Under icount the stream case must hold 1000 Hz in guest time: every grid point
+# ticked, none late, 10 motors on 4 buses, 0 lost replies (--expect-rate).
+run_case stream "" "" -- --seconds $STREAM_SECONDS --warmup 200 $REALTIME --expect-rate 1000
 # Motor 5 answers FE, FC and 48 warm-up commands, then 50 real-time ones. Then the
 # safe state: motor 5 commanded off (FD), the other nine damped.
 run_case silent "--silent-id 5 --silent-after 100" "--expect-safe --expect-off 5" -- \
@@ -94,6 +116,7 @@ run_case busoff "" "--expect-safe --expect-off 4,5,6" -- --seconds 2 --warmup 48
 # then step in place (0.4 s steps) until ROBOT_SECONDS. TCG runs floats ~12x slower.
 IFS4=vcan0,vcan1,vcan2,vcan3
 if [ -n "$SIM_BRIDGE" ]; then
+  uptime_info robot
   ip link set lo up; ip link set lo multicast on
   ip route add 224.0.0.0/4 dev lo || echo "VMTEST INFO route add failed"
   URL="udpm://239.255.76.67:7801?ttl=0"
@@ -129,6 +152,7 @@ fi
 # (enable, streaming, replies, no CAN fault); the controller's own mode and faults
 # are printed (the emulated motors are not a robot).
 if [ -n "$STATE_PUB" ]; then
+  uptime_info daemon
   URL6="udpm://239.255.76.67:7802?ttl=0"
   rm -f /tmp/ready?
   $EMU --if vcan0 --ids 1,2,3 --ready-file /tmp/ready0 > /tmp/emu0.log & e0=$!
@@ -158,5 +182,6 @@ if [ -n "$STATE_PUB" ]; then
     echo "VMTEST FAIL daemon (rt_control exit $crc; need >= 100 ticks, CAN faults 0x0, <= 10 replies outstanding, every command captured)"
   fi
 fi
+uptime_info end
 echo "VMTEST DONE"
 poweroff -f

@@ -6,10 +6,20 @@
 # under TCG and parses the VMTEST lines from the serial console.
 #
 # usage: run_vm_test.sh --cache DIR --emu mit_motor_emu --vmtest can_vmtest
-#        [--stream-seconds S] [--timeout S]
-# Cases 1-4 run in real time at 1 kHz commanded (the VM's achieved rate is
-# printed; TCG on a shared host often cannot keep 1 kHz); case 5 (the MuJoCo
-# robot) runs in lockstep, case 6 (the daemon) in real time.
+#        [--stream-seconds S] [--wallclock-seconds S] [--timeout S]
+# The judged boot runs on qemu's INSTRUCTION-COUNTED clock (-icount shift=0,
+# sleep=off: 1 ns of guest time per guest instruction, idle time skipped). Guest
+# time then advances with what the guest executes, not with the host's wall clock,
+# so the real-time cases meet or miss their 1 ms deadlines deterministically,
+# whatever the host's load. Under plain TCG a tick of 10 motors on 4 buses costs
+# 2.3-2.6 ms of host CPU, so wall-clock 1 kHz cannot run here (43-430 Hz measured).
+# What this checks: the driver's 1 ms schedule, its deadlines and the 3-tick
+# silence rule at a true 1 kHz of GUEST time (case 1 asserts 1000 Hz achieved).
+# What it does NOT check: the host's (or a robot computer's) wall-clock latency.
+# A second, short boot on the wall clock (plain TCG) runs the stream case for
+# --wallclock-seconds (default 3; 0 = skip) and prints its rate as a figure only.
+# Cases 1-4 run in real time at 1 kHz commanded; case 5 (the MuJoCo robot) runs
+# in lockstep, case 6 (the daemon) in real time.
 # One vCPU: with -smp 2 the guest's TSC is unsynchronised under TCG, so it
 # falls back to the HPET (clock_gettime ~1.7 us instead of 0.07 us) and
 # cross-CPU wake-ups take milliseconds (measured, docs/benchmarks.md).
@@ -19,6 +29,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 cache="" emu="" vmtest="" stream_seconds=10 timeout_s=840
 simb="" rtc="" models="" robot_seconds=7 # case 5 (the MuJoCo robot over vcan) when given
 statepub="" daemon_seconds=5               # case 6 (the daemon in real time) when given
+wall_seconds=3                             # the wall-clock figure (not judged)
 while [ $# -gt 0 ]; do
   case "$1" in
     --cache) cache="$2"; shift 2 ;;
@@ -32,6 +43,7 @@ while [ $# -gt 0 ]; do
     --robot-seconds) robot_seconds="$2"; shift 2 ;;
     --state-pub) statepub="$2"; shift 2 ;;
     --daemon-seconds) daemon_seconds="$2"; shift 2 ;;
+    --wallclock-seconds) wall_seconds="$2"; shift 2 ;;
     *) echo "run_vm_test: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -133,7 +145,9 @@ build_initrd() {
           /bin/busybox /usr/bin/candump /usr/bin/cansend "$kdir"/modules/*.ko)
   [ -n "$simb" ] && inputs+=("$simb" "$rtc" "$models"/*.xml)
   [ -n "$statepub" ] && inputs+=("$statepub")
-  key="$( (sha256sum "${inputs[@]}" | cut -c1-64; echo "$stream_seconds $robot_seconds $daemon_seconds") | sha256sum | cut -c1-16)"
+  key="$( (sha256sum "${inputs[@]}" | cut -c1-64
+           echo "$stream_seconds $robot_seconds $daemon_seconds $wall_seconds $simb $rtc $statepub") |
+         sha256sum | cut -c1-16)"
   initrd="$cache/initrd-$key.cpio.gz"
   [ -f "$initrd" ] && { say "reusing cached $(basename "$initrd")"; return; }
   local root="$cache/initrd-root.tmp"
@@ -143,7 +157,7 @@ build_initrd() {
   cp "$emu" "$root/bin/mit_motor_emu"; cp "$vmtest" "$root/bin/can_vmtest"
   copy_with_libs "$root" /usr/bin/candump /usr/bin/cansend
   cp "$here/guest_init.sh" "$root/init"; cp "$here/inject_malformed.sh" "$root/inject_malformed.sh"
-  printf 'STREAM_SECONDS=%s\n' "$stream_seconds" >"$root/vmtest.conf"
+  printf 'STREAM_SECONDS=%s\nWALL_SECONDS=%s\n' "$stream_seconds" "$wall_seconds" >"$root/vmtest.conf"
   if [ -n "$simb" ]; then # case 5: dynamic programs, so their shared libraries too
     copy_with_libs "$root" "$simb" "$rtc"
     mkdir -p "$root/models"; cp "$models"/*.xml "$root/models/"
@@ -171,12 +185,17 @@ done
 get_kernel
 build_initrd
 
+boot() { # TIMEOUT LOG CLOCK(icount|wallclock) QEMU-ACCEL-ARGS...
+  local t="$1" lg="$2" clock="$3"; shift 3
+  timeout --kill-after=10 "$t" "$qemu" "$@" -m 512 -smp 1 \
+    -nographic -no-reboot -kernel "$kdir/vmlinuz" -initrd "$initrd" \
+    -append "console=ttyS0 quiet panic=-1 vmtest=$clock" </dev/null >"$lg" 2>&1
+}
+
 log="$cache/vm-console.log"
-say "booting $(cat "$kdir/package") under TCG (timeout ${timeout_s}s)"
+say "booting $(cat "$kdir/package") under TCG with the instruction-counted clock (-icount shift=0,sleep=off; timeout ${timeout_s}s)"
 start=$(date +%s)
-timeout --kill-after=10 "$timeout_s" "$qemu" -accel tcg -m 512 -smp 1 \
-  -nographic -no-reboot -kernel "$kdir/vmlinuz" -initrd "$initrd" \
-  -append "console=ttyS0 quiet panic=-1" </dev/null >"$log" 2>&1
+boot "$timeout_s" "$log" icount -accel tcg -icount shift=0,sleep=off
 rc=$?
 elapsed=$(( $(date +%s) - start ))
 tr -d '\r' <"$log" | grep -E '^VMTEST ' || true
@@ -190,8 +209,25 @@ fi
 pass=$(tr -d '\r' <"$log" | grep -c '^VMTEST PASS ')
 failed=$(tr -d '\r' <"$log" | grep -c '^VMTEST FAIL ')
 grep -q 'VMTEST DONE' "$log" || fail "the VM did not finish its cases (qemu exit $rc); console log: $log"
-say "VM run took ${elapsed}s"
+say "VM run (icount) took ${elapsed}s of wall time"
 echo "can_vm: $pass passed, $failed failed"
+
+# The wall-clock figure: plain TCG, the stream case only, printed, never judged.
+if [ "$wall_seconds" != 0 ]; then
+  wlog="$cache/vm-console-wallclock.log"
+  wstart=$(date +%s)
+  boot 180 "$wlog" wallclock -accel tcg
+  wrc=$?
+  tr -d '\r' <"$wlog" | grep -E '^VMTEST WALLCLOCK ' || true
+  if tr -d '\r' <"$wlog" | grep -q '^VMTEST WALLCLOCK INFO stream REAL TIME'; then
+    say "wall-clock run (plain TCG, NOT asserted): $(tr -d '\r' <"$wlog" |
+      sed -n 's/^VMTEST WALLCLOCK INFO stream REAL TIME[^:]*: \(.*\)/\1/p' | head -n 1); took $(( $(date +%s) - wstart ))s"
+  else
+    echo "######################################################################"
+    echo "WARNING: can_vm: the wall-clock run gave no figure (qemu exit $wrc); console log: $wlog"
+    echo "######################################################################"
+  fi
+fi
 want=8; [ -n "$simb" ] && want=$((want + 1)); [ -n "$statepub" ] && want=$((want + 1))
 [ "$failed" -eq 0 ] && [ "$pass" -eq $want ] || fail "expected $want PASS lines and no FAIL"
 exit 0
