@@ -8,6 +8,11 @@
  *   tau = kp (p_des - q) + kd (v_des - qd) + t_ff   (clamped to the range)
  * into a first-order motor: J dqd/dt = tau - b qd.
  *
+ * Like the firmware, a motor in motor mode that receives no frame for
+ * --watchdog-ms (default 25; 0 = off) leaves motor mode by itself: no torque,
+ * its replies report torque 0, the summary counts the watchdog exits, and only
+ * FC re-enters. The motor logic is mit_emu_model.c (host-tested).
+ *
  * For fault tests one motor can be made silent after it has received a given
  * number of frames (--silent-id, --silent-after).
  *
@@ -17,13 +22,13 @@
  * usage: mit_motor_emu --if IFACE --ids 1,2,3 [--if IFACE2 --ids 4,5 ...]
  *        [--type cosmos] [--reply-len 6]
  *        [--master-id 0] [--silent-id ID --silent-after N] [--seconds S]
+ *        [--watchdog-ms 25]
  *        [--ready-file PATH]   (created once the socket is bound)
  * Exits 0 on SIGTERM/SIGINT or after S seconds, printing one summary line. */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <linux/can.h>
 #include <linux/can/raw.h>
-#include <math.h>
 #include <net/if.h>
 #include <poll.h>
 #include <signal.h>
@@ -34,6 +39,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "mit_emu_model.h"
 #include "mitcan.h"
 
 #define EMU_MAX 32
@@ -43,10 +49,7 @@
 typedef struct {
   int id;
   int bus;
-  int enabled;
-  mitcan_cmd cmd;
-  double q, qd, tau;
-  double last_t; /* s, time of the last model step */
+  mit_emu_motor s; /* the board's logic and motor model */
   long rx, tx;
 } emu_motor;
 
@@ -57,13 +60,12 @@ typedef struct {
   const char *ready_file; /* created once the sockets are bound */
   emu_motor m[EMU_MAX];
   int n;
-  const mitcan_range *r;
+  mit_emu_params p; /* range, inertia, damping, watchdog */
   int reply_len;
   int master_id;
   int silent_id;
   long silent_after;
   double seconds;
-  double inertia, damping; /* kg·m², N·m·s/rad */
 } emu;
 
 static volatile sig_atomic_t g_stop;
@@ -111,10 +113,11 @@ static int parse_args(emu *e, int argc, char **argv) {
     else if (!strcmp(a, "--silent-after")) e->silent_after = atol(v);
     else if (!strcmp(a, "--seconds")) e->seconds = atof(v);
     else if (!strcmp(a, "--ready-file")) e->ready_file = v;
+    else if (!strcmp(a, "--watchdog-ms")) e->p.watchdog_s = 1e-3 * atof(v);
     else return -1;
   }
-  e->r = mitcan_range_get(type);
-  if (!e->reply_len) e->reply_len = e->r->reply_len;
+  e->p.r = mitcan_range_get(type);
+  if (!e->reply_len) e->reply_len = e->p.r->reply_len;
   if (!e->n_buses || !e->n || e->reply_len < 6 || e->reply_len > 8) return -1;
   for (int b = 0; b < e->n_buses; ++b) {
     int k = 0;
@@ -150,41 +153,6 @@ static int open_bus(const emu *e, int b) {
   return fd;
 }
 
-static void step_model(const emu *e, emu_motor *m, double dt) {
-  const mitcan_range *r = e->r;
-  double tau = 0.0;
-  if (m->enabled) {
-    tau = m->cmd.kp * (m->cmd.p - m->q) + m->cmd.kd * (m->cmd.v - m->qd) + m->cmd.t;
-  }
-  tau = fmin(fmax(tau, r->t_min), r->t_max);
-  m->qd += dt * (tau - e->damping * m->qd) / e->inertia;
-  m->qd = fmin(fmax(m->qd, r->v_min), r->v_max);
-  m->q = fmin(fmax(m->q + dt * m->qd, r->p_min), r->p_max);
-  m->tau = tau;
-}
-
-static void on_frame(const emu *e, emu_motor *m, const struct can_frame *f) {
-  mitcan_special s = mitcan_special_kind(f->data, f->can_dlc);
-  if (s == MITCAN_SPECIAL_ENTER) m->enabled = 1;
-  else if (s == MITCAN_SPECIAL_EXIT) m->enabled = 0;
-  else if (s == MITCAN_SPECIAL_ZERO) { m->q = 0.0; }
-  else if (m->enabled) (void)mitcan_unpack_cmd(e->r, f->data, f->can_dlc, &m->cmd);
-}
-
-static void make_reply(const emu *e, emu_motor *m, struct can_frame *f) {
-  mitcan_reply rep = {0};
-  rep.id = (uint8_t)m->id;
-  rep.len = (uint8_t)e->reply_len;
-  rep.p = m->q;
-  rep.v = m->qd;
-  rep.t = m->tau;
-  rep.vbus = 48.0;
-  rep.temp_c = 30;
-  memset(f, 0, sizeof *f);
-  f->can_id = (canid_t)e->master_id;
-  f->can_dlc = (uint8_t)mitcan_pack_reply(e->r, &rep, f->data);
-}
-
 static emu_motor *find(emu *e, int b, canid_t id) {
   for (int i = 0; i < e->n; ++i) {
     if (e->m[i].bus == b && (canid_t)e->m[i].id == id) return &e->m[i];
@@ -195,14 +163,12 @@ static emu_motor *find(emu *e, int b, canid_t id) {
 /* One received frame; returns 1 and fills *reply if the motor answers. */
 static int handle(emu *e, int b, const struct can_frame *f, struct can_frame *reply) {
   emu_motor *m = find(e, b, f->can_id & CAN_SFF_MASK);
-  if (!m || f->can_dlc != MITCAN_CMD_LEN) return 0; /* firmware: commands only */
-  double t = now_s(), dt = fmin(t - m->last_t, 0.01);
-  m->last_t = t;
-  step_model(e, m, dt);
-  on_frame(e, m, f);
+  if (!m || !mit_emu_frame(&e->p, &m->s, f->data, f->can_dlc, now_s())) return 0;
   ++m->rx;
   if (m->id == e->silent_id && m->rx > e->silent_after) return 0;
-  make_reply(e, m, reply);
+  memset(reply, 0, sizeof *reply);
+  reply->can_id = (canid_t)e->master_id;
+  reply->can_dlc = (uint8_t)mit_emu_reply(&e->p, &m->s, m->id, e->reply_len, reply->data);
   ++m->tx;
   return 1;
 }
@@ -240,19 +206,20 @@ static int serve_bus(emu *e, int b) {
 }
 
 static void summary(const emu *e) {
-  long rx = 0, tx = 0;
-  for (int i = 0; i < e->n; ++i) { rx += e->m[i].rx; tx += e->m[i].tx; }
-  printf("mit_motor_emu %s%s: %d motors, rx %ld, tx %ld\n", e->ifname[0],
-         e->n_buses > 1 ? " and more" : "", e->n, rx, tx);
+  long rx = 0, tx = 0, wd = 0;
+  for (int i = 0; i < e->n; ++i) { rx += e->m[i].rx; tx += e->m[i].tx; wd += e->m[i].s.watchdog_trips; }
+  printf("mit_motor_emu %s%s: %d motors, rx %ld, tx %ld, watchdog exits %ld\n", e->ifname[0],
+         e->n_buses > 1 ? " and more" : "", e->n, rx, tx, wd);
   fflush(stdout);
 }
 
 int main(int argc, char **argv) {
-  static emu e = {.silent_id = -1, .inertia = 0.05, .damping = 0.5};
+  static emu e = {.silent_id = -1,
+                  .p = {.inertia = 0.05, .damping = 0.5, .watchdog_s = MIT_EMU_DEFAULT_WATCHDOG_S}};
   if (parse_args(&e, argc, argv)) {
     return die("usage: --if IFACE --ids 1,2,3 [--if IFACE --ids ...] [--type NAME] [--reply-len 6|7|8] "
                "[--master-id ID] [--silent-id ID --silent-after N] [--seconds S] "
-               "[--ready-file PATH]");
+               "[--ready-file PATH] [--watchdog-ms MS]");
   }
   for (int b = 0; b < e.n_buses; ++b) {
     if ((e.fd[b] = open_bus(&e, b)) < 0) return 1;
@@ -267,11 +234,12 @@ int main(int argc, char **argv) {
   sigaction(SIGTERM, &sa, NULL);
   sigaction(SIGINT, &sa, NULL);
   const double t0 = now_s();
-  for (int i = 0; i < e.n; ++i) e.m[i].last_t = t0;
+  for (int i = 0; i < e.n; ++i) mit_emu_motor_init(&e.m[i].s, t0);
   struct pollfd p[EMU_BUSES];
   for (int b = 0; b < e.n_buses; ++b) p[b] = (struct pollfd){e.fd[b], POLLIN, 0};
   while (!g_stop && (e.seconds <= 0 || now_s() - t0 < e.seconds)) {
-    int r = poll(p, (nfds_t)e.n_buses, 100);
+    /* Wake at least every 5 ms: the watchdog runs without frames too. */
+    int r = poll(p, (nfds_t)e.n_buses, 5);
     if (r < 0 && errno != EINTR) { perror("mit_motor_emu: poll"); return 1; }
     for (int b = 0; r > 0 && b < e.n_buses; ++b) {
       if ((p[b].revents & POLLIN) && serve_bus(&e, b) < 0) {
@@ -279,6 +247,8 @@ int main(int argc, char **argv) {
         return 1;
       }
     }
+    const double t = now_s();
+    for (int i = 0; i < e.n; ++i) mit_emu_watchdog(&e.p, &e.m[i].s, t);
   }
   summary(&e);
   for (int b = 0; b < e.n_buses; ++b) close(e.fd[b]);
