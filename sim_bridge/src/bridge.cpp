@@ -251,7 +251,10 @@ int Bridge::run_lockstep() {
     if (opt_.duration > 0 && world_->time() >= opt_.duration - 1e-9) break;
     answered_ = false;
     publish_state();
-    if (can_) can_->reply_and_next_period(g_state);  // the joints' answer to the last frames
+    if (can_) {
+      can_->reply_and_next_period(g_state);  // the joints' answer to the last frames
+      can_->set_time(world_->time());        // the motors' command watchdog, in sim time
+    }
     publish_truth();  // before the wait: measured faster than after the answer
     const double t0 = mono_now();
     const Wait w = wait_for_answer();
@@ -323,8 +326,8 @@ int Bridge::finish(int code, const std::string& error) {
   if (can_) {
     const CanMotors::Counters& k = can_->counters();
     std::fprintf(stderr, "sim_bridge: CAN motors: rx %lld commands %lld special %lld ignored %lld "
-                 "replies %lld send failures %lld\n", k.rx, k.commands, k.specials, k.ignored,
-                 k.replies, k.send_fail);
+                 "replies %lld send failures %lld watchdog exits %lld\n", k.rx, k.commands,
+                 k.specials, k.ignored, k.replies, k.send_fail, k.watchdog_exits);
   }
   if (!opt_.quiet) std::printf("%s\n", summary_line(sum_).c_str());
   if (!opt_.summary.empty()) {

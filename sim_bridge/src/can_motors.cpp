@@ -55,6 +55,7 @@ void CanMotors::handle(int b, const can_frame& f) {
   }
   Motor& m = m_[id - 1];
   const mitcan_range* r = mitcan_range_get(MITCAN_COSMOS);
+  m.last_rx_t = now_;
   switch (mitcan_special_kind(f.data, f.can_dlc)) {
     case MITCAN_SPECIAL_ENTER: m.enabled = true; ++c_.specials; break;
     case MITCAN_SPECIAL_EXIT: m.enabled = false; m.cmd = mitcan_cmd{}; ++c_.specials; break;
@@ -65,6 +66,16 @@ void CanMotors::handle(int b, const can_frame& f) {
   }
   m.bus = b;
   m.frames++;
+}
+
+void CanMotors::set_time(double t) {
+  now_ = t;
+  for (Motor& m : m_) {
+    if (!m.enabled || now_ - m.last_rx_t <= kWatchdogS) continue;
+    m.enabled = false;  // as the firmware: out of motor mode, no torque until FC
+    m.cmd = mitcan_cmd{};
+    ++c_.watchdog_exits;
+  }
 }
 
 bool CanMotors::all_received() const {

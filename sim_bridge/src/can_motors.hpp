@@ -3,6 +3,11 @@
 // Like the firmware: one reply per received frame, FC enters motor mode, FD exits, FE
 // zeroes the position; a motor not in motor mode applies no torque. Frames of the wrong
 // length, unknown ids, RTR, extended ids and error frames are ignored and counted.
+// The firmware's command watchdog: a motor in motor mode that receives no frame for
+// kWatchdogS (25 ms) of the clock given to set_time() (the bridge: sim time) leaves
+// motor mode by itself (no torque, as after FD), counted in watchdog_exits; only FC
+// re-enters. (In lockstep the bridge steps only once every motor has a frame, so there
+// it cannot trip; it guards any period that advances without a motor's frame.)
 // The socket calls go through rtc_can_ops, so the logic runs on the host against a fake.
 #pragma once
 #include <string>
@@ -19,7 +24,9 @@ class CanMotors {
   static constexpr int kMotors = 10;
   struct Counters {
     long long rx = 0, commands = 0, specials = 0, ignored = 0, replies = 0, send_fail = 0;
+    long long watchdog_exits = 0;
   };
+  static constexpr double kWatchdogS = 0.025;
   // Opens one socket per interface of "can0,can1,..." through ops. Returns "" or an error.
   std::string open(const std::string& if_list, const rtc_can_ops* ops, void* ctx);
   ~CanMotors();
@@ -37,6 +44,11 @@ class CanMotors {
   const Counters& counters() const { return c_; }
   // One frame (exposed for tests): bus index b.
   void handle(int b, const can_frame& f);
+  // The motors' clock, s (monotonic): runs the watchdog at t; frames after it are
+  // stamped t.
+  void set_time(double t);
+  // Motor j (0-based) is in motor mode.
+  bool in_motor_mode(int j) const { return m_[j].enabled; }
 
  private:
   struct Motor {
@@ -46,7 +58,9 @@ class CanMotors {
     int bus = -1;           // bus the latest frame came on
     int frames = 0;         // frames this period (each gets a reply)
     bool zero_pending = false;
+    double last_rx_t = 0;   // clock of the latest frame
   };
+  double now_ = 0;
   const rtc_can_ops* ops_ = nullptr;
   void* ctx_ = nullptr;
   std::vector<int> fds_;

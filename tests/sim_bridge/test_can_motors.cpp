@@ -108,6 +108,37 @@ TEST_F(CanMotorsTest, DrainReadsEveryBus) {
   EXPECT_EQ(bus_.buses[0].tx.size(), 1u);
 }
 
+TEST_F(CanMotorsTest, NoFrameFor25MsLeavesMotorModeLikeTheFirmwareWatchdog) {
+  m_.set_time(0.0);
+  for (int id = 1; id <= 2; ++id) m_.handle(0, Special(id, MITCAN_SPECIAL_ENTER));
+  m_.set_time(0.001);
+  for (int id = 1; id <= 2; ++id) m_.handle(0, Cmd(id, 0, 0, 0, 0, 20));
+  for (int k = 2; k <= 26; ++k) {  // motor 2 keeps getting a frame every ms, motor 1 none
+    m_.set_time(0.001 * k);
+    m_.handle(0, Cmd(2, 0, 0, 0, 0, 20));
+  }
+  EXPECT_TRUE(m_.in_motor_mode(0));  // 25 ms since its last frame: not yet
+  m_.set_time(0.0265);
+  EXPECT_FALSE(m_.in_motor_mode(0));
+  EXPECT_TRUE(m_.in_motor_mode(1));
+  EXPECT_EQ(m_.counters().watchdog_exits, 1);
+  cosmos_joint_cmd_t c;
+  m_.command(1, &c);
+  EXPECT_EQ(c.tau_ff[0], 0.0);  // no torque out of motor mode
+  EXPECT_NEAR(c.tau_ff[1], 20, 0.1);
+  m_.handle(0, Cmd(1, 0, 0, 0, 0, 20));  // a command does not re-enter, only FC does
+  m_.command(2, &c);
+  EXPECT_EQ(c.tau_ff[0], 0.0);
+  m_.handle(0, Special(1, MITCAN_SPECIAL_ENTER));
+  m_.handle(0, Cmd(1, 0, 0, 0, 0, 20));
+  m_.command(3, &c);
+  EXPECT_NEAR(c.tau_ff[0], 20, 0.1);
+  m_.handle(0, Special(1, MITCAN_SPECIAL_EXIT));  // disabled motors never trip
+  m_.handle(0, Special(2, MITCAN_SPECIAL_EXIT));
+  m_.set_time(20.0);
+  EXPECT_EQ(m_.counters().watchdog_exits, 1);
+}
+
 TEST(CanMotorsOpenTest, ABadInterfaceListOrSocketErrorIsOneSentence) {
   FakeBus bus;
   simb::CanMotors m;
