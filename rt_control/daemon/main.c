@@ -29,6 +29,9 @@ static const char *USAGE =
     "                          (piecewise linear in the STATE's sim time, <= 64 points)\n"
     "  --walk-at S             stand -> walk at sim time S (deterministic, no REQUEST)\n"
     "  --stale-ms MS           sensor age that means damping (default 5)\n"
+    "  --sensor-loss-exit-ms MS  real time: once a STATE has come, exit 5 after MS without\n"
+    "                          one (the controller has damped after --stale-ms; must be\n"
+    "                          longer); 0 = never (default 500)\n"
     "  --telemetry-every N     telemetry every N ticks (default 1)\n"
     "  --max-ticks N           exit after N ticks\n"
     "  --timeout-ms MS         lockstep: exit 3 if no STATE for MS (default 0: wait)\n"
@@ -38,11 +41,19 @@ static const char *USAGE =
     "  --can-if LIST           CAN interfaces, e.g. can0,can1,can2,can3: motor ids 1..10 =\n"
     "                          joints in CONVENTIONS order, spread evenly (<= 3 per bus)\n"
     "  --lcm-url URL           (default udpm://239.255.76.67:7667?ttl=0)\n"
-    "  --prefix P              channel prefix (default COSMOS_)\n";
+    "  --prefix P              channel prefix (default COSMOS_)\n"
+    "exit codes:\n"
+    "  0  stopped (signal, --max-ticks) with no latched fault\n"
+    "  1  bad option, or a runtime (LCM) error\n"
+    "  2  real-time setup or init failed (mlockall, SCHED_FIFO, LCM, CAN sockets)\n"
+    "  3  lockstep: no STATE for --timeout-ms\n"
+    "  4  stopped with a latched fault: controller (faults 0x.. in the summary) or CAN\n"
+    "     (CAN motors: faults 0x..); faults clear only by a RESET request\n"
+    "  5  real time: sensors lost for --sensor-loss-exit-ms (after damping)\n";
 
 typedef struct {
   rtcd_config c;
-  int priority, cpu, mlock, timeout_ms;
+  int priority, cpu, mlock, timeout_ms, sensor_loss_ms;
   long long max_ticks;
   const char *profile_path;
   double walk_at_s;
@@ -96,6 +107,8 @@ static int parse(int argc, char **argv, options *o) {
     else if (v && !strcmp(a, "--priority") && !parse_long(v, 1, 99, &n)) o->priority = (int)n, ++i;
     else if (v && !strcmp(a, "--cpu") && !parse_long(v, 0, 1023, &n)) o->cpu = (int)n, ++i;
     else if (v && !strcmp(a, "--stale-ms") && !parse_long(v, 1, 10000, &n)) o->c.stale_us = n * 1000, ++i;
+    else if (v && !strcmp(a, "--sensor-loss-exit-ms") && !parse_long(v, 0, 1 << 30, &n))
+      o->sensor_loss_ms = (int)n, ++i;
     else if (v && !strcmp(a, "--telemetry-every") && !parse_long(v, 0, 1000000, &n)) o->c.telemetry_every = (int)n, ++i;
     else if (v && !strcmp(a, "--max-ticks") && !parse_long(v, 1, 1LL << 50, &n)) o->max_ticks = n, ++i;
     else if (v && !strcmp(a, "--timeout-ms") && !parse_long(v, 0, 1 << 30, &n)) o->timeout_ms = (int)n, ++i;
@@ -175,11 +188,17 @@ static void summary(const rtcd *d, int rc) {
 
 int main(int argc, char **argv) {
   options o = {{"udpm://239.255.76.67:7667?ttl=0", "COSMOS_", 0, 1000000, RTCD_VEL_ESTIMATOR, 1, 5000,
-                RTC_MODE_IDLE, 0.0, NULL, RTCD_MOTORS_LCM, NULL, NULL, NULL},
-               0, -1, 1, 0, 0, NULL, -1.0, NULL};
+                RTC_MODE_IDLE, 0.0, NULL, RTCD_MOTORS_LCM, NULL, NULL, NULL, 0},
+               0, -1, 1, 0, 500, 0, NULL, -1.0, NULL};
   int p = parse(argc, argv, &o);
   if (p > 0) fputs(USAGE, stdout);
   if (p) return p > 0 ? 0 : 1;
+  if (o.sensor_loss_ms > 0 && (int64_t)o.sensor_loss_ms * 1000 <= o.c.stale_us) {
+    fprintf(stderr, "rt_control: --sensor-loss-exit-ms %d must be longer than --stale-ms %lld "
+            "(damp first), or 0\n", o.sensor_loss_ms, (long long)(o.c.stale_us / 1000));
+    return 1;
+  }
+  if (!o.c.lockstep) o.c.sensor_loss_exit_us = (int64_t)o.sensor_loss_ms * 1000;
   if (o.c.velocity_source == RTCD_VEL_ZERO)
     fprintf(stderr, "rt_control: velocity input is ZERO: standing only\n");
   else if (o.c.velocity_source == RTCD_VEL_GROUND_TRUTH)
@@ -225,11 +244,21 @@ int main(int argc, char **argv) {
   int rc = o.c.lockstep ? rtcd_run_lockstep(&d, &g_stop, o.max_ticks, o.timeout_ms)
                         : rtcd_run_realtime(&d, &g_stop, o.max_ticks);
   rtcd_send_damping(&d, 10);
-  summary(&d, rc);
+  const uint32_t ctl_faults = d.ctl.faults, can_faults = d.mot.faults;
+  const int code = rc == RTCD_RUN_TIMEOUT       ? 3
+                   : rc == RTCD_RUN_SENSOR_LOSS ? 5
+                   : rc != 0                    ? 1
+                   : (ctl_faults || can_faults) ? 4
+                                                : 0;
+  summary(&d, code);
   rtcd_destroy(&d);
-  if (rc == -2) {
+  if (rc == RTCD_RUN_TIMEOUT)
     fprintf(stderr, "rt_control: lockstep timeout: no STATE for %d ms\n", o.timeout_ms);
-    return 3;
-  }
-  return rc == 0 ? 0 : 1;
+  if (rc == RTCD_RUN_SENSOR_LOSS)
+    fprintf(stderr, "rt_control: sensors lost: no STATE for %d ms (damped after %lld ms)\n",
+            o.sensor_loss_ms, (long long)(o.c.stale_us / 1000));
+  if (code == 4)
+    fprintf(stderr, "rt_control: ended with a latched fault: controller 0x%x, CAN 0x%x\n",
+            ctl_faults, can_faults);
+  return code;
 }

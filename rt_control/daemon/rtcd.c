@@ -337,6 +337,11 @@ int rtcd_run_realtime(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks) {
       const int64_t lost = (now - deadline) / d->cfg.period_ns; /* >= 1; next tick: first grid point after now */
       ts_add_ns(&next, lost * d->cfg.period_ns);
     }
+    /* Sensors lost (after the first STATE): the controller damps after stale_us; after
+     * sensor_loss_exit_us the loop ends by itself. */
+    if (d->cfg.sensor_loss_exit_us > 0 && d->have_state &&
+        now / 1000 - d->state_rx_us > d->cfg.sensor_loss_exit_us)
+      return RTCD_RUN_SENSOR_LOSS;
   }
   return 0;
 }
@@ -354,7 +359,7 @@ int rtcd_run_lockstep(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks, i
       rtcd_tick(d, 0);
       last_rx = rtcd_now_ns();
     } else if (timeout_ms > 0 && rtcd_now_ns() - last_rx > (int64_t)timeout_ms * 1000000LL) {
-      return -2;
+      return RTCD_RUN_TIMEOUT;
     }
   }
   return 0;

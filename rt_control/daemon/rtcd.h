@@ -37,6 +37,9 @@ typedef struct {
   const rtc_can_cfg *can;      /* CAN: the motor table (rtcd_motors_table) */
   const rtc_can_ops *can_ops;  /* CAN: NULL = rtc_can_socketcan_ops (tests: a fake bus) */
   void *can_ctx;               /* passed to can_ops */
+  int64_t sensor_loss_exit_us; /* real time: once a STATE has come, no STATE for this long
+                                  ends the loop (RTCD_RUN_SENSOR_LOSS); 0: never. Longer
+                                  than stale_us, so the controller has damped by then */
 } rtcd_config;
 
 typedef struct {
@@ -82,7 +85,10 @@ int rtcd_poll(rtcd *d, int timeout_ms);
 /* One controller tick with the newest state: step the core, publish CMD (+ telemetry). */
 void rtcd_tick(rtcd *d, int64_t wake_latency_ns);
 /* The loops. They return when *stop is set or after max_ticks (<= 0: no limit); lockstep
- * also returns -2 if no state came for timeout_ms. Return 0 on a normal stop. */
+ * also returns RTCD_RUN_TIMEOUT if no state came for timeout_ms, real time
+ * RTCD_RUN_SENSOR_LOSS after sensor_loss_exit_us without a STATE. Return 0 on a normal
+ * stop, -1 on an LCM error. */
+enum { RTCD_RUN_TIMEOUT = -2, RTCD_RUN_SENSOR_LOSS = -3 };
 int rtcd_run_realtime(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks);
 int rtcd_run_lockstep(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks, int timeout_ms);
 /* Sends n damping commands (answering the newest seq). */

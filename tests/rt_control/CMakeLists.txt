@@ -23,6 +23,15 @@ add_executable(test_daemon test_daemon.cpp)
 target_link_libraries(test_daemon PRIVATE rtc_alloc_counter rtcd GTest::gtest_main)
 add_test(NAME rt_control.test_daemon COMMAND test_daemon)
 
+# The rt_control process: exit codes (latched fault 4, sensor loss 5 after damping, 0).
+add_executable(test_daemon_exit test_daemon_exit.cpp)
+target_include_directories(test_daemon_exit PRIVATE ${COSMOS_SOURCE_DIR}/tests/sim_bridge)
+target_compile_definitions(test_daemon_exit PRIVATE RTC_CONTROL_BIN="$<TARGET_FILE:rt_control>")
+target_link_libraries(test_daemon_exit PRIVATE rtcd GTest::gtest_main)
+add_dependencies(test_daemon_exit rt_control)
+add_test(NAME rt_control.test_daemon_exit COMMAND test_daemon_exit)
+set_tests_properties(rt_control.test_daemon_exit PROPERTIES TIMEOUT 120)
+
 # The LCM closed loop with sim_bridge (another part): only when its target exists.
 if(TARGET sim_bridge)
   add_executable(test_lcm_closed_loop test_lcm_closed_loop.cpp)

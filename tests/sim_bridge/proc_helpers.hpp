@@ -51,6 +51,10 @@ class Proc {
     posix_spawn_file_actions_destroy(&fa);
   }
   ~Proc() { stop(); }
+  // Sends sig to the child (still running); wait() then gives its exit code.
+  void signal(int sig) {
+    if (pid_ > 0) kill(pid_, sig);
+  }
   // Waits up to timeout_s; returns the exit code, or -1 on timeout (the child is killed).
   int wait(double timeout_s) {
     if (pid_ <= 0) return rc_;

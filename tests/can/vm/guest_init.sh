@@ -148,9 +148,11 @@ fi
 # with --motors can on the four emulated buses; a publisher (FIFO 45) gives it an
 # upright robot's STATE (IMU, ankle F/T) at 20 Hz. In a VM at 30-60 ticks/s the daemon
 # read only 40 of 1894 STATEs at 250 Hz, 44 of 160 at 20 Hz, and latched stale-sensor
-# (not understood yet; LCM side). This case checks the CAN path
-# (enable, streaming, replies, no CAN fault); the controller's own mode and faults
-# are printed (the emulated motors are not a robot).
+# (not understood yet; LCM side). Under the instruction-counted clock it reads every
+# STATE (99 of 99 measured). This case checks the CAN path (enable, streaming, replies,
+# no CAN fault) and exit 0, which now also means no latched controller fault
+# (rt_control exits 4 with one); the controller's mode is printed, not judged (the
+# emulated motors are not a robot).
 if [ -n "$STATE_PUB" ]; then
   uptime_info daemon
   URL6="udpm://239.255.76.67:7802?ttl=0"
@@ -164,6 +166,7 @@ if [ -n "$STATE_PUB" ]; then
   $SCHED fifo:45 -- $STATE_PUB --lcm-url $URL6 --prefix VMRT_ --rate 20 --seconds $((DAEMON_SECONDS + 3)) > /tmp/pub.log 2>&1 & p=$!
   sleep 1
   $RT_CONTROL --realtime --priority 50 --motors can --can-if $IFS4 --mode stand --stale-ms 500 \
+    --sensor-loss-exit-ms 2000 \
     --lcm-url $URL6 --prefix VMRT_ --telemetry-every 100 > /tmp/rtd.log 2>&1 & c=$!
   sleep $DAEMON_SECONDS; kill $c; wait $c; crc=$?
   settle /tmp/dump_daemon.log
@@ -179,7 +182,7 @@ if [ -n "$STATE_PUB" ]; then
      [ "$rep" -ge $((tx - 10)) ] && [ "$frames" -ge "$tx" ]; then
     echo "VMTEST PASS daemon: rt_control --realtime --motors can, $tx commands, $rep replies, CAN faults 0x0"
   else
-    echo "VMTEST FAIL daemon (rt_control exit $crc; need >= 100 ticks, CAN faults 0x0, <= 10 replies outstanding, every command captured)"
+    echo "VMTEST FAIL daemon (rt_control exit $crc; need exit 0 (no latched fault), >= 100 ticks, CAN faults 0x0, <= 10 replies outstanding, every command captured)"
   fi
 fi
 uptime_info end
