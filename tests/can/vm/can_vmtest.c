@@ -411,8 +411,9 @@ static int judge(const opts *o, const rtc_can *d, const run_log *lg) {
                  "skipped after %ld late wake-ups (of %ld ticks)", o->expect_rate, hz, lg->skipped,
                  lg->overruns, lg->ticks);
       } else if (o->expect_rate > 0) {
-        char tail[128];
-        snprintf(tail, sizeof tail, "; ASSERTED %.0f Hz, no grid point skipped", o->expect_rate);
+        char tail[160];
+        snprintf(tail, sizeof tail, "; ASSERTED %.0f Hz of guest time (icount), no grid point "
+                 "skipped: the logic at 1 kHz, not the host's wall-clock latency", o->expect_rate);
         strncat(why, tail, sizeof why - strlen(why) - 1);
       }
       if (hz < 0.95 * d->cfg.rate_hz) {

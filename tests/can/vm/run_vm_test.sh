@@ -50,6 +50,7 @@ done
 [ -n "$cache" ] && [ -x "$emu" ] && [ -x "$vmtest" ] || {
   echo "run_vm_test: need --cache DIR --emu BIN --vmtest BIN" >&2; exit 2; }
 mkdir -p "$cache"
+script_start=$(date +%s)
 
 qemu="${CAN_VM_QEMU:-qemu-system-x86_64}" # override only to test the skip path
 say() { echo "can_vm: $*"; }
@@ -213,10 +214,17 @@ say "VM run (icount) took ${elapsed}s of wall time"
 echo "can_vm: $pass passed, $failed failed"
 
 # The wall-clock figure: plain TCG, the stream case only, printed, never judged.
-if [ "$wall_seconds" != 0 ]; then
+# It gets what is left of ctest's 900 s (at most 120 s): on a loaded host the judged
+# boot comes first.
+wall_timeout=$(( 890 - ($(date +%s) - script_start) )); [ $wall_timeout -gt 120 ] && wall_timeout=120
+if [ "$wall_seconds" != 0 ] && [ $wall_timeout -lt 40 ]; then
+  echo "######################################################################"
+  echo "WARNING: can_vm: wall-clock run NOT done: only ${wall_timeout}s left of ctest's 900 s"
+  echo "######################################################################"
+elif [ "$wall_seconds" != 0 ]; then
   wlog="$cache/vm-console-wallclock.log"
   wstart=$(date +%s)
-  boot 180 "$wlog" wallclock -accel tcg
+  boot "$wall_timeout" "$wlog" wallclock -accel tcg
   wrc=$?
   tr -d '\r' <"$wlog" | grep -E '^VMTEST WALLCLOCK ' || true
   if tr -d '\r' <"$wlog" | grep -q '^VMTEST WALLCLOCK INFO stream REAL TIME'; then
