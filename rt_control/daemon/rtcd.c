@@ -150,9 +150,13 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   if (prime_receive_pool(d, err, errlen) != 0) return -1;
   /* Lockstep: the motors' peer (sim_bridge) answers after stepping, so wait for it. */
   snprintf(d->ch_mot, sizeof d->ch_mot, "%sMOTOR_STATUS", cfg->prefix);
-  return rtcd_motors_init(&d->mot, cfg->motor_backend, cfg->can,
-                          cfg->can_ops ? cfg->can_ops : &rtc_can_socketcan_ops, cfg->can_ctx,
-                          cfg->lockstep ? 500 : 0, err, errlen);
+  if (rtcd_motors_init(&d->mot, cfg->motor_backend, cfg->can,
+                       cfg->can_ops ? cfg->can_ops : &rtc_can_socketcan_ops, cfg->can_ctx,
+                       cfg->lockstep ? 500 : 0, err, errlen) != 0)
+    return -1;
+  /* CAN safe state: the motors that still answer get the controller's own damping gain. */
+  d->mot.drv.cfg.damp_kd = d->ctl.p.kd_damp;
+  return 0;
 }
 
 void rtcd_destroy(rtcd *d) {
@@ -333,6 +337,11 @@ int rtcd_run_realtime(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks) {
       const int64_t lost = (now - deadline) / d->cfg.period_ns; /* >= 1; next tick: first grid point after now */
       ts_add_ns(&next, lost * d->cfg.period_ns);
     }
+    /* Sensors lost (after the first STATE): the controller damps after stale_us; after
+     * sensor_loss_exit_us the loop ends by itself. */
+    if (d->cfg.sensor_loss_exit_us > 0 && d->have_state &&
+        now / 1000 - d->state_rx_us > d->cfg.sensor_loss_exit_us)
+      return RTCD_RUN_SENSOR_LOSS;
   }
   return 0;
 }
@@ -350,7 +359,7 @@ int rtcd_run_lockstep(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks, i
       rtcd_tick(d, 0);
       last_rx = rtcd_now_ns();
     } else if (timeout_ms > 0 && rtcd_now_ns() - last_rx > (int64_t)timeout_ms * 1000000LL) {
-      return -2;
+      return RTCD_RUN_TIMEOUT;
     }
   }
   return 0;

@@ -9,6 +9,15 @@ mount -t devtmpfs devtmpfs /dev 2>/dev/null
 mkdir -p /tmp
 echo "VMTEST BOOTED kernel $(uname -r), $(grep -c ^processor /proc/cpuinfo) cpus"
 . /vmtest.conf
+# The host's qemu line says which clock this boot runs on (run_vm_test.sh):
+# vmtest=icount: the instruction-counted clock, guest time advances with guest
+#   instructions: the cases' 1 kHz deadlines hold or fail by what the guest runs,
+#   deterministically (the logic at 1 kHz of GUEST time, not the host's latency);
+# vmtest=wallclock: plain TCG on the host's clock: only the stream case, printed
+#   as a figure (WALLCLOCK lines), never judged.
+CLOCK=icount
+case " $(cat /proc/cmdline) " in *" vmtest=wallclock "*) CLOCK=wallclock ;; esac
+echo "VMTEST INFO clock: $CLOCK"
 for m in can can-raw can-dev vcan; do
   insmod /lib/modules/$m.ko || echo "VMTEST FAIL setup insmod $m.ko"
 done
@@ -41,6 +50,9 @@ DUMP="vcan0,001:7FF,002:7FF,003:7FF vcan1,004:7FF,005:7FF,006:7FF vcan2,007:7FF,
 # candump must not drop frames when the guest is starved of CPU: 8 MB buffer.
 echo 8388608 > /proc/sys/net/core/rmem_max
 
+# Guest time at the start of a case (under icount: ~ the guest instructions run so far).
+uptime_info() { echo "VMTEST INFO guest time $(cut -d' ' -f1 /proc/uptime) s: start of $1"; }
+
 # Waits (up to 60 s) until the four emulators have bound their sockets.
 wait_ready() {
   n=0
@@ -62,6 +74,7 @@ settle() {
 # run_case NAME EMU1_EXTRA CHECK_EXTRA -- can_vmtest run args...
 run_case() {
   name=$1; emu1=$2; check=$3; shift 4
+  uptime_info "$name"
   rm -f /tmp/ready?
   $EMU --if vcan0 --ids 1,2,3 --ready-file /tmp/ready0 > /tmp/emu0.log & e0=$!
   $EMU --if vcan1 --ids 4,5,6 --ready-file /tmp/ready1 $emu1 > /tmp/emu1.log & e1=$!
@@ -78,20 +91,32 @@ run_case() {
   can_vmtest check-dump $name /tmp/dump_$name.log $BUSES $check
 }
 
-run_case stream "" "" -- --seconds $STREAM_SECONDS --warmup 200 $REALTIME
-# Motor 5 answers FE, FC and 48 warm-up commands, then 50 real-time ones.
-run_case silent "--silent-id 5 --silent-after 100" "--expect-safe" -- \
+if [ "$CLOCK" = wallclock ]; then
+  run_case stream "" "" -- --seconds $WALL_SECONDS --warmup 200 $REALTIME 2>&1 |
+    sed -E 's/^VMTEST (PASS|FAIL|INFO) /VMTEST WALLCLOCK \1 /'
+  echo "VMTEST DONE"
+  poweroff -f
+fi
+
+# 1. Under icount the stream case must hold 1000 Hz in guest time: every grid point
+# ticked, none late, 10 motors on 4 buses, 0 lost replies (--expect-rate).
+run_case stream "" "" -- --seconds $STREAM_SECONDS --warmup 200 $REALTIME --expect-rate 1000
+# Motor 5 answers FE, FC and 48 warm-up commands, then 50 real-time ones. Then the
+# safe state: motor 5 commanded off (FD), the other nine damped.
+run_case silent "--silent-id 5 --silent-after 100" "--expect-safe --expect-off 5" -- \
   --seconds 2 --warmup 48 $REALTIME --silent-id 5
 run_case malformed "" "" -- --seconds 2 --warmup 48 $REALTIME \
   --inject-at 0.3 --expect-badlen 3 --expect-unknown 3 --expect-malformed 1 \
   -- /bin/sh /inject_malformed.sh
-run_case busoff "" "--expect-safe" -- --seconds 2 --warmup 48 $REALTIME \
+# Bus-off on vcan1: its motors 4, 5, 6 commanded off, the other seven damped.
+run_case busoff "" "--expect-safe --expect-off 4,5,6" -- --seconds 2 --warmup 48 $REALTIME \
   --inject-at 0.3 -- /usr/bin/cansend vcan1 20000040#0000000000000000
 # 5. The MuJoCo robot with sim_bridge as the CAN motors, controlled by rt_control over
 # vcan in lockstep (LCM carries STATE: IMU, ankle F/T; joints go over CAN): stand 2 s,
 # then step in place (0.4 s steps) until ROBOT_SECONDS. TCG runs floats ~12x slower.
 IFS4=vcan0,vcan1,vcan2,vcan3
 if [ -n "$SIM_BRIDGE" ]; then
+  uptime_info robot
   ip link set lo up; ip link set lo multicast on
   ip route add 224.0.0.0/4 dev lo || echo "VMTEST INFO route add failed"
   URL="udpm://239.255.76.67:7801?ttl=0"
@@ -123,10 +148,13 @@ fi
 # with --motors can on the four emulated buses; a publisher (FIFO 45) gives it an
 # upright robot's STATE (IMU, ankle F/T) at 20 Hz. In a VM at 30-60 ticks/s the daemon
 # read only 40 of 1894 STATEs at 250 Hz, 44 of 160 at 20 Hz, and latched stale-sensor
-# (not understood yet; LCM side). This case checks the CAN path
-# (enable, streaming, replies, no CAN fault); the controller's own mode and faults
-# are printed (the emulated motors are not a robot).
+# (not understood yet; LCM side). Under the instruction-counted clock it reads every
+# STATE (99 of 99 measured). This case checks the CAN path (enable, streaming, replies,
+# no CAN fault) and exit 0, which now also means no latched controller fault
+# (rt_control exits 4 with one); the controller's mode is printed, not judged (the
+# emulated motors are not a robot).
 if [ -n "$STATE_PUB" ]; then
+  uptime_info daemon
   URL6="udpm://239.255.76.67:7802?ttl=0"
   rm -f /tmp/ready?
   $EMU --if vcan0 --ids 1,2,3 --ready-file /tmp/ready0 > /tmp/emu0.log & e0=$!
@@ -138,6 +166,7 @@ if [ -n "$STATE_PUB" ]; then
   $SCHED fifo:45 -- $STATE_PUB --lcm-url $URL6 --prefix VMRT_ --rate 20 --seconds $((DAEMON_SECONDS + 3)) > /tmp/pub.log 2>&1 & p=$!
   sleep 1
   $RT_CONTROL --realtime --priority 50 --motors can --can-if $IFS4 --mode stand --stale-ms 500 \
+    --sensor-loss-exit-ms 2000 \
     --lcm-url $URL6 --prefix VMRT_ --telemetry-every 100 > /tmp/rtd.log 2>&1 & c=$!
   sleep $DAEMON_SECONDS; kill $c; wait $c; crc=$?
   settle /tmp/dump_daemon.log
@@ -153,8 +182,9 @@ if [ -n "$STATE_PUB" ]; then
      [ "$rep" -ge $((tx - 10)) ] && [ "$frames" -ge "$tx" ]; then
     echo "VMTEST PASS daemon: rt_control --realtime --motors can, $tx commands, $rep replies, CAN faults 0x0"
   else
-    echo "VMTEST FAIL daemon (rt_control exit $crc; need >= 100 ticks, CAN faults 0x0, <= 10 replies outstanding, every command captured)"
+    echo "VMTEST FAIL daemon (rt_control exit $crc; need exit 0 (no latched fault), >= 100 ticks, CAN faults 0x0, <= 10 replies outstanding, every command captured)"
   fi
 fi
+uptime_info end
 echo "VMTEST DONE"
 poweroff -f
