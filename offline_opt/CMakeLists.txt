@@ -3,3 +3,5 @@ add_subdirectory(dynamics)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/nlp/CMakeLists.txt)
   add_subdirectory(nlp)
 endif()
+# Sweeps (Python orchestrator): the paths of the programs it runs.
+add_subdirectory(sweep)
