@@ -82,3 +82,6 @@ add_test(NAME offline_opt_paper_figures_from_one_command
   COMMAND ${CMAKE_SOURCE_DIR}/offline_opt/scripts/paper_figures.sh ${CMAKE_CURRENT_BINARY_DIR}/paper_figures)
 set_tests_properties(offline_opt_paper_figures_from_one_command PROPERTIES
   TIMEOUT 900 ENVIRONMENT "COSMOS_BUILD=${CMAKE_BINARY_DIR}")
+
+# Sweeps: the orchestrator's pure logic, and a real one-node Slurm against the local pool.
+add_subdirectory(sweep)

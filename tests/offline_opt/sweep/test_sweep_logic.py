@@ -1,0 +1,156 @@
+#!/usr/bin/python3
+"""Unit tests of cosmos_sweep's pure logic (no solver, no Slurm): the spec -> chains plan,
+gait names, bad specs (one line, exit 2), --help, the ETA, timing-field stripping, atomic
+writes, the resumable log, and the header -> JSON lines conversion, which must give
+gaitlib_dump's fields and values exactly for the committed header.
+
+Environment: COSMOS_SWEEP (the script), GAITLIB_DUMP (the binary), COSMOS_MODEL_DIR,
+COSMOS_HEADER (the committed gaitlib/include/cosmos_gaitlib.h gaitlib_dump is built with).
+"""
+import importlib.machinery
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+SWEEP = os.environ["COSMOS_SWEEP"]
+MODELS = os.environ["COSMOS_MODEL_DIR"]
+sw = importlib.machinery.SourceFileLoader("cosmos_sweep", SWEEP).load_module()
+
+
+def spec(**over):
+    s = {"name": "t", "base": {"model": os.path.join(MODELS, "cosmos_opt.xml"),
+                               "formulation": {"steps": 1, "nodes_per_step": 5}},
+         "axes": {"speed_mps": [0.2, 0.0, 0.1], "slope_deg": [0.0, 5.0]}}
+    s.update(over)
+    return s
+
+
+class Plan(unittest.TestCase):
+    def test_chains_by_non_speed_axes_gaits_by_speed(self):
+        p = sw.make_plan(spec(), "/")
+        self.assertEqual(len(p["chains"]), 2)
+        self.assertEqual(p["gait_count"], 6)
+        self.assertEqual([g["name"] for g in p["chains"][0]["gaits"]],
+                         ["v0.00_s0.0_h0.10_cosmos", "v0.10_s0.0_h0.10_cosmos",
+                          "v0.20_s0.0_h0.10_cosmos"])
+        self.assertEqual(p["chains"][1]["gaits"][0]["name"], "v0.00_s5.0_h0.10_cosmos")
+
+    def test_clearance_and_variants(self):
+        s = spec(axes={"speed_mps": [0.3], "slope_deg": [5.0], "clearance_m": [0.05, 0.1],
+                       "variants": [{"name": "cosmos"},
+                                    {"name": "mu05", "formulation": {"friction_mu": 0.5}}]})
+        p = sw.make_plan(s, "/")
+        names = [g["name"] for c in p["chains"] for g in c["gaits"]]
+        self.assertEqual(names, ["v0.30_s5.0_h0.05_cosmos", "v0.30_s5.0_h0.10_cosmos",
+                                 "v0.30_s5.0_h0.05_mu05", "v0.30_s5.0_h0.10_mu05"])
+        g = p["chains"][2]["gaits"][0]
+        self.assertEqual(g["formulation"], {"friction_mu": 0.5, "clearance_m": 0.05})
+        e = sw.gait_entry(g, "/x/a/prev.json", "/x/b")
+        self.assertEqual(e["warm_start_from"], "../a/prev.json")
+        self.assertEqual(e["warm_start"], "none")
+        self.assertEqual(e["clearance_m"], 0.05)
+
+    def test_header_subset(self):
+        p = sw.make_plan(spec(header={"select": {"slope_deg": [5.0]}}), "/")
+        self.assertEqual(p["header"]["gaits"], ["v0.00_s5.0_h0.10_cosmos",
+                                                "v0.10_s5.0_h0.10_cosmos", "v0.20_s5.0_h0.10_cosmos"])
+        with self.assertRaisesRegex(sw.SpecError, "more than max_gaits"):
+            sw.make_plan(spec(header={"max_gaits": 2}), "/")
+
+    def test_bad_specs(self):
+        cases = [
+            (spec(axes={"slope_deg": [0.0]}), "missing key 'speed_mps'"),
+            (spec(axes={"speed_mps": [0.1, 0.1]}), "repeated"),
+            (spec(axes={"speed_mps": [2.0]}), "out of range"),
+            (spec(axes={"speed_mps": [0.301, 0.302]}), "not unique"),
+            (spec(axes={"speed_mps": [0.1], "step_height": [0.05]}), "unknown key 'step_height'"),
+            (spec(base={"formulation": {"steps": 1}}), "missing key 'model'"),
+            (spec(base={"model": "/nonexistent.xml"}), "model file not found"),
+            (spec(name="a b"), "spec.name"),
+            (spec(cpus_per_task=0), "cpus_per_task"),
+        ]
+        for s, msg in cases:
+            with self.assertRaisesRegex(sw.SpecError, msg):
+                sw.make_plan(s, "/")
+
+    def test_cli_bad_spec_one_line_exit_2(self):
+        with tempfile.TemporaryDirectory() as d:
+            bad = os.path.join(d, "bad.json")
+            with open(bad, "w") as f:
+                json.dump(spec(axes={"speed_mps": [9.0]}), f)
+            notjson = os.path.join(d, "nj.json")
+            with open(notjson, "w") as f:
+                f.write("{")
+            for argv in (["plan", bad, "--out", d + "/o"], ["run", notjson, "--out", d + "/o"],
+                         ["plan", d + "/missing.json", "--out", d + "/o"], ["frobnicate"],
+                         ["plan", bad]):
+                r = subprocess.run([sys.executable, SWEEP] + argv, capture_output=True, text=True)
+                self.assertEqual(r.returncode, 2, argv)
+                self.assertEqual(len(r.stderr.strip().split("\n")), 1, r.stderr)
+                self.assertTrue(r.stderr.startswith("cosmos_sweep: "), r.stderr)
+
+    def test_help_on_every_command(self):
+        for cmd in ([], ["plan"], ["run"], ["submit"], ["status"], ["run-chain"], ["merge"],
+                    ["header-to-jsonl"]):
+            r = subprocess.run([sys.executable, SWEEP] + cmd + ["--help"], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, cmd)
+            self.assertIn("usage:", r.stdout)
+
+    def test_plan_written_and_other_spec_refused(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = sw.make_plan(spec(), "/")
+            sw.write_plan(p, d, "{}")
+            with open(os.path.join(d, "chains", "c000", "chain.json")) as f:
+                cfg = json.load(f)
+            self.assertEqual([g["speed_mps"] for g in cfg["gaits"]], [0.0, 0.1, 0.2])
+            self.assertEqual(cfg["gaits"][0]["warm_start"], "none")
+            sw.write_plan(p, d, "{}")  # same plan: resumable
+            with self.assertRaisesRegex(sw.SpecError, "another sweep"):
+                sw.write_plan(sw.make_plan(spec(name="other"), "/"), d, "{}")
+
+
+class Logic(unittest.TestCase):
+    def test_eta(self):
+        e = sw.eta_figures(10, 3, 1, t_start=100.0, now=140.0)
+        self.assertEqual((e["remaining"], e["eta_s"]), (6, 60.0))
+        self.assertIsNone(sw.eta_figures(10, 0, 0, None, 5.0)["eta_s"])
+        self.assertIn("4 remaining", sw.fmt_progress(sw.eta_figures(6, 2, 0, 0.0, 10.0)))
+
+    def test_strip_timing(self):
+        a = {"gaits": [{"iterations": 3, "solve_time_s": 1.0, "wall_s": 2}], "throughput": {"x": 1}}
+        self.assertEqual(sw.strip_timing(a), {"gaits": [{"iterations": 3}]})
+
+    def test_atomic_write_and_log(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "f.json")
+            sw.write_atomic(p, "a")
+            sw.write_atomic(p, "b")
+            with open(p) as f:
+                self.assertEqual(f.read(), "b")
+            self.assertEqual(os.listdir(d), ["f.json"])
+            log = os.path.join(d, "log.jsonl")
+            sw.append_log(log, {"event": "gait", "gait": "g"})
+            with open(log, "a") as f:
+                f.write('{"torn')  # a killed writer's last line
+            self.assertEqual(sw.read_log(log), [{"event": "gait", "gait": "g"}])
+
+
+class HeaderToJsonl(unittest.TestCase):
+    def test_same_fields_as_gaitlib_dump(self):
+        """gaits.jsonl is made by this conversion, so every gaitlib_dump field is there."""
+        dump = json.loads(subprocess.run([os.environ["GAITLIB_DUMP"]], capture_output=True,
+                                         text=True, check=True).stdout)
+        with open(os.environ["COSMOS_HEADER"]) as f:
+            recs = sw.header_to_records(f.read())
+        self.assertEqual(len(recs), len(dump["gaits"]))
+        for d, r in zip(dump["gaits"], recs):
+            for k, v in d.items():
+                self.assertEqual(r[k], v, "%s.%s" % (d["name"], k))
+            self.assertEqual(len(r["q"]), dump["nphase"])
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=1)
