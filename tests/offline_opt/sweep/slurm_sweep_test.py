@@ -166,6 +166,7 @@ def main():
     ap.add_argument("--keep", action="store_true", help="keep the work folder")
     ap.add_argument("--expect-converged", type=int, help="number of gaits that must converge")
     a = ap.parse_args()
+    sys.dont_write_bytecode = True
     sw = importlib.machinery.SourceFileLoader("cosmos_sweep", a.sweep).load_module()
     root = a.work or tempfile.mkdtemp(prefix="cosmos_slurm_")
     os.makedirs(root, exist_ok=True)

@@ -17,6 +17,7 @@ import unittest
 
 SWEEP = os.environ["COSMOS_SWEEP"]
 MODELS = os.environ["COSMOS_MODEL_DIR"]
+sys.dont_write_bytecode = True  # nothing beside the script in the source tree
 sw = importlib.machinery.SourceFileLoader("cosmos_sweep", SWEEP).load_module()
 
 
