@@ -139,6 +139,52 @@ class Logic(unittest.TestCase):
             self.assertEqual(sw.read_log(log), [{"event": "gait", "gait": "g"}])
 
 
+FAKE_OPT = r"""#!/usr/bin/python3
+# A fake offline_opt for the chain runner's warm-start logic only: gait FAIL_GAIT exits 1,
+# every other gait "converges"; it records the warm start it was given. evaluate_only: 1.
+import json, os, sys
+cfg = json.load(open(sys.argv[1])); out = sys.argv[3]
+if cfg.get("evaluate_only"): sys.exit(1)
+g = cfg["gaits"][0]
+ok = g["name"] != os.environ["FAIL_GAIT"]
+with open(os.path.join(out, "seen.json"), "w") as f: json.dump(g.get("warm_start_from"), f)
+with open(os.path.join(out, "report.json"), "w") as f: json.dump({"gaits": [{"name": g["name"], "converged": ok}]}, f)
+if ok:
+    open(os.path.join(out, g["name"] + ".json"), "w").write("{}")
+sys.exit(0 if ok else 1)
+"""
+
+
+class ChainRunner(unittest.TestCase):
+    def test_failed_gait_chain_goes_on_from_last_good_and_resumes(self):
+        with tempfile.TemporaryDirectory() as d:
+            fake = os.path.join(d, "fake_offline_opt")
+            with open(fake, "w") as f:
+                f.write(FAKE_OPT)
+            os.chmod(fake, 0o755)
+            p = sw.make_plan(spec(axes={"speed_mps": [0.0, 0.1, 0.2, 0.3]}), "/")
+            out = os.path.join(d, "out")
+            sw.write_plan(p, out, "{}")
+            os.environ["FAIL_GAIT"] = "v0.10_s0.0_h0.10_cosmos"
+            self.assertEqual(sw.run_chain(out, p, 0, fake), 1)
+            gd = os.path.join(out, "chains", "c000", "gaits")
+            seen = {n: json.load(open(os.path.join(gd, n, "seen.json"))) for n in os.listdir(gd)}
+            first = "gaits/v0.00_s0.0_h0.10_cosmos/v0.00_s0.0_h0.10_cosmos.json"
+            self.assertIsNone(seen["v0.00_s0.0_h0.10_cosmos"])
+            self.assertEqual(seen["v0.10_s0.0_h0.10_cosmos"], "../" + first.split("/", 1)[1])
+            # after the failure: from the last good neighbour (0.00), not from 0.10
+            self.assertEqual(seen["v0.20_s0.0_h0.10_cosmos"], "../" + first.split("/", 1)[1])
+            log = [r for r in sw.read_log(os.path.join(out, "chains", "c000", "log.jsonl"))
+                   if r["event"] == "gait"]
+            self.assertEqual([r["status"] for r in log], ["converged", "failed", "converged", "converged"])
+            self.assertEqual(log[2]["warm_start_from"], first)
+            # resume: nothing is run again
+            os.remove(fake)
+            self.assertEqual(sw.run_chain(out, p, 0, fake + "_gone"), 1)
+            prog = sw.progress(out, p)
+            self.assertEqual((prog["done"], prog["failed"], prog["remaining"]), (3, 1, 0))
+
+
 class HeaderToJsonl(unittest.TestCase):
     def test_same_fields_as_gaitlib_dump(self):
         """gaits.jsonl is made by this conversion, so every gaitlib_dump field is there."""
