@@ -198,6 +198,21 @@ class HeaderToJsonl(unittest.TestCase):
                 self.assertEqual(r[k], v, "%s.%s" % (d["name"], k))
             self.assertEqual(len(r["q"]), dump["nphase"])
 
+    def test_scenario_lookup_reads_either(self):
+        """tools/scenario/opt_vs_sim.header_lookup on {"gaits": JSONL lines} == on gaitlib_dump."""
+        sys.path.insert(0, os.path.join(os.path.dirname(SWEEP), "..", "..", "tools", "scenario"))
+        import opt_vs_sim
+        dump = json.loads(subprocess.run([os.environ["GAITLIB_DUMP"]], capture_output=True,
+                                         text=True, check=True).stdout)
+        with open(os.environ["COSMOS_HEADER"]) as f:
+            lines = [json.dumps(r) for r in sw.header_to_records(f.read())]
+        lib = {"gaits": [json.loads(l) for l in lines]}
+        for v in (0.0, 0.25, 0.7, 1.2):
+            a, b = opt_vs_sim.header_lookup(dump, v), opt_vs_sim.header_lookup(lib, v)
+            self.assertEqual(a["mixed"], b["mixed"])
+            for k in ("com_x", "q", "tau", "step_time"):
+                self.assertTrue((a[k] == b[k]).all(), k)
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=1)
