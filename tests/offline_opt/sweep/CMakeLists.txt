@@ -16,3 +16,12 @@ add_test(NAME offline_opt_sweep_slurm_matches_local
 # Uses both cores for ~1 min; the daemons bind their own ports and munge socket.
 set_tests_properties(offline_opt_sweep_slurm_matches_local PROPERTIES TIMEOUT 300
   SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
+# Failing gaits through the real offline_opt (a variant it rejects, exit 2): reported, the
+# other chain finishes, exit 1. ~15 s.
+configure_file(failed_gait_spec.json.in ${CMAKE_CURRENT_BINARY_DIR}/failed_gait_spec.json @ONLY)
+add_test(NAME offline_opt_sweep_reports_failed_gaits
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/failed_gait_test.py ${_sweep}
+          ${CMAKE_CURRENT_BINARY_DIR}/failed_gait_spec.json $<TARGET_FILE:offline_opt>
+          ${CMAKE_CURRENT_BINARY_DIR}/failed_gait_out)
+set_tests_properties(offline_opt_sweep_reports_failed_gaits PROPERTIES TIMEOUT 300)
