@@ -24,6 +24,7 @@ checks = [
     (rep["failed"] == bad, "failed %s" % rep["failed"]),
     (rep["converged"] == 2, "converged %d" % rep["converged"]),
     ([g["exit_code"] for g in rep["gaits"]] == [0, 0, 2, 2], "exit codes"),
+    ("nodes_per_step must be odd" in (rep["gaits"][2].get("error") or ""), "offline_opt's reason"),
     (rep["header"]["gaits"] == ["v0.00_s0.0_h0.10_cosmos", "v0.05_s0.0_h0.10_cosmos"], "header"),
     (os.path.exists(os.path.join(work, "h.h")), "no header"),
     (sum(1 for _ in open(os.path.join(work, "gaits.jsonl"))) == 2, "gaits.jsonl lines"),
