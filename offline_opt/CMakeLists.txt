@@ -4,8 +4,11 @@
 #   ipopt/        the Ipopt binding of the NLP framework (cosmos_opt_ipopt)
 #   nlp/          the NLP framework: variables, constraint sets, costs, transcriptions (cosmos_opt_nlp)
 #   dynamics/     rigid-body dynamics and its derivatives (cosmos_dyn)
+#   sweep/        many gaits as warm-start chains, locally or on Slurm (runs the program)
 add_subdirectory(dynamics)
 add_subdirectory(nlp)
 add_subdirectory(ipopt)
 add_subdirectory(formulation)
 add_subdirectory(app)
+# Sweeps (Python orchestrator): the paths of the programs it runs.
+add_subdirectory(sweep)
