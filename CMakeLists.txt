@@ -27,3 +27,6 @@ add_subdirectory(rt_control)
 add_subdirectory(sim_bridge)
 add_subdirectory(offline_opt)
 add_subdirectory(tests)
+
+# Install rules and the installed-tree consumer test (tests/consumer).
+include(cmake/Install.cmake)

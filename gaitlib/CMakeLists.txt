@@ -5,7 +5,8 @@
 # C, firmware: the types and the compiled-in library. The build fails if the header's
 # model hash does not match models/cosmos.xml and the files it includes.
 add_library(rtc_gaitlib_types INTERFACE)
-target_include_directories(rtc_gaitlib_types INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rtc_gaitlib_types INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                    $<INSTALL_INTERFACE:include/cosmos>)
 
 set(RTC_GAITLIB_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/gaitlib.c CACHE INTERNAL "")
 set(RTC_GAITLIB_HEADER ${CMAKE_CURRENT_SOURCE_DIR}/include/cosmos_gaitlib.h CACHE INTERNAL "")

@@ -28,7 +28,7 @@ add_custom_command(
   COMMENT "lcm-gen: cosmos message types (C, C++, Python, Java)")
 
 add_library(cosmos_lcm_c STATIC ${c_srcs})
-target_include_directories(cosmos_lcm_c PUBLIC ${gen}/c)
+target_include_directories(cosmos_lcm_c PUBLIC $<BUILD_INTERFACE:${gen}/c> $<INSTALL_INTERFACE:include/cosmos>)
 target_link_libraries(cosmos_lcm_c PUBLIC cosmos_lcm)
 set_target_properties(cosmos_lcm_c PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -1,13 +1,15 @@
 # CAN layer: the MIT-mode codec (pure C11, portable) and the SocketCAN driver
 # (Linux). The codec has no OS dependency so the firmware build can use it.
 add_library(rtc_mitcan STATIC src/mitcan.c)
-target_include_directories(rtc_mitcan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rtc_mitcan PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                      $<INSTALL_INTERFACE:include/cosmos>)
 target_compile_options(rtc_mitcan PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(rtc_mitcan PUBLIC m)
 
 # SocketCAN driver (Linux only).
 add_library(rtc_can STATIC src/rtc_can.c src/rtc_can_socket.c)
-target_include_directories(rtc_can PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rtc_can PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                   $<INSTALL_INTERFACE:include/cosmos>)
 target_compile_options(rtc_can PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(rtc_can PUBLIC rtc_mitcan)
 

@@ -4,7 +4,8 @@ set(_rtc_warn -Wall -Wextra -Wshadow -Wdouble-promotion -Wno-unused-parameter)
 # Kinematics only: needs the gait-library types, not the generated library, so the
 # bootstrap gait generator (tools/bootstrap_gaits) can use the controller's own IK.
 add_library(rtc_kin STATIC src/kin.c)
-target_include_directories(rtc_kin PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rtc_kin PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                   $<INSTALL_INTERFACE:include/cosmos>)
 target_compile_options(rtc_kin PRIVATE ${_rtc_warn})
 target_link_libraries(rtc_kin PUBLIC rtc_gaitlib_types m)
 set_target_properties(rtc_kin PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -16,7 +17,8 @@ set(RTC_CORE_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/src/rtc.c ${CMAKE_CURRENT_SOURCE_DIR}/src/slope.c CACHE INTERNAL "")
 set(RTC_KIN_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/kin.c CACHE INTERNAL "")
 add_library(rtc_core STATIC ${RTC_CORE_SOURCES})
-target_include_directories(rtc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+target_include_directories(rtc_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                    $<INSTALL_INTERFACE:include/cosmos>
                                     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(rtc_core PRIVATE ${_rtc_warn})
 target_link_libraries(rtc_core PUBLIC rtc_kin rtc_gaitlib)

@@ -9,7 +9,8 @@ set(RTC_ESTIMATOR_SOURCES
   CACHE INTERNAL "rtc_estimator C sources (also cross-compiled by a test)")
 
 add_library(rtc_estimator STATIC ${RTC_ESTIMATOR_SOURCES})
-target_include_directories(rtc_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(rtc_estimator PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                         $<INSTALL_INTERFACE:include/cosmos>)
 target_compile_options(rtc_estimator PRIVATE -Wall -Wextra -Wshadow -Wdouble-promotion -Werror)
 # The per-tick loops run over all 21 covariance columns; GCC 12 vectorises
 # them at -O3 but not with -O2's "very cheap" cost model (about 1/3 fewer
@@ -23,7 +24,8 @@ target_link_libraries(rtc_estimator PUBLIC m)
 # kinematic tree. Apart from rtc_estimator, which knows nothing of the controller.
 set(RTC_VELEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/rtc_velest.c CACHE INTERNAL "")
 add_library(rtc_velest STATIC ${RTC_VELEST_SOURCES})
-target_include_directories(rtc_velest PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(rtc_velest PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                      $<INSTALL_INTERFACE:include/cosmos>)
 target_link_libraries(rtc_velest PUBLIC rtc_estimator rtc_core)
 target_compile_options(rtc_velest PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
