@@ -72,3 +72,12 @@ if(ARM_GCC)
             -o ${CMAKE_CURRENT_BINARY_DIR}/mitcan_cortex_m7.o)
   set_tests_properties(can_codec_cortex_m7 PROPERTIES LABELS "can")
 endif()
+
+# The DBC (rt_control/can/mitcan.dbc) against the C codec, decoded with cantools (PyPI,
+# installed by scripts/setup.sh); SKIP (77) if cantools is missing.
+add_executable(mitcan_frames mitcan_frames.c)
+target_link_libraries(mitcan_frames PRIVATE rtc_mitcan)
+target_compile_options(mitcan_frames PRIVATE -Wall -Wextra)
+add_test(NAME can_dbc COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_mitcan_dbc.py
+         $<TARGET_FILE:mitcan_frames> ${COSMOS_SOURCE_DIR}/rt_control/can/mitcan.dbc)
+set_tests_properties(can_dbc PROPERTIES LABELS "can" TIMEOUT 60 SKIP_RETURN_CODE 77)
