@@ -53,3 +53,6 @@ add_dependencies(sim_bench sim_bridge null_cmd)
 # The controller and MuJoCo in one process, stepped together (no LCM): the harness of the
 # closed-loop tests and the rtc_sim_loop tuning tool.
 add_subdirectory(inproc)
+
+# Videos of recorded runs (lcmlog_replay) and of optimised gaits (gait_video).
+add_subdirectory(replay)

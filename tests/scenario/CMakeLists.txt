@@ -34,3 +34,13 @@ add_test(NAME scenario.slope_fit COMMAND ${_py} ${_t}/test_slope_fit.py ${COSMOS
 scenario_check(realtime_smoke realtime ci_smoke_video.json 7858 120)
 # Ctrl-C in real time: no process left behind (the stall witnesses included); ~5 s.
 scenario_check(interrupt_realtime interrupt_realtime variants/walk05_base.json 7859 60)
+
+# The real-time run's log (no live video) replayed into an MP4 by sim_bridge/replay's
+# lcmlog_replay; ffprobe counts the frames its ground truth implies (~3 s at 30 fps).
+set_tests_properties(scenario.realtime_smoke PROPERTIES FIXTURES_SETUP scn_realtime_log)
+add_test(NAME scenario.replay_realtime_log
+         COMMAND ${_py} ${COSMOS_SOURCE_DIR}/tests/replay/check_video.py lcmlog
+                 $<TARGET_FILE:lcmlog_replay> ${_out}/realtime_smoke/run.lcmlog
+                 ${_out}/realtime_smoke/replay.mp4 ${COSMOS_LCM_PYTHON_DIR})
+set_tests_properties(scenario.replay_realtime_log PROPERTIES TIMEOUT 120
+                     FIXTURES_REQUIRED scn_realtime_log)
