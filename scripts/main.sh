@@ -7,6 +7,10 @@
 # Exit: 0 when the run completed (the pass/fail verdict of the scenario's criteria is
 # printed loudly either way), non-zero when the run itself broke.
 set -euo pipefail
+if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
+  echo "usage: scripts/main.sh [SCENARIO.json] [OUT_DIR]   (default scenarios/level_walk.json, out/<name>)"
+  exit 0
+fi
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${COSMOS_BUILD:-$top/build}"
 scen="${1:-$top/scenarios/level_walk.json}"

@@ -4,6 +4,7 @@
  *
  * usage: gaitlib_dump          Exit: 0 ok, 1 usage, 3 write failure. */
 #include <stdio.h>
+#include <string.h>
 
 #include "cosmos_gaitlib.h"
 
@@ -39,7 +40,10 @@ static void gait(int i) {
 }
 
 int main(int argc, char **argv) {
-  (void)argv;
+  if (argc == 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+    puts("usage: gaitlib_dump   (prints the compiled-in gait library as JSON on stdout)");
+    return 0;
+  }
   if (argc != 1) {
     fprintf(stderr, "gaitlib_dump: takes no arguments (prints the compiled-in gait library)\n");
     return 1;

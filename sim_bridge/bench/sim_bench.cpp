@@ -170,6 +170,11 @@ int main(int argc, char** argv) {
     std::string k = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
     if (k == "--pong") { a.pong = true; continue; }
+    if (k == "--help" || k == "-h") {
+      std::puts("usage: sim_bench [--lcm-url U] [--model F] [--steps N] [--pings N] [--sim-s S] [--rounds N]\n"
+                "  (MuJoCo step cost, LCM ping-pong and sim_bridge lockstep rate; --pong is internal)");
+      return 0;
+    }
     if (!v) { std::fprintf(stderr, "sim_bench: missing value for %s\n", k.c_str()); return 1; }
     if (k == "--lcm-url") a.url = v;
     else if (k == "--model") a.model = v;

@@ -86,6 +86,12 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--push-at") && has) push_at = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--estimator-shadow")) shadow = true;
     else if (!std::strcmp(argv[i], "--set") && has && set_param(&p, argv[i + 1])) ++i;
+    else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::puts("usage: rtc_sim_loop [--stand S] [--step S] [--walk S] [--v M_S] [--csv FILE] [--estimator]\n"
+                "  [--estimator-shadow] [--case1] [--push-x N] [--push-y N] [--push-at S] [--mass-scale K]\n"
+                "  [--slope DEG] [--set NAME=VALUE]   (rtc_core + MuJoCo in one process, lockstep)");
+      return 0;
+    }
     else {
       std::fprintf(stderr, "rtc_sim_loop: bad argument '%s'\n", argv[i]);
       return 2;

@@ -17,6 +17,11 @@ void null_fill(const cosmos_robot_state_t&, cosmos_joint_cmd_t* c, void* user) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) {
+    std::puts("usage: null_cmd [--lcm-url U] [--prefix P] [--idle-exit-ms MS] [--kd KD]\n"
+              "  (answers every STATE with a constant zero-torque command)");
+    return 0;
+  }
   simb::CommanderOptions co;
   int n = 0;
   char** rest = new char*[argc + 1];

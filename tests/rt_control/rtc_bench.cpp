@@ -130,6 +130,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--latency-ticks") && has) lat_ticks = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--priority") && has) prio = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--cpu") && has) cpu = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::puts("usage: rtc_bench [--ticks N] [--latency-ticks N] [--priority P] [--cpu C]   (rtc_step cost)");
+      return 0;
+    }
     else {
       std::fprintf(stderr, "rtc_bench: bad argument '%s'\n", argv[i]);
       return 2;

@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """Scenario analysis: reads the run's LCM log (decoded with the lcm-gen Python types) and
 computes the summary metrics. Every definition is stated next to its code and repeated in
 summary.json under "definitions", so a reader of the numbers knows what they mean.
@@ -367,3 +368,10 @@ def check_pass(s, summ):
                          f"{summ.get('slope_fit_rate_mps')} m/s, expected "
                          f"{summ.get('slope_expected_rate_mps')} m/s)")
     return fails
+
+
+if __name__ == "__main__":
+    import sys as _sys
+
+    import scenario as _scen
+    _sys.exit(_scen.module_main(__file__, "the summary metrics of a run"))

@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """PNG figures of one run (matplotlib, Agg): analogues of the paper's Fig. 8-12."""
 import os
 
@@ -197,3 +198,10 @@ def make_all(s, a, summ, out):
     if s["slope_deg"] != 0:
         names += [fig11(s, a, summ, out), fig12(s, a, summ, out)]
     return names
+
+
+if __name__ == "__main__":
+    import sys as _sys
+
+    import scenario as _scen
+    _sys.exit(_scen.module_main(__file__, "the run's PNG figures"))

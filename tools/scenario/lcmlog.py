@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """Reads LCM event logs (the files lcm-logger writes and lcm-logplayer replays).
 
 Format (LCM's eventlog): per event, big-endian
@@ -88,3 +89,31 @@ class Follower:
             pos = end
         self.offset += pos
         return out
+
+
+def main(argv):
+    """Lists the channels of a log with their event counts and time span."""
+    usage = "usage: /usr/bin/python3 tools/scenario/lcmlog.py LOG   (events per channel of an LCM log)"
+    if len(argv) == 2 and argv[1] in ("-h", "--help"):
+        print(usage)
+        return 0
+    if len(argv) != 2:
+        print(usage, file=sys.stderr)
+        return 2
+    counts, first, last = {}, {}, {}
+    try:
+        for ts, chan, _data in events(argv[1]):
+            counts[chan] = counts.get(chan, 0) + 1
+            first.setdefault(chan, ts)
+            last[chan] = ts
+    except (OSError, LogError) as e:
+        print("lcmlog: %s" % e, file=sys.stderr)
+        return 1
+    for chan in sorted(counts):
+        print("%-40s %8d events  %.3f s" % (chan, counts[chan], (last[chan] - first[chan]) * 1e-6))
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main(sys.argv))

@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """Optimisation against simulation (paper Sec. 5.3, Fig. 13-15).
 
 Over four steps of level walking at the scenario's top speed, puts three gaits side by side:
@@ -320,3 +321,10 @@ def sim_period(block):
         return None
     return block["period_tests"]["energy"]["period_steps"]
 
+
+
+if __name__ == "__main__":
+    import sys as _sys
+
+    import scenario as _scen
+    _sys.exit(_scen.module_main(__file__, "Figs. 13-15: optimisation against simulation"))

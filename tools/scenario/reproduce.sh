@@ -5,6 +5,10 @@
 # render video. The real-time runs put sim_bridge, rt_control and the logger under SCHED_FIFO
 # (the runner does it; nice does not apply to them) and take their duration in wall time.
 set -uo pipefail
+if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
+  echo "usage: tools/scenario/reproduce.sh [BUILD_DIR]   (re-runs docs/results.md's scenarios, ~30-40 min)"
+  exit 0
+fi
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${1:-$top/build}"
 run() { /usr/bin/python3 "$top/tools/scenario/run_scenario.py" "$@" --build "$build" --quiet; }

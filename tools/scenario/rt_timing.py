@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """Timing of a run from its LCM log: who is late, by how much.
 
 The log's event timestamps are the kernel's receive times (LCM's udpm receiver reads them

@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """Scenario files (JSON): loading and validation.
 
 Every key is checked before anything starts: an unknown key or an invalid value raises
@@ -143,3 +144,43 @@ def velocity_at(profile, t):
         if t <= t1:
             return v0 + (v1 - v0) * (t - t0) / (t1 - t0)
     return profile[-1][1]
+
+
+def module_main(path, what):
+    """The `python3 MODULE.py` entry of the runner's modules: --help says what the module
+    is for and exits 0; anything else exits 2."""
+    import os
+    import sys
+    usage = ("usage: %s is a module of the scenario runner, not a program: run_scenario.py "
+             "imports it (%s). See /usr/bin/python3 tools/scenario/run_scenario.py --help."
+             % (os.path.basename(path), what))
+    if sys.argv[1:] in (["--help"], ["-h"]):
+        print(usage)
+        return 0
+    print(usage, file=sys.stderr)
+    return 2
+
+
+def main(argv):
+    """Validates scenario files: one line per file, OK or the first error."""
+    usage = "usage: /usr/bin/python3 tools/scenario/scenario.py SCENARIO.json...   (validate only)"
+    if len(argv) >= 2 and argv[1] in ("-h", "--help"):
+        print(usage)
+        return 0
+    if len(argv) < 2:
+        print(usage, file=sys.stderr)
+        return 2
+    bad = 0
+    for path in argv[1:]:
+        try:
+            load(path)
+            print("%s: OK" % path)
+        except ScenarioError as e:
+            print(str(e), file=sys.stderr)
+            bad = 1
+    return bad
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main(sys.argv))

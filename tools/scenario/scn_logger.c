@@ -44,6 +44,10 @@ static void on_msg(const lcm_recv_buf_t *rb, const char *ch, void *u) {
 int main(int argc, char **argv) {
   const char *url = NULL, *chan = ".*", *path = NULL;
   for (int i = 1; i < argc; ++i) {
+    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+      puts("usage: scn_logger --lcm-url URL [--channel REGEX] FILE   (an LCM event log; SIGINT/SIGTERM: flush, exit 0)");
+      return 0;
+    }
     if (!strcmp(argv[i], "--lcm-url") && i + 1 < argc) url = argv[++i];
     else if (!strcmp(argv[i], "--channel") && i + 1 < argc) chan = argv[++i];
     else if (argv[i][0] != '-' && !path) path = argv[i];

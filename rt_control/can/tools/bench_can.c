@@ -116,6 +116,10 @@ static void bench_driver(double *s, long n) {
 }
 
 int main(int argc, char **argv) {
+  if (argc > 1 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+    puts("usage: bench_can [ticks]   (codec and driver cost per tick, 10 motors; default 200000)");
+    return 0;
+  }
   long n = argc > 1 ? atol(argv[1]) : 200000;
   if (n < 100) { fprintf(stderr, "bench_can: ticks must be >= 100\n"); return 2; }
   double *s = malloc((size_t)n * sizeof *s);

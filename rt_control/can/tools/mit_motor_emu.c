@@ -249,6 +249,12 @@ static void summary(const emu *e) {
 
 int main(int argc, char **argv) {
   static emu e = {.silent_id = -1, .inertia = 0.05, .damping = 0.5};
+  if (argc == 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+    puts("usage: mit_motor_emu --if IFACE --ids 1,2,3 [--if IFACE --ids ...] [--type NAME] "
+         "[--reply-len 6|7|8] [--master-id ID] [--silent-id ID --silent-after N] [--seconds S] "
+         "[--ready-file PATH]");
+    return 0;
+  }
   if (parse_args(&e, argc, argv)) {
     return die("usage: --if IFACE --ids 1,2,3 [--if IFACE --ids ...] [--type NAME] [--reply-len 6|7|8] "
                "[--master-id ID] [--silent-id ID --silent-after N] [--seconds S] "

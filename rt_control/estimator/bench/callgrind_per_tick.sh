@@ -2,6 +2,10 @@
 # Instructions per rtc_inekf_step, counted by callgrind (deterministic, unlike
 # wall time on a shared machine). Usage: callgrind_per_tick.sh <rtc_inekf_bench> [ticks]
 set -euo pipefail
+if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
+  echo "usage: callgrind_per_tick.sh path/to/rtc_inekf_bench [ticks]"
+  exit 0
+fi
 bench="${1:?usage: callgrind_per_tick.sh path/to/rtc_inekf_bench [ticks]}"
 ticks="${2:-20000}"
 command -v valgrind >/dev/null || { echo "callgrind_per_tick: valgrind not found (Debian package valgrind)" >&2; exit 1; }

@@ -109,6 +109,9 @@ int main(int argc, char **argv) {
       config = argv[++i];
     } else if (!strcmp(argv[i], "--quiet")) {
       quiet = 1;
+    } else if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+      puts("usage: rtc_inekf_bench [--ticks N] [--warmup N] [--config all|walk|walk-nobias|double] [--quiet]");
+      return 0;
     } else {
       return usage("unknown argument");
     }

@@ -1,0 +1,12 @@
+# `--help` prints usage on stdout and exits 0 on every program and script outside
+# offline_opt/ (the scripts are globbed by check_help.py, so new ones are covered).
+set(_progs rt_control sim_bridge scn_logger gaitlib_dump rtc_sim_loop pd_hold null_cmd
+    sim_bench rtc_bench mit_motor_emu bench_can rtc_inekf_bench bootstrap_gaits
+    lcmlog_replay gait_video mitcan_frames)
+set(_files)
+foreach(p ${_progs})
+  list(APPEND _files $<TARGET_FILE:${p}>)
+endforeach()
+add_test(NAME help.all COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_help.py
+         ${COSMOS_SOURCE_DIR} ${_files})
+set_tests_properties(help.all PROPERTIES TIMEOUT 120)
