@@ -34,5 +34,7 @@ if /usr/bin/python3 -c 'import cantools' 2>/dev/null; then
   echo "setup: cantools present for /usr/bin/python3"
 else
   echo "setup: pip install cantools for /usr/bin/python3"
-  $SUDO /usr/bin/python3 -m pip install -q --break-system-packages cantools
+  # Not fatal (PyPI may be out of reach): without it only the can_dbc test skips, loudly.
+  $SUDO /usr/bin/python3 -m pip install -q --break-system-packages cantools ||
+    echo "setup: WARNING: cantools not installed: ctest can_dbc will be SKIPPED" >&2
 fi
