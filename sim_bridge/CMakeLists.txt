@@ -55,3 +55,5 @@ add_dependencies(sim_bench sim_bridge null_cmd)
 add_subdirectory(inproc)
 # An optimised step played open loop in MuJoCo: how far the two models disagree.
 add_subdirectory(openloop)
+# Videos of recorded runs (lcmlog_replay) and of optimised gaits (gait_video).
+add_subdirectory(replay)
