@@ -207,8 +207,9 @@ class HeaderToJsonl(unittest.TestCase):
         with open(os.environ["COSMOS_HEADER"]) as f:
             lines = [json.dumps(r) for r in sw.header_to_records(f.read())]
         lib = {"gaits": [json.loads(l) for l in lines]}
+        build = os.path.dirname(os.path.dirname(os.environ["GAITLIB_DUMP"]))  # BUILD/gaitlib/
         for v in (0.0, 0.25, 0.7, 1.2):
-            a, b = opt_vs_sim.header_lookup(dump, v), opt_vs_sim.header_lookup(lib, v)
+            a, b = opt_vs_sim.header_lookup(dump, v, build), opt_vs_sim.header_lookup(lib, v, build)
             self.assertEqual(a["mixed"], b["mixed"])
             for k in ("com_x", "q", "tau", "step_time"):
                 self.assertTrue((a[k] == b[k]).all(), k)
