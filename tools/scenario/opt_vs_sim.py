@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Optimisation against simulation (paper Sec. 5.3, Fig. 13-15).
 
-Over four steps of level walking at the scenario's top speed, puts three gaits side by side:
+Over four steps of walking at the scenario's top speed (on its slope), puts three gaits side by side:
 - the simulation (the run's LCM log: ground truth, and STATE's measured torque);
 - the optimiser's 4-step solution at the nearest library speed
   (offline_opt/results/library/<level|slope>_<v>.json: nodes with q, qd, u, CoG, energy);
@@ -11,6 +11,7 @@ Over four steps of level walking at the scenario's top speed, puts three gaits s
 It also measures the period of the simulated gait in steps (the paper finds two).
 """
 import glob
+import math
 import json
 import os
 import subprocess
@@ -247,7 +248,7 @@ def compare(s, a, summ, top, build):
     block["sim_mean_cog_vx_mps"] = float(np.mean(np.concatenate(sim_sh["cog_vx"])))
     series = {"sim": sim, "sim_bounds": bounds, "speed": v, "window_s": block["window_s"]}
     _add_optimiser(s, top, v, sim_sh, block, series)
-    _add_header(build, v, sim_sh, block, series)
+    _add_header(build, v, sim_sh, block, series, math.radians(float(s.get("slope_deg", 0.0))))
     # Period of the simulated gait over the whole plateau (more steps than the window).
     all_b = [(b0, b1) for b0, b1, _ in steps]
     tests = {k: period_test(_step_shapes(a["t"], y, all_b)) for k, y in (
@@ -301,10 +302,10 @@ def _add_optimiser(s, top, v, sim_sh, block, series):
     series["opt_bounds"] = ob
 
 
-def _add_header(build, v, sim_sh, block, series):
+def _add_header(build, v, sim_sh, block, series, slope=0.0):
     try:
         lib = header_gaits(build)
-        g = header_lookup(lib, v, build)
+        g = header_lookup(lib, v, build, slope)
     except (OSError, ValueError, KeyError, GaitError, subprocess.TimeoutExpired) as e:
         block["controller_gait"] = {"status": f"unreadable: {e}"}
         return
@@ -317,7 +318,7 @@ def _add_header(build, v, sim_sh, block, series):
         "status": "ok", "generator": lib.get("generator"), "mixed": g["mixed"],
         "level_speeds_optimised": [x["target_speed"] for x in level if not boot(x)],
         "level_speeds_bootstrap": [x["target_speed"] for x in level if boot(x)],
-        "looked_up_gaits_status": [x.get("status") for x in level if x["name"] in g["mixed"]],
+        "looked_up_gaits_status": [x.get("status") for x in lib["gaits"] if x["name"] in g["mixed"]],
         "weight": round(g["weight"], 4), "step_time_s": round(h["step_time_s"], 4),
         "rms_sim_minus_controller_gait": {k: _rms(np.concatenate(sim_sh[k]), np.concatenate(hsh[k]))
                                           for k in hsh}}
