@@ -10,7 +10,9 @@
 #include "rtcd.h"
 
 static volatile sig_atomic_t g_stop = 0;
+static volatile sig_atomic_t g_reset = 0;
 static void on_signal(int sig) { (void)sig; g_stop = 1; }
+static void on_reset(int sig) { (void)sig; g_reset = 1; }
 
 static const char *USAGE =
     "usage: rt_control [options]\n"
@@ -38,7 +40,10 @@ static const char *USAGE =
     "  --can-if LIST           CAN interfaces, e.g. can0,can1,can2,can3: motor ids 1..10 =\n"
     "                          joints in CONVENTIONS order, spread evenly (<= 3 per bus)\n"
     "  --lcm-url URL           (default udpm://239.255.76.67:7667?ttl=0)\n"
-    "  --prefix P              channel prefix (default COSMOS_)\n";
+    "  --prefix P              channel prefix (default COSMOS_, <= 32 characters)\n"
+    "Reset: a latched e-stop or fault is cleared only by SIGUSR1 to this process (a local\n"
+    "act; REQUEST MODE_RESET over LCM is dropped). After it the controller idles until a\n"
+    "new REQUEST.\n";
 
 typedef struct {
   rtcd_config c;
@@ -107,7 +112,7 @@ static int parse(int argc, char **argv, options *o) {
       o->c.motor_backend = rtcd_motors_parse_backend(v), ++i;
     else if (v && !strcmp(a, "--can-if")) o->can_if = v, ++i;
     else if (v && !strcmp(a, "--lcm-url")) o->c.lcm_url = v, ++i;
-    else if (v && !strcmp(a, "--prefix")) o->c.prefix = v, ++i;
+    else if (v && !strcmp(a, "--prefix") && strlen(v) <= 32) o->c.prefix = v, ++i;
     else {
       fprintf(stderr, "rt_control: bad option '%s' (see --help)\n", a);
       return -1;
@@ -147,7 +152,16 @@ static void summary(const rtcd *d, int rc) {
           "request %lld, ground truth %lld, dropped %lld, faults 0x%x, mode %d\n",
           rc, (long long)d->ticks, (long long)d->deadline_misses, (long long)d->rx_state,
           (long long)d->rx_repeats, (long long)d->rx_req, (long long)d->rx_gt,
-          (long long)d->rx_dropped, d->ctl.faults, d->ctl.mode);
+          (long long)d->rx_dropped, d->ctl.faults | d->daemon_faults, d->ctl.mode);
+  fprintf(stderr,
+          "rt_control: rejected: state nonfinite %lld implausible %lld old %lld jump %lld "
+          "conflict %lld; request reset %lld other %lld; local resets %lld\n",
+          (long long)d->rej_state[RTCD_RX_NONFINITE], (long long)d->rej_state[RTCD_RX_IMPLAUSIBLE],
+          (long long)d->rej_state[RTCD_RX_OLD], (long long)d->rej_state[RTCD_RX_JUMP],
+          (long long)d->rej_state[RTCD_RX_CONFLICT], (long long)d->rej_req[RTCD_RX_RESET],
+          (long long)(d->rej_req[RTCD_RX_NONFINITE] + d->rej_req[RTCD_RX_IMPLAUSIBLE] +
+                      d->rej_req[RTCD_RX_OLD]),
+          (long long)d->local_resets);
   if (d->cfg.lockstep)
     fprintf(stderr, "rt_control: lockstep commands resent for repeated states %lld\n",
             (long long)d->cmd_resends);
@@ -175,7 +189,7 @@ static void summary(const rtcd *d, int rc) {
 
 int main(int argc, char **argv) {
   options o = {{"udpm://239.255.76.67:7667?ttl=0", "COSMOS_", 0, 1000000, RTCD_VEL_ESTIMATOR, 1, 5000,
-                RTC_MODE_IDLE, 0.0, NULL, RTCD_MOTORS_LCM, NULL, NULL, NULL},
+                RTC_MODE_IDLE, 0.0, NULL, RTCD_MOTORS_LCM, NULL, NULL, NULL, NULL},
                0, -1, 1, 0, 0, NULL, -1.0, NULL};
   int p = parse(argc, argv, &o);
   if (p > 0) fputs(USAGE, stdout);
@@ -213,6 +227,7 @@ int main(int argc, char **argv) {
    * CPU set (set afterwards, only the main thread had them, and STATE reached it up to
    * 95 ms late under load), and init's memory is locked as well. */
   if (!o.c.lockstep && setup_realtime(&o) != 0) return 2;
+  o.c.local_reset = &g_reset;
   if (rtcd_init(&d, &o.c, err, sizeof err) != 0) {
     fprintf(stderr, "rt_control: %s\n", err);
     return 2;
@@ -222,6 +237,8 @@ int main(int argc, char **argv) {
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  sa.sa_handler = on_reset;
+  sigaction(SIGUSR1, &sa, NULL);
   int rc = o.c.lockstep ? rtcd_run_lockstep(&d, &g_stop, o.max_ticks, o.timeout_ms)
                         : rtcd_run_realtime(&d, &g_stop, o.max_ticks);
   rtcd_send_damping(&d, 10);

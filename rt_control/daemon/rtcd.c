@@ -2,6 +2,8 @@
 #define _GNU_SOURCE
 #include "rtcd.h"
 
+#include "lcm_local.h"
+
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -31,24 +33,43 @@ int64_t rtcd_hist_percentile(const rtcd_hist *h, double p) {
   return h->max_ns;
 }
 
-/* --- Receive: fixed-size types only; wrong size or fingerprint is dropped, counted. --- */
+/* --- Receive: every message is validated (rtcd_check.h) before it can change what the
+ * robot does; a rejected one is dropped and counted by kind. --- */
 
 static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *u) {
   rtcd *d = (rtcd *)u;
   cosmos_robot_state_t m;
-  if (rb->data_size != (uint32_t)cosmos_robot_state_t_encoded_size(&d->state) ||
-      cosmos_robot_state_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) {
-    d->rx_dropped++;
-    return;
-  }
-  d->rx_state++;
-  if (d->have_state && m.seq == d->last_seq) { /* lockstep re-send of the same state */
+  const int size = rb->data_size > 1u << 20 ? -1 : (int)rb->data_size;
+  const int v = rtcd_check_state(&d->sref, rb->data, size, &m);
+  d->rej_state[v]++;
+  if (v == RTCD_RX_DECODE) d->rx_dropped++;
+  if (v == RTCD_RX_REPEAT) { /* lockstep re-send of the same state */
+    d->rx_state++;
     d->rx_repeats++;
     /* Lockstep: the simulator resends while it waits, so our answer to this seq was lost
      * (CONVENTIONS: answer a repeated seq again with the same command). */
     if (d->cfg.lockstep && d->ticked_seq == m.seq) d->resend_cmd = 1;
     return;
   }
+  if (v != RTCD_RX_OK) {
+    /* Held: the last good sample stays in use. A run of bad samples each claiming a newer
+     * seq is a sensor that went bad, not a stray datagram: it latches a fault, and (lockstep)
+     * the seq is answered on damping so the run goes on. */
+    if ((v == RTCD_RX_NONFINITE || v == RTCD_RX_IMPLAUSIBLE) && m.seq > d->sref.seq &&
+        ++d->bad_run >= RTCD_BAD_SENSOR_N) {
+      d->daemon_faults |= RTCD_FAULT_BAD_SENSOR;
+      if (d->have_state && m.seq != d->last_seq) {
+        d->state.seq = m.seq;
+        d->state.utime = m.utime;
+        d->last_seq = m.seq;
+        d->new_state = 1;
+      }
+    }
+    return;
+  }
+  d->rx_state++;
+  d->bad_run = 0;
+  rtcd_state_ref_accept(&d->sref, &m, rb->data, size);
   d->state = m;
   d->last_seq = m.seq;
   d->have_state = 1;
@@ -60,12 +81,14 @@ static void on_request(const lcm_recv_buf_t *rb, const char *ch, void *u) {
   rtcd *d = (rtcd *)u;
   cosmos_control_request_t m;
   memset(&m, 0, sizeof m);
-  if (rb->data_size != (uint32_t)cosmos_control_request_t_encoded_size(&m) ||
-      cosmos_control_request_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) {
-    d->rx_dropped++;
-    return;
-  }
+  const int size = rb->data_size > 1u << 20 ? -1 : (int)rb->data_size;
+  const int v = rtcd_check_request(d->req_utime, rb->data, size, &m);
+  d->rej_req[v]++;
+  if (v == RTCD_RX_DECODE) d->rx_dropped++;
+  if (v != RTCD_RX_OK) return; /* MODE_RESET over LCM lands here: reset is local only */
   d->rx_req++;
+  if (m.utime > d->req_utime) d->req_utime = m.utime;
+  d->await_request = 0;
   d->req.mode = m.mode;
   d->req.v_target = m.v_target;
   d->req.y_target = m.y_target;
@@ -73,11 +96,13 @@ static void on_request(const lcm_recv_buf_t *rb, const char *ch, void *u) {
 
 static void on_gt(const lcm_recv_buf_t *rb, const char *ch, void *u) {
   rtcd *d = (rtcd *)u;
-  if (rb->data_size != (uint32_t)cosmos_sim_ground_truth_t_encoded_size(&d->gt) ||
-      cosmos_sim_ground_truth_t_decode(rb->data, 0, (int)rb->data_size, &d->gt) < 0) {
-    d->rx_dropped++;
-    return;
-  }
+  cosmos_sim_ground_truth_t m;
+  const int size = rb->data_size > 1u << 20 ? -1 : (int)rb->data_size;
+  const int v = rtcd_check_gt(d->rx_gt ? d->gt.seq : -1, rb->data, size, &m);
+  d->rej_gt[v]++;
+  if (v == RTCD_RX_DECODE) d->rx_dropped++;
+  if (v != RTCD_RX_OK) return;
+  d->gt = m;
   d->rx_gt++;
 }
 
@@ -147,6 +172,11 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   }
   d->last_seq = -1;
   d->ticked_seq = -1;
+  rtcd_state_ref_init(&d->sref, cfg->period_ns / 1000);
+  d->req_utime = INT64_MIN;
+  /* Only this host talks to the controller: a source-address filter on LCM's sockets
+   * (lcm_local.h). Other providers (memq://) have no network. */
+  if (!strncmp(cfg->lcm_url, "udpm", 4) && lcm_local_lock(err, errlen) < 0) return -1;
   if (prime_receive_pool(d, err, errlen) != 0) return -1;
   /* Lockstep: the motors' peer (sim_bridge) answers after stepping, so wait for it. */
   snprintf(d->ch_mot, sizeof d->ch_mot, "%sMOTOR_STATUS", cfg->prefix);
@@ -222,7 +252,7 @@ static void publish_telemetry(rtcd *d) {
   t.utime = d->state.utime;
   t.seq = d->state.seq;
   t.mode = (int8_t)d->out.mode;
-  t.faults = (int32_t)d->out.faults;
+  t.faults = (int32_t)(d->out.faults | d->daemon_faults);
   t.stance = (int8_t)d->out.stance;
   t.phase = d->out.phase;
   t.step_time = d->out.step_time;
@@ -237,6 +267,15 @@ static void publish_telemetry(rtcd *d) {
   t.ticks = d->ticks;
   t.deadline_misses = d->deadline_misses;
   t.rx_dropped = d->rx_dropped;
+  t.state_nonfinite = d->rej_state[RTCD_RX_NONFINITE];
+  t.state_implausible = d->rej_state[RTCD_RX_IMPLAUSIBLE];
+  t.state_old = d->rej_state[RTCD_RX_OLD];
+  t.state_jump = d->rej_state[RTCD_RX_JUMP];
+  t.state_conflict = d->rej_state[RTCD_RX_CONFLICT];
+  t.request_reset_dropped = d->rej_req[RTCD_RX_RESET];
+  t.request_rejected = d->rej_req[RTCD_RX_NONFINITE] + d->rej_req[RTCD_RX_IMPLAUSIBLE] +
+                       d->rej_req[RTCD_RX_OLD];
+  t.local_resets = d->local_resets;
   t.compute_ns = d->last_compute_ns;
   t.wake_latency_ns = d->last_latency_ns;
   memcpy(t.compute_hist, d->compute.bins, sizeof t.compute_hist);
@@ -256,6 +295,15 @@ static void publish_motor_status(rtcd *d) {
 void rtcd_tick(rtcd *d, int64_t wake_latency_ns) {
   const int64_t t0 = rtcd_now_ns();
   int motors_ready = 0;
+  if (d->cfg.local_reset && *d->cfg.local_reset) { /* the deliberate local act */
+    *d->cfg.local_reset = 0;
+    d->req.mode = RTC_MODE_RESET;
+    d->daemon_faults = 0;
+    d->bad_run = 0;
+    d->local_resets++;
+  }
+  /* A latched daemon fault holds the core in e-stop (ESTOP latches there too). */
+  if (d->daemon_faults && d->req.mode != RTC_MODE_RESET) d->req.mode = RTC_MODE_ESTOP;
   if (d->have_state) {
     fill_sensors(d);
     motors_ready = rtcd_motors_ready(&d->mot);
@@ -273,7 +321,11 @@ void rtcd_tick(rtcd *d, int64_t wake_latency_ns) {
     d->out.mode = RTC_MODE_IDLE;
   }
   if (d->req.mode == RTC_MODE_RESET) { /* reset is one-shot; it also clears CAN faults */
+    /* Never restarts motion by itself: idle until a new REQUEST (and the profile's
+     * stand -> walk switch only acts on STAND). */
     d->req.mode = RTC_MODE_IDLE;
+    d->req.v_target = 0;
+    d->await_request = 1;
     if (d->mot.backend == RTCD_MOTORS_CAN) rtc_can_reset_faults(&d->mot.drv);
   }
   const int64_t t1 = rtcd_now_ns();

@@ -14,6 +14,7 @@
 #include "cosmos_robot_state_t.h"
 #include "cosmos_sim_ground_truth_t.h"
 #include "rtc/rtc.h"
+#include "rtcd_check.h"
 #include "rtcd_motors.h"
 #include "rtcd_profile.h"
 #include "rtc_velest.h"
@@ -21,6 +22,12 @@
 enum { RTCD_VEL_ZERO = 0, RTCD_VEL_GROUND_TRUTH = 1, RTCD_VEL_ESTIMATOR = 2 };
 #define RTCD_HIST_BINS 16
 #define RTCD_PRIME_BURST 64 /* datagrams sent to ourselves at init (see rtcd.c) */
+/* Consecutive bad STATE samples (non-finite or implausible, each claiming a newer seq)
+ * that latch RTCD_FAULT_BAD_SENSOR; fewer are held (the last good sample is used). */
+#define RTCD_BAD_SENSOR_N 20
+/* Daemon fault bit, reported in telemetry faults beside the core's RTC_FAULT_* bits: it
+ * requests an e-stop (latched) and is cleared only by a local reset. */
+#define RTCD_FAULT_BAD_SENSOR 0x100u
 
 typedef struct {
   const char *lcm_url;
@@ -37,6 +44,11 @@ typedef struct {
   const rtc_can_cfg *can;      /* CAN: the motor table (rtcd_motors_table) */
   const rtc_can_ops *can_ops;  /* CAN: NULL = rtc_can_socketcan_ops (tests: a fake bus) */
   void *can_ctx;               /* passed to can_ops */
+  /* Local reset (ISO 13850: a deliberate act on the robot's host, e.g. SIGUSR1 to
+   * rt_control): when set, the next tick clears the latched e-stop and faults (core, CAN,
+   * RTCD_FAULT_BAD_SENSOR), goes idle, and clears it. Motion then needs a new REQUEST.
+   * NULL: no local reset. LCM can never reset. */
+  volatile sig_atomic_t *local_reset;
 } rtcd_config;
 
 typedef struct {
@@ -63,6 +75,14 @@ typedef struct {
   int resend_cmd;      /* lockstep: a repeated STATE asks for the last CMD again */
   int64_t ticks, deadline_misses, rx_dropped, rx_state, rx_req, rx_gt, rx_repeats;
   int64_t cmd_resends; /* lockstep CMDs republished for repeated STATEs */
+  /* Rejections by kind (RTCD_RX_*), per channel; [RTCD_RX_OK] counts the accepted. */
+  int64_t rej_state[RTCD_RX_KINDS], rej_req[RTCD_RX_KINDS], rej_gt[RTCD_RX_KINDS];
+  rtcd_state_ref sref;     /* the last accepted STATE */
+  int64_t req_utime;       /* utime of the last accepted REQUEST */
+  int bad_run;             /* consecutive bad STATE samples claiming a newer seq */
+  uint32_t daemon_faults;  /* RTCD_FAULT_* (latched; local reset only) */
+  int await_request;       /* after a local reset: idle until a new REQUEST */
+  int64_t local_resets;
   int64_t stance_switches;         /* walk-mode changes of out.stance (steps taken) */
   int32_t last_compute_ns, last_latency_ns;
   rtcd_hist compute, latency;

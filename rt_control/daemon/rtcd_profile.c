@@ -48,6 +48,10 @@ int rtcd_profile_load(rtcd_profile *p, const char *path, char *err, int errlen) 
     if (r < 0) {
       snprintf(err, (size_t)errlen, "profile '%s' line %d: expected 't_s v_mps'", path, lineno);
       rc = -1;
+    } else if (r > 0 && !(t >= 0 && t <= 1e6 && fabs(v) <= RTCD_PROFILE_MAX_V)) {
+      snprintf(err, (size_t)errlen, "profile '%s' line %d: t_s in [0, 1e6], |v_mps| <= %g",
+               path, lineno, RTCD_PROFILE_MAX_V);
+      rc = -1;
     } else if (r > 0 && p->n >= RTCD_PROFILE_MAX) {
       snprintf(err, (size_t)errlen, "profile '%s': more than %d points", path, RTCD_PROFILE_MAX);
       rc = -1;

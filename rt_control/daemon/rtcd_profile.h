@@ -8,6 +8,7 @@
 #include "rtc/rtc.h"
 
 #define RTCD_PROFILE_MAX 64 /* points */
+#define RTCD_PROFILE_MAX_V 2.0 /* m/s: |v_mps| bound (as --v-target and REQUEST v_target) */
 
 typedef struct {
   int n;                          /* points used, 0..RTCD_PROFILE_MAX */
@@ -20,7 +21,7 @@ typedef struct {
 void rtcd_profile_init(rtcd_profile *p);
 /* Reads "t_s v_mps" pairs (whitespace or comma separated, one per line; '#' starts a
  * comment; blank lines ignored). Returns 0, or -1 with one line in err (bad number, times
- * not increasing, non-finite value, more than RTCD_PROFILE_MAX points, no points). */
+ * not increasing, non-finite value, t_s < 0, |v_mps| > RTCD_PROFILE_MAX_V, more than RTCD_PROFILE_MAX points, no points). */
 int rtcd_profile_load(rtcd_profile *p, const char *path, char *err, int errlen);
 /* Speed at sim time t_s: linear between points, constant before the first and after the
  * last. Requires n >= 1. */

@@ -154,6 +154,52 @@ TEST_F(DaemonTest, MalformedAndWrongFingerprintMessagesAreDroppedAndCounted) {
   EXPECT_EQ(d.last_seq, 1);
 }
 
+// ISO 13850: an LCM REQUEST can e-stop but never reset; the local reset (SIGUSR1 in
+// rt_control) clears the latch and leaves the robot idle until a new REQUEST.
+TEST_F(DaemonTest, ResetIsLocalOnlyAndNeverRestartsMotion) {
+  static volatile sig_atomic_t reset = 0;
+  d.cfg.local_reset = &reset;
+  ASSERT_TRUE(lockstep_tick(1));
+  EXPECT_EQ(d.out.mode, RTC_MODE_STAND);
+  publish_request(RTC_MODE_ESTOP);
+  ASSERT_TRUE(lockstep_tick(2));
+  EXPECT_EQ(d.out.mode, RTC_MODE_ESTOP);
+  publish_request(RTC_MODE_RESET);
+  publish_request(RTC_MODE_WALK);
+  ASSERT_TRUE(lockstep_tick(3));
+  ASSERT_TRUE(lockstep_tick(4));
+  EXPECT_EQ(d.rej_req[RTCD_RX_RESET], 1);
+  EXPECT_EQ(d.out.mode, RTC_MODE_ESTOP) << "REQUEST RESET over LCM must not clear the e-stop";
+  EXPECT_TRUE(d.out.faults & RTC_FAULT_ESTOP);
+  reset = 1;
+  for (int64_t k = 5; k < 50; ++k) ASSERT_TRUE(lockstep_tick(k));
+  EXPECT_EQ(reset, 0);
+  EXPECT_EQ(d.local_resets, 1);
+  EXPECT_EQ(d.out.faults, 0u);
+  EXPECT_EQ(d.out.mode, RTC_MODE_IDLE) << "a reset never restarts motion by itself";
+  publish_request(RTC_MODE_STAND);
+  ASSERT_TRUE(lockstep_tick(50));
+  ASSERT_TRUE(lockstep_tick(51));
+  EXPECT_EQ(d.out.mode, RTC_MODE_STAND) << "a new REQUEST moves it again";
+}
+
+// A bad sample is held; a forged seq+1 with a 45 deg tilt never e-stops the controller.
+TEST_F(DaemonTest, ForgedTiltedStateIsHeldNotActedOn) {
+  ASSERT_TRUE(lockstep_tick(1));
+  const double saved = st.imu_quat[0];
+  st.imu_quat[0] = std::cos(M_PI / 8);
+  st.imu_quat[1] = std::sin(M_PI / 8);
+  publish_state(2);
+  for (int i = 0; i < 20 && d.rej_state[RTCD_RX_IMPLAUSIBLE] < 1; ++i) rtcd_poll(&d, 20);
+  st.imu_quat[0] = saved;
+  st.imu_quat[1] = 0;
+  EXPECT_EQ(d.rej_state[RTCD_RX_IMPLAUSIBLE], 1);
+  EXPECT_EQ(d.last_seq, 1);
+  ASSERT_TRUE(lockstep_tick(2));
+  EXPECT_EQ(d.out.faults, 0u);
+  EXPECT_EQ(d.out.mode, RTC_MODE_STAND);
+}
+
 TEST_F(DaemonTest, TicksBeforeTheFirstStateLatchNoFault) {
   for (int i = 0; i < 20; ++i) rtcd_tick(&d, 0);
   EXPECT_EQ(d.ctl.faults, 0u);

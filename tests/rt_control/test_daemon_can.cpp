@@ -176,7 +176,7 @@ TEST_F(DaemonCanTest, SilentMotorLatchesWithinThreeTicksAndZeroesEveryTorque) {
   EXPECT_GT(d.mot.zero_ticks, 2);
 }
 
-TEST_F(DaemonCanTest, ResetRequestClearsTheCanFaultOnceTheMotorAnswersAgain) {
+TEST_F(DaemonCanTest, LocalResetClearsTheCanFaultOnceTheMotorAnswersAgain) {
   Init(RTCD_MOTORS_CAN);
   for (int k = 0; k < 10; ++k) Tick(k);
   bus_.silent.insert(7);
@@ -185,7 +185,9 @@ TEST_F(DaemonCanTest, ResetRequestClearsTheCanFaultOnceTheMotorAnswersAgain) {
   bus_.silent.clear();
   Tick(16);
   EXPECT_TRUE(d.mot.faults & RTC_CAN_FAULT_NO_REPLY);  // latched until a reset
-  d.req.mode = RTC_MODE_RESET;
+  static volatile sig_atomic_t reset = 0;  // what SIGUSR1 sets in rt_control
+  d.cfg.local_reset = &reset;
+  reset = 1;
   Tick(17);
   Tick(18);
   EXPECT_EQ(d.mot.faults, 0u);
