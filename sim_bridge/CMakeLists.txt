@@ -24,7 +24,7 @@ target_include_directories(sim_bridge_core PUBLIC src)
 target_compile_definitions(sim_bridge_core PRIVATE
   COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}")
 target_compile_options(sim_bridge_core PRIVATE -Wall -Wextra)
-target_link_libraries(sim_bridge_core PUBLIC mujoco::mujoco cosmos_lcm_c cosmos_lcm sim_lcm_quiet rtc_can
+target_link_libraries(sim_bridge_core PUBLIC mujoco::mujoco cosmos_lcm_c cosmos_lcm sim_lcm_quiet lcm_local rtc_can
   OpenGL::EGL OpenGL::OpenGL)
 
 add_executable(sim_bridge src/main.cpp)

@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "cosmos_sim_status_t.h"
+#include "lcm_local.h"
 #include "lcm_quiet.hpp"
 
 #ifndef COSMOS_DEFAULT_MODEL
@@ -102,6 +103,10 @@ std::string Bridge::setup() {
     if (!sub) return "cannot subscribe to " + ch_cmd_;
     lcm_subscription_set_queue_capacity(sub, 1000);
   }
+  if (opt_.lcm_url.compare(0, 4, "udpm") == 0) {  // only this host talks to the simulator
+    char e[160];
+    if (lcm_local_lock(e, sizeof e) < 0) return e;
+  }
   ring_.resize(static_cast<size_t>(opt_.latency_periods) + 1);
   for (Queued& q : ring_) {
     safe_cmd(opt_.safe_kd, 0, &q.cmd);
@@ -115,35 +120,31 @@ std::string Bridge::setup() {
   return "";
 }
 
-// Sorts an incoming CMD: a good one answering the pending seq settles the tick; a
-// rejected one settles it with the safe command (a garbled message has no usable seq).
+// Sorts an incoming CMD. Only a good command changes what the robot does: it must decode,
+// be finite and plausible, answer the state last sent (seq, and a utime not after that
+// state's nor before the last accepted command's), and be the first to answer it. Anything
+// else is dropped and counted by kind; it never forces damping (only the absence of good
+// commands does: the lockstep wait, or cmd_timeout_ms in real time).
 void Bridge::on_cmd(const lcm_recv_buf_t* rbuf, const char*, void* self_v) {
   Bridge* self = static_cast<Bridge*>(self_v);
   Counters& c = self->sum_.c;
   cosmos_joint_cmd_t msg;
   const int size = rbuf->data_size > INT_MAX ? -1 : static_cast<int>(rbuf->data_size);
-  CmdVerdict v = check_cmd(rbuf->data, size, &msg);
-  if (v == CmdVerdict::kBadDecode || v == CmdVerdict::kNonFinite) {
-    ++(v == CmdVerdict::kBadDecode ? c.rejected_decode : c.rejected_nonfinite);
-    self->rejected_this_period_ = true;
-    if (!self->answered_ && !self->opt_.realtime) {
-      self->answered_ = true;
-      self->answer_safe_ = true;
-    }
-    return;
-  }
-  if (self->opt_.realtime) {  // newest good command wins, whatever state it answered
-    ++c.cmds_ok;
-    self->answer_ = msg;
-    self->last_ok_wall_ = mono_now();
-    return;
-  }
-  if (msg.seq != self->seq_ || self->answered_) {
-    ++c.rejected_stale;
+  const CmdVerdict v = check_cmd(rbuf->data, size, &msg, self->world_->tau_max());
+  if (v == CmdVerdict::kBadDecode) { ++c.rejected_decode; return; }
+  if (v == CmdVerdict::kNonFinite) { ++c.rejected_nonfinite; return; }
+  if (v == CmdVerdict::kImplausible) { ++c.rejected_implausible; return; }
+  if (msg.seq != self->seq_) { ++c.rejected_stale; return; }
+  if (self->answered_seq_ == self->seq_) { ++c.rejected_duplicate; return; }
+  if (msg.utime > g_state.utime || msg.utime < self->last_cmd_utime_) {
+    ++c.rejected_time;
     return;
   }
   ++c.cmds_ok;
   self->answer_ = msg;
+  self->answered_seq_ = self->seq_;
+  self->last_cmd_utime_ = msg.utime;
+  self->last_ok_wall_ = mono_now();
   self->answered_ = true;
   self->answer_safe_ = false;
 }
@@ -175,6 +176,10 @@ void Bridge::publish_status() {
   st.rejected_nonfinite = c.rejected_nonfinite;
   st.rejected_stale = c.rejected_stale;
   st.damping_fallbacks = c.damping_fallbacks;
+  st.rejected_implausible = c.rejected_implausible;
+  st.rejected_duplicate = c.rejected_duplicate;
+  st.rejected_time = c.rejected_time;
+  st.mujoco_warnings = world_->warnings(sum_.c.mujoco_warning);
   const double wall = mono_now() - wall_start_;
   st.realtime_factor = wall > 0 ? world_->time() / wall : 0;
   int n = cosmos_sim_status_t_encode(g_status_buf, 0, sizeof g_status_buf, &st);
@@ -283,7 +288,6 @@ int Bridge::run_realtime() {
   last_ok_wall_ = -1;
   while (!g_stop) {
     if (opt_.duration > 0 && world_->time() >= opt_.duration - 1e-9) break;
-    rejected_this_period_ = false;
     publish_state();
     publish_truth();
     t_next += period;
@@ -294,7 +298,7 @@ int Bridge::run_realtime() {
     const bool fresh =
         last_ok_wall_ >= 0 && mono_now() - last_ok_wall_ <= 1e-3 * opt_.cmd_timeout_ms;
     if (!fresh) ++sum_.c.cmd_timeouts;
-    const bool use_safe = !fresh || rejected_this_period_;
+    const bool use_safe = !fresh;
     safe_cmd(opt_.safe_kd, seq_, &safe);
     step_period(use_safe ? safe : answer_, use_safe);
     if (mono_now() > t_next + 0.1) t_next = mono_now();  // far behind: do not burst
@@ -305,12 +309,18 @@ int Bridge::run_realtime() {
 }
 
 int Bridge::finish(int code, const std::string& error) {
+  // A signal before the duration: the run is partial (duration 0 runs until a signal).
+  interrupted_ = g_stop && opt_.duration > 0 && world_->time() < opt_.duration - 1e-9;
   sum_.sim_time = world_->time();
   sum_.wall_s = mono_now() - wall_start_;
   sum_.rtf = sum_.wall_s > 0 ? sum_.sim_time / sum_.wall_s : 0;
   sum_.final_torso_z = world_->torso_height();
   sum_.c.vel_limit_clips = world_->vel_limit_clips();
-  sum_.result = error.empty() ? "ok" : error;
+  sum_.result = !error.empty() ? error : interrupted_ ? "interrupted" : "ok";
+  sum_.c.mujoco_warnings = world_->warnings(sum_.c.mujoco_warning);
+  if (sum_.c.mujoco_warnings > 0)
+    std::fprintf(stderr, "sim_bridge: MuJoCo warnings: %lld (per kind: see mujoco_warning)\n",
+                 sum_.c.mujoco_warnings);
   publish_status();
   if (video_) {
     std::string err = video_->close();

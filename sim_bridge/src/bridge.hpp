@@ -58,7 +58,9 @@ class Bridge {
   bool answer_safe_ = false;   // the answer was rejected: the tick runs on the safe command
   cosmos_joint_cmd_t answer_{};
   double last_ok_wall_ = -1;   // real time: wall time of the newest good command
-  bool rejected_this_period_ = false;
+  long long answered_seq_ = -1; // the seq the accepted command answered
+  long long last_cmd_utime_ = 0; // utime of the last accepted command
+  bool interrupted_ = false;
 
   // Commands wait in this ring (latency_periods + 1 slots, sized at set-up) before they
   // are applied; it starts full of safe commands.

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   }
   if (!err.empty()) {
     std::fprintf(stderr, "sim_bridge: %s (see --help)\n", err.c_str());
-    return simb::kExitUsage;
+    return simb::kExitSetup;  // a bad flag or value: one line, exit 2
   }
   simb::Bridge bridge(opt);
   return bridge.run();

@@ -13,6 +13,9 @@ struct Push {
   double duration = 0;  // s
 };
 
+constexpr size_t kMaxPrefix = 32;   // channel names stay within rt_control's buffers
+constexpr double kMaxSafeKd = 100;  // N m s/rad
+
 struct Options {
   std::string model;                  // MJCF path
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";

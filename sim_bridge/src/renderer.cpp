@@ -2,15 +2,33 @@
 
 #include <EGL/egl.h>
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <unistd.h>
+
+extern char** environ;
 
 namespace simb {
 
+int Renderer::wait_ffmpeg() {
+  if (ffmpeg_) std::fclose(ffmpeg_);
+  ffmpeg_ = nullptr;
+  if (ffmpeg_pid_ < 0) return -1;
+  int st = 0;
+  while (waitpid(ffmpeg_pid_, &st, 0) < 0 && errno == EINTR) {
+  }
+  ffmpeg_pid_ = -1;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
 Renderer::~Renderer() {
-  if (ffmpeg_) pclose(ffmpeg_);
+  wait_ffmpeg();
   if (have_scene_) {
     mjr_freeContext(&con_);
     mjv_freeScene(&scn_);
@@ -47,7 +65,11 @@ std::string Renderer::init_egl() {
   return "";
 }
 
-static bool is_pattern(const std::string& p) { return p.find('%') != std::string::npos; }
+// A printf pattern (image sequence) if the file name, not the directory, holds a '%'.
+static bool is_pattern(const std::string& p) {
+  const size_t slash = p.rfind('/');
+  return p.find('%', slash == std::string::npos ? 0 : slash + 1) != std::string::npos;
+}
 
 std::string Renderer::open(const mjModel* m, const std::string& path, int w, int h,
                            double fps) {
@@ -83,15 +105,44 @@ std::string Renderer::open(const mjModel* m, const std::string& path, int w, int
     size_t at = slash == std::string::npos ? 0 : slash + 1;
     tmp_.insert(at, ".tmp.");
   }
-  char cmd[2048];
-  std::snprintf(cmd, sizeof cmd,
-                "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s %dx%d -r %.6g -i - "
-                "%s '%s'",
-                rect_.width, rect_.height, fps,
-                is_pattern(path) ? "" : "-c:v libx264 -pix_fmt yuv420p -preset veryfast",
-                tmp_.c_str());
-  ffmpeg_ = popen(cmd, "w");
-  if (!ffmpeg_) return "cannot start ffmpeg";
+  // ffmpeg gets an argv (posix_spawnp, no shell), so any path works, quotes and $(...)
+  // included. "file:" stops ffmpeg reading "x:" as a protocol or "-x" as an option; an
+  // image pattern keeps its name (image2 expands it), made "./-..." if it starts with '-'.
+  char size[32], rate[32];
+  std::snprintf(size, sizeof size, "%dx%d", rect_.width, rect_.height);
+  std::snprintf(rate, sizeof rate, "%.6g", fps);
+  std::vector<std::string> args = {"ffmpeg", "-loglevel", "error", "-y", "-f", "rawvideo",
+                                   "-pix_fmt", "rgb24", "-s", size, "-r", rate, "-i", "-"};
+  if (!is_pattern(path)) {
+    for (const char* a : {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-preset", "veryfast"})
+      args.push_back(a);
+    args.push_back("file:" + tmp_);
+  } else {
+    args.push_back(tmp_[0] == '-' ? "./" + tmp_ : tmp_);
+  }
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(&a[0]);
+  argv.push_back(nullptr);
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) return "cannot start ffmpeg: pipe failed";
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, fds[0], 0);  // dup2 clears O_CLOEXEC on fd 0
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, "ffmpeg", &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  ::close(fds[0]);
+  if (rc != 0) {
+    ::close(fds[1]);
+    return std::string("cannot start ffmpeg: ") + std::strerror(rc);
+  }
+  ffmpeg_pid_ = pid;
+  ffmpeg_ = fdopen(fds[1], "w");
+  if (!ffmpeg_) {
+    ::close(fds[1]);
+    wait_ffmpeg();
+    return "cannot start ffmpeg: fdopen failed";
+  }
   return "";
 }
 
@@ -110,8 +161,7 @@ std::string Renderer::frame(const mjModel* m, mjData* d) {
 
 std::string Renderer::close() {
   if (!ffmpeg_) return "";
-  int rc = pclose(ffmpeg_);
-  ffmpeg_ = nullptr;
+  const int rc = wait_ffmpeg();
   if (rc != 0) return "ffmpeg failed writing '" + path_ + "'";
   if (tmp_ != path_ && std::rename(tmp_.c_str(), path_.c_str()) != 0)
     return "cannot rename video to '" + path_ + "'";

@@ -35,7 +35,9 @@ class Renderer {
   mjrContext con_;
   mjrRect rect_ = {0, 0, 0, 0};
   std::vector<unsigned char> rgb_, flipped_;
-  FILE* ffmpeg_ = nullptr;
+  FILE* ffmpeg_ = nullptr;  // the write end of ffmpeg's stdin
+  int ffmpeg_pid_ = -1;      // started with posix_spawnp and an argv: no shell
+  int wait_ffmpeg();         // closes the pipe, reaps ffmpeg; its exit status or -1
   std::string path_, tmp_;
 };
 

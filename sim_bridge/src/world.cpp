@@ -60,6 +60,7 @@ bool World::bind(std::string* err) {
     act_[j] = aid;
     tau_lo_[j] = m_->actuator_ctrllimited[aid] ? m_->actuator_ctrlrange[2 * aid] : -1e9;
     tau_hi_[j] = m_->actuator_ctrllimited[aid] ? m_->actuator_ctrlrange[2 * aid + 1] : 1e9;
+    tau_abs_[j] = std::max(std::fabs(tau_lo_[j]), std::fabs(tau_hi_[j]));
     std::string n = kJointNames[j];
     s_q_[j] = sensor(("q_" + n).c_str(), 1, err);
     s_qd_[j] = sensor(("qd_" + n).c_str(), 1, err);
@@ -258,6 +259,15 @@ void World::read_ground_truth(long long seq, cosmos_sim_ground_truth_t* g) const
   for (int f = 0; f < 2; ++f) g->foot_contact[f] = foot_contact_[f] ? 1 : 0;
   g->potential_energy = d_->energy[0];
   g->kinetic_energy = d_->energy[1];
+}
+
+long long World::warnings(long long per_kind[mjNWARNING]) const {
+  long long total = 0;
+  for (int i = 0; i < mjNWARNING; ++i) {
+    per_kind[i] = d_->warning[i].number;
+    total += per_kind[i];
+  }
+  return total;
 }
 
 }  // namespace simb

@@ -44,6 +44,10 @@ class World {
   double timestep() const { return m_->opt.timestep; }
   double torso_height() const { return d_->qpos[2]; }
   long long vel_limit_clips() const { return vel_limit_clips_; }
+  // |torque| the actuators can give, per joint (N m; the ctrlrange's larger bound).
+  const double* tau_max() const { return tau_abs_; }
+  // MuJoCo's warnings so far (mjData.warning[].number), total and per kind (mjtWarning).
+  long long warnings(long long per_kind[mjNWARNING]) const;
   const mjModel* model() const { return m_; }
   const mjData* data() const { return d_; }
 
@@ -64,7 +68,7 @@ class World {
   mjData* d_ = nullptr;
   WorldConfig cfg_;
   int qadr_[kNJ] = {}, dadr_[kNJ] = {}, act_[kNJ] = {};
-  double tau_lo_[kNJ] = {}, tau_hi_[kNJ] = {};
+  double tau_lo_[kNJ] = {}, tau_hi_[kNJ] = {}, tau_abs_[kNJ] = {};
   double qvel_max_ = 0;
   int torso_ = -1, floor_ = -1, foot_[2] = {-1, -1}, sole_site_[2] = {-1, -1};
   // sensordata addresses

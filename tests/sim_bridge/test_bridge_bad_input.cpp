@@ -87,13 +87,21 @@ TEST(SimBridgeBadInput, BadLcmUrlGivesOneLineFromBridgeAndCommander) {
   std::remove(err.c_str());
 }
 
-TEST(SimBridgeBadInput, BadOptionValuesGiveOneLineAndUsageExit) {
+TEST(SimBridgeBadInput, BadOptionValuesGiveOneLineAndExit2) {
   for (auto args : std::vector<std::vector<std::string>>{{"--rate", "abc"},
                                                          {"--push", "1,2,3"},
+                                                         {"--push", "inf,0,0,0,1"},
+                                                         {"--push", "1,nan,0,0,1"},
+                                                         {"--push", "1,1e300,0,0,1"},
+                                                         {"--push", "1,0,0,0,inf"},
+                                                         {"--safe-kd", "1e308"},
+                                                         {"--prefix", std::string(33, 'P')},
+                                                         {"--duration", "1e300"},
+                                                         {"--gyro-noise", "1e300"},
                                                          {"--slope", "nan"},
                                                          {"--bogus"}}) {
     Outcome o = run_sim(args);
-    EXPECT_EQ(o.rc, 1) << args[0];
+    EXPECT_EQ(o.rc, 2) << args[0] << " " << (args.size() > 1 ? args[1] : "");
     EXPECT_EQ(lines(o.err), 1) << o.err;
   }
 }
@@ -111,7 +119,9 @@ TEST(SimBridgeBadInput, LockstepTimeoutEndsTheRunWithAClearError) {
   std::remove(sum.c_str());
 }
 
-TEST(SimBridgeBadInput, RejectsEveryBadCommandCountsItAndRunsThatTickOnDamping) {
+// A bad command never changes what the robot does: it is dropped and counted, and the
+// tick waits for a good one (the lockstep resend brings it); no damping tick.
+TEST(SimBridgeBadInput, RejectsEveryBadCommandCountsItAndKeepsTheGoodOne) {
   const std::string url = url_for(7722), pre = prefix_for("rej");
   const std::string sum = tmp_path("rej.json");
   Commander cmd(url, pre, [](long long seq, const std::vector<uint8_t>& good)
@@ -126,6 +136,9 @@ TEST(SimBridgeBadInput, RejectsEveryBadCommandCountsItAndRunsThatTickOnDamping) 
       case 600: { auto c = decode(good); c.tau_ff[0] = INFINITY; return {encode(c)}; }
       case 700: { auto c = decode(good); c.qd_des[9] = -INFINITY; return {encode(c)}; }
       case 800: { auto c = decode(good); c.seq = 799; return {encode(c), good}; }  // stale first
+      case 900: { auto c = decode(good); c.tau_ff[2] = 1e12; return {encode(c)}; }
+      case 950: { auto c = decode(good); c.kp[0] = -1; return {encode(c)}; }
+      case 960: { auto c = decode(good); c.utime = 1LL << 50; return {encode(c)}; }  // ahead
       default: return {};
     }
   });
@@ -146,23 +159,24 @@ TEST(SimBridgeBadInput, RejectsEveryBadCommandCountsItAndRunsThatTickOnDamping) 
   EXPECT_EQ(last.steps, 1000);
   EXPECT_EQ(last.rejected_decode, 4);
   EXPECT_EQ(last.rejected_nonfinite, 3);
-  EXPECT_EQ(last.damping_fallbacks, 7);
+  EXPECT_EQ(last.rejected_implausible, 2);
+  EXPECT_EQ(last.damping_fallbacks, 0);
   EXPECT_EQ(static_cast<double>(last.rejected_stale), json_number(js, "rejected_stale"));
   EXPECT_EQ(json_number(js, "steps"), 1000);
   EXPECT_EQ(json_number(js, "rejected_decode"), 4);
   EXPECT_EQ(json_number(js, "rejected_nonfinite"), 3);
   EXPECT_GE(json_number(js, "rejected_stale"), 1);
-  EXPECT_EQ(json_number(js, "damping_fallbacks"), 7);
-  EXPECT_EQ(json_number(js, "cmds_ok"), 1000 - 7);
-  // The tick after a rejection ran on damping only: small torques where the hold needs
-  // several N m at the knees; and the robot is still standing, every value finite.
+  EXPECT_EQ(json_number(js, "rejected_implausible"), 2);
+  EXPECT_EQ(json_number(js, "rejected_time"), 1);
+  EXPECT_EQ(json_number(js, "damping_fallbacks"), 0);
+  EXPECT_EQ(json_number(js, "cmds_ok"), 1000);
+  // The tick after a rejection still ran the hold (several N m at the knees), and the
+  // robot is still standing, every value finite.
   auto states = cmd.states();
-  ASSERT_TRUE(states.count(501) && states.count(499) && states.count(999));
-  EXPECT_GT(std::fabs(states[499].tau[3]), 3.0);
-  for (int j = 0; j < 10; ++j) {
-    EXPECT_LT(std::fabs(states[501].tau[j]), 1.0) << "joint " << j;
-    EXPECT_TRUE(std::isfinite(states[999].q[j]));
-  }
+  ASSERT_TRUE(states.count(501) && states.count(901) && states.count(999));
+  EXPECT_GT(std::fabs(states[501].tau[3]), 3.0);
+  EXPECT_GT(std::fabs(states[901].tau[3]), 3.0);
+  for (int j = 0; j < 10; ++j) EXPECT_TRUE(std::isfinite(states[999].q[j]));
   EXPECT_GT(json_number(js, "min_torso_z"), 0.5);
   std::remove(sum.c_str());
 }

@@ -215,19 +215,25 @@ TEST(SimBridgeRun, RealtimeFallsBackToDampingWithoutCommands) {
 TEST(SimBridgeRun, LatencyOptionAppliesEachCommandThatManyPeriodsLate) {
   const std::string url = url_for(7715), pre = prefix_for("lat");
   const std::string sum = tmp_path("lat.json");
-  // One rejected command at seq 100 marks the tick it lands on: with 5 periods of latency
-  // the damping-only period is 105 -> 106, not 100 -> 101.
+  // One damping command (zero stiffness) at seq 100 marks the tick it lands on: with 5
+  // periods of latency the damping-only period is 105 -> 106, not 100 -> 101.
   Commander cmd(url, pre, [](long long seq, const std::vector<uint8_t>& good) {
     std::vector<std::vector<uint8_t>> out;
-    if (seq == 100) out.push_back(std::vector<uint8_t>(good.begin(), good.begin() + 8));
+    if (seq == 100) {
+      cosmos_joint_cmd_t c;
+      cosmos_joint_cmd_t_decode(good.data(), 0, static_cast<int>(good.size()), &c);
+      for (int j = 0; j < 10; ++j) c.kp[j] = 0, c.kd[j] = 2, c.tau_ff[j] = 0, c.qd_des[j] = 0;
+      std::vector<uint8_t> b(good.size());
+      cosmos_joint_cmd_t_encode(b.data(), 0, static_cast<int>(b.size()), &c);
+      out.push_back(b);
+    }
     return out;
   });
   Proc sim({SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre, "--duration", "0.5",
             "--latency-ms", "5", "--summary", sum, "--quiet"});
   ASSERT_EQ(sim.wait(60), 0);
   const std::string js = slurp(sum);
-  EXPECT_EQ(json_number(js, "rejected_decode"), 1);
-  EXPECT_EQ(json_number(js, "damping_fallbacks"), 5 + 1);  // 5 start-up periods + 1
+  EXPECT_EQ(json_number(js, "damping_fallbacks"), 5);  // the 5 start-up periods
   auto st = cmd.states();
   ASSERT_TRUE(st.count(101) && st.count(106));
   EXPECT_GT(std::fabs(st[101].tau[3]), 3.0);  // still the hold

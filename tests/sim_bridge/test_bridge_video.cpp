@@ -2,6 +2,8 @@
 // leaves the simulated state stream unchanged. Skips loudly when EGL has no context.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include "proc_helpers.hpp"
 
 using namespace simtest;
@@ -66,4 +68,28 @@ TEST(SimBridgeVideo, OneSecondRunWritesAnMp4WithFramesAndSameStates) {
   ASSERT_EQ(plain.rc, 0);
   ASSERT_EQ(v.states.size(), 1001u);
   EXPECT_TRUE(v.states == plain.states) << "rendering changed the simulation";
+}
+
+// ffmpeg runs from an argv (posix_spawnp), no shell: a path with a quote, a space and
+// $(...) is written as named, and nothing in it is executed.
+TEST(SimBridgeVideo, AnyPathWorksQuotesAndDollarParenIncluded) {
+  const std::string dir = tmp_path("vid dir'$(touch INJECTED)'x");
+  const std::string witness = "INJECTED";
+  std::remove(witness.c_str());
+  ASSERT_EQ(mkdir(dir.c_str(), 0755), 0) << dir;
+  const std::string mp4 = dir + "/it's $(touch INJECTED).mp4";
+  VideoRun v = run(7732, "vidq", mp4);
+  if (v.rc == 2 && v.err.find("EGL") != std::string::npos)
+    GTEST_SKIP() << "SKIPPED LOUDLY: EGL cannot create a context here: " << v.err;
+  ASSERT_EQ(v.rc, 0) << v.err;
+  FILE* f = std::fopen(mp4.c_str(), "rb");
+  ASSERT_NE(f, nullptr) << "no video at " << mp4;
+  std::fseek(f, 0, SEEK_END);
+  EXPECT_GT(std::ftell(f), 1000);
+  std::fclose(f);
+  FILE* w = std::fopen(witness.c_str(), "r");
+  EXPECT_EQ(w, nullptr) << "a shell ran the path";
+  if (w) std::fclose(w);
+  std::remove(mp4.c_str());
+  std::remove(dir.c_str());
 }
