@@ -18,6 +18,7 @@ function(scenario_check name check scen port timeout)
   set_tests_properties(scenario.${name} PROPERTIES TIMEOUT ${timeout})
 endfunction()
 scenario_check(ci_level_short pass_ovs ci_level_short.json 7851 180)
+scenario_check(killed killed ci_level_short.json 7860 120)
 scenario_check(determinism determinism ci_level_short.json 7852 300)
 scenario_check(video_smoke video ci_smoke_video.json 7854 300)
 scenario_check(interrupt interrupt level_walk.json 7855 60)
@@ -29,6 +30,8 @@ scenario_check(level_walk_full pass level_walk.json 7856 300)
 scenario_check(slope_walk_full pass slope_walk.json 7857 300)
 
 add_test(NAME scenario.analysis_definitions COMMAND ${_py} ${_t}/test_analyze.py ${COSMOS_SOURCE_DIR}/tools/scenario)
+add_test(NAME scenario.lcmlog_truncated COMMAND ${_py} ${_t}/test_lcmlog.py
+         ${COSMOS_SOURCE_DIR}/tools/scenario ${CMAKE_BINARY_DIR})
 add_test(NAME scenario.slope_fit COMMAND ${_py} ${_t}/test_slope_fit.py ${COSMOS_SOURCE_DIR}/tools/scenario)
 # Real time (SCHED_FIFO, needs root as here): completes and reports its timing; 3 s.
 scenario_check(realtime_smoke realtime ci_smoke_video.json 7858 120)

@@ -11,6 +11,9 @@ usage: run_checks.py CHECK RUNNER BUILD SCENARIO OUTDIR PORT
   video        the run writes run.mp4 with frames (ffprobe) and passes
   interrupt    SIGINT mid-run: runner exits 2 and no process it started is left
   interrupt_realtime  the same for a --realtime run (its stall witnesses too)
+  killed       rt_control SIGKILLed mid-run: runner exits 2, summary.json and sim_summary.json
+               say "result": "interrupted" with the sim time reached, and --analyze-only
+               re-analyses the partial log (exit 2, still "interrupted")
   realtime     --realtime run (SCHED_FIFO): completes (exit 0 or 1; falling is not a test
                failure on this shared VM) and summary.json holds the timing block with one
                STATE per simulated ms and the stall witnesses' verdict
@@ -119,6 +122,45 @@ def main():
                 pass
         print(f"{check}: runner exit {p.returncode}, processes left: {left}")
         return 0 if p.returncode == 2 and not left and "interrupted" in err else 1
+    if check == "killed":
+        log = os.path.join(out, "run.lcmlog")
+        for f in ("run.lcmlog", "summary.json", "sim_summary.json"):
+            if os.path.exists(os.path.join(out, f)):
+                os.remove(os.path.join(out, f))
+        p = subprocess.Popen([sys.executable, runner, scen, "--out", out, "--build", build, "--port",
+                              str(port), "--no-video", "--quiet"], stderr=subprocess.PIPE, text=True)
+        t_end = time.monotonic() + 60
+        while time.monotonic() < t_end and p.poll() is None and not (
+                os.path.exists(log) and os.path.getsize(log) > 2_000_000):
+            time.sleep(0.05)
+        mark, victim = f"SCN{p.pid}_".encode(), None
+        for pid in os.listdir("/proc"):
+            try:
+                with open(f"/proc/{pid}/cmdline", "rb") as f:
+                    cmd = f.read()
+                if mark in cmd and cmd.split(b"\0")[0].endswith(b"rt_control"):
+                    victim = int(pid)
+            except (OSError, ValueError):
+                pass
+        if victim is None:
+            print("killed: no rt_control of this run found")
+            return 1
+        os.kill(victim, signal.SIGKILL)
+        _o, err = p.communicate(timeout=120)
+        print(err.strip())
+        s, sim = summary(out), json.load(open(os.path.join(out, "sim_summary.json")))
+        print(f"killed: runner exit {p.returncode}, summary result {s.get('result')} at "
+              f"{s.get('sim_time_s')} s, sim_summary result {sim.get('result')} at {sim.get('sim_time')} s")
+        ok = (p.returncode == 2 and s.get("result") == "interrupted" and (s.get("sim_time_s") or 0) > 0
+              and sim.get("result") == "interrupted")
+        r = subprocess.run([sys.executable, runner, scen, "--out", out, "--build", build,
+                            "--analyze-only", "--quiet", "--no-figures"], capture_output=True, text=True,
+                           timeout=300)
+        print(r.stdout + r.stderr)
+        s2 = summary(out)
+        print(f"killed: --analyze-only exit {r.returncode}, result {s2.get('result')}, "
+              f"sim time {s2.get('sim_time_s')} s")
+        return 0 if ok and r.returncode == 2 and s2.get("result") == "interrupted" else 1
     if check == "realtime":
         rc = run(out, port, extra=["--realtime", "--no-figures"])
         if rc == 2:

@@ -44,6 +44,13 @@ with tempfile.TemporaryDirectory() as d:
         f.write("{\"duration_s\": 2,,}")
     files.append(("not JSON", p, "not valid JSON"))
     files.append(("missing file", os.path.join(d, "nope.json"), "no such file"))
+    p = os.path.join(d, "latin1.json")
+    with open(p, "wb") as f:
+        f.write(b'{"name": "caf\xe9", "duration_s": 2}')
+    files.append(("not UTF-8", p, "not UTF-8"))
+    p = os.path.join(d, "a_directory.json")
+    os.mkdir(p)
+    files.append(("a directory", p, "is a directory"))
     for name, p, want in files:
         out = os.path.join(d, "out_" + name.replace(" ", "_"))
         r = subprocess.run([sys.executable, runner, p, "--out", out, "--build", build],

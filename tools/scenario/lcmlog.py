@@ -38,8 +38,9 @@ def events(path):
 def decode_channels(path, types):
     """Decodes the channels named in `types` ({channel: lcm type class}).
 
-    Returns {channel: [message, ...]} in log order. Messages whose fingerprint does not
-    match the type are counted in the returned dict under key None.
+    Returns {channel: [message, ...]} in log order. Messages that do not decode (wrong
+    fingerprint, or truncated: the right fingerprint but too few bytes) are skipped and
+    counted in the returned dict under key None.
     """
     out = {c: [] for c in types}
     bad = 0
@@ -49,7 +50,7 @@ def decode_channels(path, types):
             continue
         try:
             out[chan].append(t.decode(data))
-        except ValueError:
+        except (ValueError, struct.error, IndexError):
             bad += 1
     out[None] = bad
     return out

@@ -4,7 +4,10 @@ LCM (lockstep by default), then analyses the LCM log into DIR/summary.json and f
 
 usage: tools/scenario/run_scenario.py SCENARIO.json --out DIR [--build DIR] [--realtime
        [--rt-priority P] [--stale-ms MS]] [--no-video] [--port N] [--no-figures] [--quiet]
-Exit: 0 pass, 1 a pass criterion failed (each printed), 2 bad input or a run failure.
+Exit: 0 pass, 1 a pass criterion failed (each printed), 2 bad input, a run failure or an
+interrupted run (summary.json then says "result": "interrupted" with the sim time reached;
+--analyze-only re-analyses the partial log).
+Children run from an argv list (never a shell), so any --out path works.
 """
 import argparse
 import json
@@ -36,6 +39,14 @@ REALTIME_PRIORITY = 80     # SCHED_FIFO (root may use it here; docs/results.md h
 
 class RunError(Exception):
     pass
+
+
+class Interrupted(RunError):
+    """A signal, or a child that died during the run: the log is partial."""
+
+    def __init__(self, msg, wall):
+        super().__init__(msg)
+        self.wall = wall
 
 
 def die(msg, code=2):
@@ -218,15 +229,20 @@ def run_processes(s, a, out, url, prefix):
         follower, state = lcmlog.Follower(log), {}
         while procs.p["sim_bridge"].poll() is None:
             if stop["sig"] is not None:
-                raise RunError(f"interrupted by signal {stop['sig']}")
+                raise Interrupted(f"interrupted by signal {stop['sig']}", time.monotonic() - t0)
             if procs.p["rt_control"].poll() is not None:
-                raise RunError(f"rt_control exited during the run: see {out}/rt_control.log")
+                raise Interrupted(f"rt_control exited during the run (exit "
+                                  f"{procs.p['rt_control'].returncode}): see {out}/rt_control.log",
+                                  time.monotonic() - t0)
             progress(follower, prefix, gt_type, state, s["duration_s"], t0, a.quiet)
             time.sleep(1.0)
         wall = time.monotonic() - t0
         if not a.quiet:
             print(file=sys.stderr)
         rc = procs.p["sim_bridge"].returncode
+        if rc < 0 or sim_result(out) == "interrupted":
+            raise Interrupted(f"sim_bridge ended by signal {-rc if rc < 0 else '(SIGINT/SIGTERM)'}: "
+                              f"see {out}/sim_bridge.log", wall)
         if rc != 0:
             raise RunError(f"sim_bridge exit {rc}: see {out}/sim_bridge.log")
         # On a loaded machine the logger can lag the simulator by seconds: wait until the
@@ -304,11 +320,13 @@ def main():
         try:
             prefix, wall = earlier_run(out)
             a.no_video = not os.path.exists(os.path.join(out, "run.mp4"))
-            summ = summarise(s, a, out, prefix, wall)
+            summ = summarise(s, a, out, prefix, wall,
+                             interrupted="sim_summary.json says interrupted"
+                             if sim_result(out) == "interrupted" else None)
         except (RunError, lcmlog.LogError, opt_vs_sim.GaitError, OSError, ValueError) as e:
             die(str(e))
         report(s, summ, out)
-        sys.exit(1 if summ["failed_criteria"] else 0)
+        sys.exit(2 if summ["result"] == "interrupted" else 1 if summ["failed_criteria"] else 0)
     try:
         port = pick_port(a.port)
         url = f"udpm://{MCAST}:{port}?ttl=0"
@@ -318,10 +336,61 @@ def main():
               file=sys.stderr)
         wall = run_processes(s, a, out, url, prefix)
         summ = summarise(s, a, out, prefix, wall)
+    except Interrupted as e:
+        interrupted(s, a, out, str(e), e.wall)
     except (RunError, lcmlog.LogError, opt_vs_sim.GaitError) as e:
         die(str(e))
     report(s, summ, out)
     sys.exit(1 if summ["failed_criteria"] else 0)
+
+
+def sim_result(out):
+    """sim_bridge's "result" in out/sim_summary.json, or None."""
+    try:
+        with open(os.path.join(out, "sim_summary.json")) as f:
+            return json.load(f).get("result")
+    except (OSError, ValueError):
+        return None
+
+
+def interrupted(s, a, out, why, wall):
+    """Writes summary.json for a partial run ("result": "interrupted", its sim time) and
+    exits 2. The partial log is analysed if it can be; --analyze-only can redo it."""
+    a.no_figures = True  # a partial run: numbers only (--analyze-only can add figures)
+    try:
+        summ = summarise(s, a, out, f"SCN{os.getpid()}_", wall, interrupted=why)
+        report(s, summ, out)
+    except Exception as e:  # noqa: BLE001 (a partial log may break any analysis step)
+        t = None
+        try:
+            with open(os.path.join(out, "sim_summary.json")) as f:
+                t = json.load(f).get("sim_time")
+        except (OSError, ValueError):
+            pass
+        write_atomic(os.path.join(out, "summary.json"), json.dumps(
+            {"result": "interrupted", "interrupted": why, "sim_time_s": t, "wall_time_s": wall,
+             "analysis_error": str(e), "name": s["name"], "passed": False}, indent=1) + "\n")
+    die(f"{why}; partial run in {out}/summary.json (\"result\": \"interrupted\")")
+
+
+def safety(out, tel):
+    """Rejected-message counters of both daemons and MuJoCo's warnings."""
+    sim = {}
+    try:
+        with open(os.path.join(out, "sim_summary.json")) as f:
+            sim = json.load(f)
+    except (OSError, ValueError):
+        pass
+    keys = ("cmds_ok", "rejected_decode", "rejected_nonfinite", "rejected_implausible",
+            "rejected_stale", "rejected_duplicate", "rejected_time", "damping_fallbacks",
+            "cmd_timeouts", "mujoco_warnings", "mujoco_warning")
+    last = tel[-1] if tel else None
+    ctl = {k: getattr(last, k) for k in (
+        "rx_dropped", "state_nonfinite", "state_implausible", "state_old", "state_jump",
+        "state_conflict", "request_reset_dropped", "request_rejected", "local_resets",
+        "faults")} if last is not None else {}
+    return {"sim_bridge": {k: sim.get(k) for k in keys}, "rt_control": ctl,
+            "sim_result": sim.get("result")}
 
 
 def earlier_run(out):
@@ -336,7 +405,7 @@ def earlier_run(out):
         return prefix, json.load(f)["wall_time_s"]
 
 
-def summarise(s, a, out, prefix, wall):
+def summarise(s, a, out, prefix, wall, interrupted=None):
     states, gts, tel, bad = analyze.read_log(os.path.join(out, "run.lcmlog"), prefix, a.build)
     if not gts:
         raise RunError("the LCM log holds no ground truth: nothing to analyse")
@@ -358,7 +427,17 @@ def summarise(s, a, out, prefix, wall):
         summ["realtime_setup"] = {"sched_fifo_priority_sim": a.rt_priority or None,
                                   "stale_ms": a.stale_ms}
     summ["failed_criteria"] = analyze.check_pass(s, summ)
-    summ["passed"] = not summ["failed_criteria"]
+    summ["passed"] = not summ["failed_criteria"] and not interrupted
+    summ["safety"] = safety(out, tel)
+    warn = summ["safety"]["sim_bridge"].get("mujoco_warnings") or 0
+    summ["mujoco_warnings"] = warn
+    if interrupted is None and summ["sim_time_s"] < s["duration_s"] - 0.01:
+        interrupted = f"the log ends at {summ['sim_time_s']:.3f} s of {s['duration_s']} s"
+    summ["result"] = "interrupted" if interrupted else "completed"
+    if interrupted:
+        summ["interrupted"] = interrupted
+    summ["verdict"] = ("interrupted" if interrupted else "pass" if summ["passed"] else "fail") + \
+        (f" with {warn} MuJoCo warning(s)" if warn else "")
     summ["files"] = {"lcm_log": "run.lcmlog", "video": None if a.no_video else "run.mp4"}
     if not a.no_figures:
         import figures
@@ -379,8 +458,14 @@ def report(s, summ, out):
           + (", " + ", ".join(summ["files"].get("figures", [])) if summ["files"].get("figures") else ""))
     for f in summ["failed_criteria"]:
         print(f"run_scenario: FAIL {f}")
-    if not summ["failed_criteria"]:
-        print(f"run_scenario: PASS ({len(s['pass'])} criteria)")
+    if summ.get("mujoco_warnings"):
+        print(f"run_scenario: WARNING MuJoCo warnings: {summ['mujoco_warnings']} "
+              f"(per kind: {summ['safety']['sim_bridge'].get('mujoco_warning')})")
+    if summ.get("result") == "interrupted":
+        print(f"run_scenario: INTERRUPTED at sim time {summ['sim_time_s']:.3f} s: {summ['interrupted']}")
+    elif not summ["failed_criteria"]:
+        print(f"run_scenario: PASS ({len(s['pass'])} criteria)"
+              + (f" with {summ['mujoco_warnings']} MuJoCo warning(s)" if summ.get("mujoco_warnings") else ""))
 
 
 if __name__ == "__main__":

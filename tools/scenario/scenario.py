@@ -130,6 +130,12 @@ def load(path):
             raw = json.load(f)
     except FileNotFoundError:
         raise ScenarioError(f"{path}: no such file")
+    except IsADirectoryError:
+        raise ScenarioError(f"{path}: is a directory, not a scenario file")
+    except UnicodeDecodeError as e:
+        raise ScenarioError(f"{path}: not UTF-8 text (byte {e.start})")
+    except OSError as e:
+        raise ScenarioError(f"{path}: cannot read: {e.strerror}")
     except json.JSONDecodeError as e:
         raise ScenarioError(f"{path}: not valid JSON: {e.msg} at line {e.lineno} column {e.colno}")
     return validate(raw, where=path)
