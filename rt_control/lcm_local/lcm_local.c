@@ -4,6 +4,8 @@
 
 #include <arpa/inet.h>
 #include <dirent.h>
+#include <dlfcn.h>
+#include <errno.h>
 #include <ifaddrs.h>
 #include <linux/filter.h>
 #include <netinet/in.h>
@@ -25,23 +27,62 @@ static int local_addrs(uint32_t *a, int cap) {
   return n;
 }
 
-int lcm_local_lock(char *err, int errlen) {
+/* The filter: ld [net + 12] (IPv4 source, host order); jeq each local address -> accept;
+ * and 0xff000000; jeq 127/8 -> accept; drop. */
+static struct sock_filter g_prog[MAX_ADDRS + 6];
+static struct sock_fprog g_fprog;
+static volatile int g_armed;
+
+static void build_filter(void) {
   uint32_t addr[MAX_ADDRS];
   const int na = local_addrs(addr, MAX_ADDRS);
-  /* ld [net + 12] (IPv4 source, host order); jeq each local address -> accept;
-   * and 0xff000000; jeq 127/8 -> accept; drop. */
-  struct sock_filter prog[MAX_ADDRS + 6];
   int k = 0;
   const int n_ins = 1 + na + 4; /* ld, na x jeq, and, jeq, ret 0, ret -1 */
-  prog[k++] = (struct sock_filter)BPF_STMT(BPF_LD | BPF_W | BPF_ABS, (uint32_t)SKF_NET_OFF + 12);
+  g_prog[k++] = (struct sock_filter)BPF_STMT(BPF_LD | BPF_W | BPF_ABS, (uint32_t)SKF_NET_OFF + 12);
   for (int i = 0; i < na; ++i) /* jump to the last instruction (accept) */
-    prog[k] = (struct sock_filter)BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, addr[i],
-                                           (uint8_t)(n_ins - 1 - k - 1), 0), ++k;
-  prog[k++] = (struct sock_filter)BPF_STMT(BPF_ALU | BPF_AND | BPF_K, 0xff000000u);
-  prog[k++] = (struct sock_filter)BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, 0x7f000000u, 1, 0);
-  prog[k++] = (struct sock_filter)BPF_STMT(BPF_RET | BPF_K, 0);
-  prog[k++] = (struct sock_filter)BPF_STMT(BPF_RET | BPF_K, 0xffffffffu);
-  struct sock_fprog fp = {(unsigned short)k, prog};
+    g_prog[k] = (struct sock_filter)BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, addr[i],
+                                             (uint8_t)(n_ins - 1 - k - 1), 0), ++k;
+  g_prog[k++] = (struct sock_filter)BPF_STMT(BPF_ALU | BPF_AND | BPF_K, 0xff000000u);
+  g_prog[k++] = (struct sock_filter)BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, 0x7f000000u, 1, 0);
+  g_prog[k++] = (struct sock_filter)BPF_STMT(BPF_RET | BPF_K, 0);
+  g_prog[k++] = (struct sock_filter)BPF_STMT(BPF_RET | BPF_K, 0xffffffffu);
+  g_fprog.len = (unsigned short)k;
+  g_fprog.filter = g_prog;
+}
+
+static int is_udp4(int fd) {
+  int dom = 0, type = 0;
+  socklen_t l1 = sizeof dom, l2 = sizeof type;
+  return getsockopt(fd, SOL_SOCKET, SO_DOMAIN, &dom, &l1) == 0 &&
+         getsockopt(fd, SOL_SOCKET, SO_TYPE, &type, &l2) == 0 && dom == AF_INET && type == SOCK_DGRAM;
+}
+
+void lcm_local_arm(void) {
+  build_filter();
+  g_armed = 1;
+}
+
+/* Interposes libc's bind for this process (liblcm's calls resolve here): while armed, an
+ * IPv4 UDP socket gets the filter before it is bound, so no datagram is ever queued on it
+ * unfiltered. A socket the filter cannot be attached to is not bound. */
+int bind(int fd, const struct sockaddr *a, socklen_t len) {
+  static int (*real_bind)(int, const struct sockaddr *, socklen_t);
+  if (!real_bind) real_bind = (int (*)(int, const struct sockaddr *, socklen_t))dlsym(RTLD_NEXT, "bind");
+  if (!real_bind) {
+    errno = ENOSYS;
+    return -1;
+  }
+  if (g_armed && a && a->sa_family == AF_INET && is_udp4(fd) &&
+      setsockopt(fd, SOL_SOCKET, SO_ATTACH_FILTER, &g_fprog, sizeof g_fprog) != 0) {
+    errno = EACCES;
+    return -1;
+  }
+  return real_bind(fd, a, len);
+}
+
+int lcm_local_lock(int min_sockets, char *err, int errlen) {
+  if (!g_armed) build_filter();
+  struct sock_fprog fp = g_fprog;
   DIR *d = opendir("/proc/self/fd");
   if (!d) {
     snprintf(err, (size_t)errlen, "lcm_local: cannot list /proc/self/fd");
@@ -53,19 +94,15 @@ int lcm_local_lock(char *err, int errlen) {
     char *end;
     long fd = strtol(e->d_name, &end, 10);
     if (*end || fd < 0 || fd == dirfd(d)) continue;
-    int dom = 0, type = 0;
-    socklen_t l1 = sizeof dom, l2 = sizeof type;
-    if (getsockopt((int)fd, SOL_SOCKET, SO_DOMAIN, &dom, &l1) != 0 ||
-        getsockopt((int)fd, SOL_SOCKET, SO_TYPE, &type, &l2) != 0 || dom != AF_INET ||
-        type != SOCK_DGRAM)
-      continue;
+    if (!is_udp4((int)fd)) continue;
     if (setsockopt((int)fd, SOL_SOCKET, SO_ATTACH_FILTER, &fp, sizeof fp) == 0) ++locked;
     else ++failed;
   }
   closedir(d);
-  if (failed || locked == 0) {
-    snprintf(err, (size_t)errlen, "lcm_local: %s", failed ? "SO_ATTACH_FILTER failed"
-                                                          : "no IPv4 UDP socket to lock (not udpm?)");
+  if (failed || locked < min_sockets || locked == 0) {
+    if (failed) snprintf(err, (size_t)errlen, "lcm_local: SO_ATTACH_FILTER failed");
+    else snprintf(err, (size_t)errlen, "lcm_local: %d IPv4 UDP socket(s) to lock, expected %d",
+                  locked, min_sockets);
     return -1;
   }
   return locked;

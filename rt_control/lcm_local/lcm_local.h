@@ -7,15 +7,24 @@
  * its IPv4 source address is 127.0.0.0/8 or one of this host's own addresses (getifaddrs at
  * the call). The kernel drops a datagram arriving from outside that claims a local or
  * loopback source (martian source, unless net.ipv4.conf.*.accept_local=1), so what passes
- * was sent on this host. No privilege is needed. Call it after every lcm_subscribe (LCM
- * creates its receive socket at the first subscription). */
+ * was sent on this host. No privilege is needed.
+ *
+ * Use: lcm_local_arm() before lcm_create, so each LCM socket gets the filter before it is
+ * bound (lcm_local.c interposes bind(); a datagram queued between bind and a later attach
+ * would otherwise still be delivered), then lcm_local_lock() after every lcm_subscribe to
+ * check that the sockets are there and filtered. */
 #ifndef LCM_LOCAL_H
 #define LCM_LOCAL_H
 #ifdef __cplusplus
 extern "C" {
 #endif
-/* Returns the number of sockets locked (>= 1), or -1 with one line in err. */
-int lcm_local_lock(char *err, int errlen);
+/* Builds the filter from this host's addresses and filters every IPv4 UDP socket bound
+ * from now on. */
+void lcm_local_arm(void);
+/* Attaches the filter to every IPv4 UDP socket open now. Returns the number of sockets locked, or -1 with one line in err if fewer than
+ * min_sockets were found (an LCM that opened its receive socket later would stay open) or
+ * a filter could not be attached. */
+int lcm_local_lock(int min_sockets, char *err, int errlen);
 #ifdef __cplusplus
 }
 #endif
