@@ -224,8 +224,9 @@ def forged_tilt(port):
     r.running()
     r.finish().no_fall()
     c = r.ctl_counters
-    check(c["implausible"] + c["conflict"] >= 45,
-          f"state implausible {c['implausible']} + conflict {c['conflict']} >= 45 of 50")
+    # A forgery that reaches rt_control after the real seq+1 is a conflict (or old).
+    check(c["implausible"] >= 1 and c["implausible"] + c["conflict"] + c["old"] >= 45,
+          f"state implausible {c['implausible']} + conflict {c['conflict']} + old {c['old']} >= 45 of 50")
 
 
 def seq_jump(port):
@@ -243,8 +244,10 @@ def seq_jump(port):
     r.running()
     r.finish().no_fall()
     c = r.ctl_counters
-    check(c["jump"] >= 18, f"state jump {c['jump']} >= 18 of 20")
-    check(c["old"] + c["conflict"] >= 18, f"state old {c['old']} + conflict {c['conflict']} >= 18 of 20")
+    # Which counter a forgery lands in depends on whether the real seq+1 came first.
+    n = c["jump"] + c["old"] + c["conflict"]
+    check(c["jump"] >= 1 and c["old"] >= 1 and n >= 36,
+          f"state jump {c['jump']} + old {c['old']} + conflict {c['conflict']} >= 36 of 40")
 
 
 def nonfinite_state(port):
@@ -261,7 +264,8 @@ def nonfinite_state(port):
     r.running()
     r.finish().no_fall()
     c = r.ctl_counters
-    check(c["nonfinite"] + c["conflict"] >= 27, f"state nonfinite {c['nonfinite']} + conflict {c['conflict']} >= 27")
+    check(c["nonfinite"] >= 1 and c["nonfinite"] + c["conflict"] + c["old"] >= 27,
+          f"state nonfinite {c['nonfinite']} + conflict {c['conflict']} + old {c['old']} >= 27 of 30")
 
 
 def huge_torque_race(port):

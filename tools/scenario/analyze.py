@@ -50,8 +50,10 @@ DEFINITIONS = {
     "slope_rate_error_frac": "|fitted CoM climb rate - plateau speed x tan(slope)| / the latter: "
                              "the CoM rises as fast as walking up the floor implies",
 }
+# "safety" holds transport counters: a lockstep answer that came after the 20 ms resend is
+# answered twice, and the late copy counts as stale, however the simulation went.
 WALL_CLOCK_FIELDS = ("wall_time_s", "realtime_factor", "controller_tick_p99_us",
-                     "controller_tick_max_us", "deadline_misses")
+                     "controller_tick_max_us", "deadline_misses", "safety")
 
 
 def load_types(build_dir):
