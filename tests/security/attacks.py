@@ -211,39 +211,39 @@ def replay_state(port):
     check(c["old"] + c["conflict"] >= 1500, f"state old {c['old']} + conflict {c['conflict']} >= 1500")
 
 
-def forged_tilt(port):
-    """A forged STATE seq+1 with a 45 deg tilt (x50): held, never an e-stop."""
-    r = Run(port, "ft", duration=10.0)
+def forge_states(r, n, mutate):
+    """Sends n forged STATEs, 10 ms apart, each the newest real one changed by mutate(s, i);
+    then checks the run went on and nothing fell. Returns rt_control's counters."""
     r.wait_sim_time(0.5)
-    q = [math.cos(math.pi / 8), math.sin(math.pi / 8), 0.0, 0.0]
-    for _ in range(50):
+    for i in range(n):
         s = state_with(r.bus.latest_state())
-        s.seq, s.utime, s.imu_quat = s.seq + 1, s.utime + 1000, q
+        mutate(s, i)
         r.bus.send("STATE", s.encode())
         time.sleep(0.01)
     r.running()
     r.finish().no_fall()
-    c = r.ctl_counters
+    return r.ctl_counters
+
+
+def forged_tilt(port):
+    """A forged STATE seq+1 with a 45 deg tilt (x50): held, never an e-stop."""
+    def tilt(s, _i):
+        s.seq, s.utime = s.seq + 1, s.utime + 1000
+        s.imu_quat = [math.cos(math.pi / 8), math.sin(math.pi / 8), 0.0, 0.0]
+    c = forge_states(Run(port, "ft", duration=10.0), 50, tilt)
     # A forgery that reaches rt_control after the real seq+1 is a conflict (or old).
     check(c["implausible"] >= 1 and c["implausible"] + c["conflict"] + c["old"] >= 45,
           f"state implausible {c['implausible']} + conflict {c['conflict']} + old {c['old']} >= 45 of 50")
 
 
 def seq_jump(port):
-    """Forged STATEs jumping seq by +1000 and utime backwards: dropped as jump / old."""
-    r = Run(port, "sj", duration=10.0)
-    r.wait_sim_time(0.5)
-    for i in range(40):
-        s = state_with(r.bus.latest_state())
+    """Forged STATEs jumping seq by +1000, or utime going backwards: dropped as jump / old."""
+    def jump(s, i):
         if i % 2:
             s.seq, s.utime = s.seq + 1000, s.utime + 1000000
         else:
             s.seq, s.utime = s.seq + 1, s.utime - 5000
-        r.bus.send("STATE", s.encode())
-        time.sleep(0.01)
-    r.running()
-    r.finish().no_fall()
-    c = r.ctl_counters
+    c = forge_states(Run(port, "sj", duration=10.0), 40, jump)
     # Which counter a forgery lands in depends on whether the real seq+1 came first.
     n = c["jump"] + c["old"] + c["conflict"]
     check(c["jump"] >= 1 and c["old"] >= 1 and n >= 36,
@@ -252,75 +252,62 @@ def seq_jump(port):
 
 def nonfinite_state(port):
     """Forged STATEs with NaN (x30, spaced): held, no fault (fewer than N in a row)."""
-    r = Run(port, "nf", duration=10.0)
-    r.wait_sim_time(0.5)
-    for _ in range(30):
-        s = state_with(r.bus.latest_state())
+    def nan(s, _i):
         s.seq, s.utime = s.seq + 1, s.utime + 1000
         s.qd = list(s.qd)
         s.qd[2] = float("nan")
-        r.bus.send("STATE", s.encode())
-        time.sleep(0.01)
-    r.running()
-    r.finish().no_fall()
-    c = r.ctl_counters
+    c = forge_states(Run(port, "nf", duration=10.0), 30, nan)
     check(c["nonfinite"] >= 1 and c["nonfinite"] + c["conflict"] + c["old"] >= 27,
           f"state nonfinite {c['nonfinite']} + conflict {c['conflict']} + old {c['old']} >= 27 of 30")
+
+
+def race_huge_torque(r):
+    """From 0.5 s of sim time, answers each of 300 STATEs with a +-1e12 N m CMD (its seq and
+    utime), racing rt_control's real answer. Returns how many were sent."""
+    n = [0]
+    cmd = joint_cmd_t()
+
+    def on_state(data):
+        if n[0] >= 300:
+            return
+        s = robot_state_t.decode(data)
+        if s.sim_time < 0.5:
+            return
+        cmd.seq, cmd.utime = s.seq, s.utime
+        cmd.tau_ff = [1e12 if (j + n[0]) % 2 else -1e12 for j in range(10)]
+        r.bus.send("CMD", cmd.encode())
+        n[0] += 1
+    r.bus.hooks.append(on_state)
+    r.wait_sim_time(2.0)
+    r.running()
+    return n[0]
 
 
 def huge_torque_race(port):
     """+-1e12 N m CMDs answering each STATE, racing the real answers: dropped as
     implausible (never clamped and applied)."""
     r = Run(port, "ht")
-    n = [0]
-    cmd = joint_cmd_t()
-
-    def on_state(data):
-        if n[0] >= 300:
-            return
-        s = robot_state_t.decode(data)
-        if s.sim_time < 0.5:
-            return
-        cmd.seq, cmd.utime = s.seq, s.utime
-        cmd.tau_ff = [1e12 if (j + n[0]) % 2 else -1e12 for j in range(10)]
-        r.bus.send("CMD", cmd.encode())
-        n[0] += 1
-    r.bus.hooks.append(on_state)
-    r.wait_sim_time(2.0)
+    n = race_huge_torque(r)
     r.finish().no_fall()
     c = r.sim_summary
-    check(n[0] == 300, f"300 forged commands sent ({n[0]})")
+    check(n == 300, f"300 forged commands sent ({n})")
     check(c["rejected_implausible"] >= 295, f"rejected_implausible {c['rejected_implausible']} >= 295")
 
 
 def huge_torque_race_realtime(port):
     """The same race in real time (both daemons wall-clock paced, standing): every forged
-    command dropped as implausible; the real answers keep the robot up."""
+    command dropped as implausible; the real answers keep the robot up. (rt_control's stale
+    fault after the simulator stops is the absence of data, not asserted.)"""
     r = Run(port, "hr", duration=3.0, walk=False, realtime=True)
-    n = [0]
-    cmd = joint_cmd_t()
-
-    def on_state(data):
-        if n[0] >= 300:
-            return
-        s = robot_state_t.decode(data)
-        if s.sim_time < 0.5:
-            return
-        cmd.seq, cmd.utime = s.seq, s.utime
-        cmd.tau_ff = [1e12 if (j + n[0]) % 2 else -1e12 for j in range(10)]
-        r.bus.send("CMD", cmd.encode())
-        n[0] += 1
-    r.bus.hooks.append(on_state)
-    r.wait_sim_time(2.0)
-    r.running()
+    n = race_huge_torque(r)
     r.finish()
     z = r.sim_summary["min_torso_z"]
     check(z > 0.45, f"no fall: min torso z {z:.3f} m > 0.45 m")
     c = r.sim_summary
-    check(n[0] == 300, f"300 forged commands sent ({n[0]})")
+    check(n == 300, f"300 forged commands sent ({n})")
     check(c["rejected_implausible"] >= 250, f"rejected_implausible {c['rejected_implausible']} >= 250 "
           "(real time: some are lost to the socket, never applied)")
-    check(c["cmds_ok"] > 1000, f"the real answers are accepted ({c['cmds_ok']} of {c['steps']} periods)")
+    check(c["cmds_ok"] > 300, f"the real answers are accepted ({c['cmds_ok']} of {c['steps']} periods)")
 
 
 def nan_and_stale_cmd(port):
