@@ -179,7 +179,7 @@ def state_with(data, **kw):
 
 def garbled_cmd(port):
     """6,000 garbled CMD datagrams: each dropped and counted, none forces damping."""
-    r = Run(port, "gc", duration=10.0)
+    r = Run(port, "gc", duration=20.0)
     r.wait_sim_time(0.5)
     size = len(joint_cmd_t().encode())
     rnd = random.Random(1)
