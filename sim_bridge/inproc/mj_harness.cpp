@@ -145,6 +145,7 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
         apply(o);
         mj_step(m_, d_);
       }
+      if (on_tick) on_tick(*this, o);
       const double z = d_->qpos[2], rl = torso_rp(d_, 0), pt = torso_rp(d_, 1);
       st.z_min = std::fmin(st.z_min, z), st.z_max = std::fmax(st.z_max, z);
       st.roll_min = std::fmin(st.roll_min, rl), st.roll_max = std::fmax(st.roll_max, rl);

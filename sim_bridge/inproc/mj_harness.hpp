@@ -4,6 +4,7 @@
 #pragma once
 #include <mujoco/mujoco.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,8 @@ class Harness {
   // model's IMU, joint and ankle F/T sensors; false: MuJoCo's ground truth.
   bool use_estimator = false;
   bool shadow_estimator = false;
+  // Called after every control tick's physics steps (e.g. gait_compare.hpp's recorder).
+  std::function<void(Harness&, const rtc_output&)> on_tick;
   bool verbose = false;  // new faults (with the joint angles) on stderr  // run the estimator, measure its error, feed ground truth
   double v_err_max = 0, v_err_sum2 = 0;  // estimator - ground truth, horizontal, m/s
   long v_err_n = 0;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <string>
 
+#include "gait_compare.hpp"
 #include "mj_harness.hpp"
 #include "mj_slope.hpp"
 
@@ -28,8 +29,8 @@ bool set_param(rtc_params* p, const char* kv) {
                      {"kp_yaw", &p->kp_att[2]}, {"kd_roll", &p->kd_att[0]},
                      {"kd_pitch", &p->kd_att[1]}, {"kd_yaw", &p->kd_att[2]},
                      {"stand_height", &p->stand_height}, {"stand_com_x", &p->stand_com_x},
-                     {"walk_height_max", &p->walk_height_max}, {"q_target_margin", &p->q_target_margin},
-                     {"fz_td", &p->fz_touchdown}, {"min_phase_td", &p->min_phase_touchdown},
+                     {"q_target_margin", &p->q_target_margin},
+                     {"walk_height_max", &p->walk_height_max}, {"fz_td", &p->fz_touchdown}, {"min_phase_td", &p->min_phase_touchdown},
                      {"step_width", &p->step_width}, {"k_lat_v", &p->k_lat_v},
                      {"k_lat_y", &p->k_lat_y}, {"k_sole_level", &p->k_sole_level}, {"lat_y_max", &p->lat_y_max}, {"k_fp_v", &p->k_fp_v},
                      {"k_v_gait", &p->k_v_gait}, {"k_v_int", &p->k_v_int},
@@ -117,10 +118,23 @@ int main(int argc, char** argv) {
     ph = {{RTC_MODE_STAND, 1.0, 0}, {RTC_MODE_WALK, 19.0, 0}};
     ph[1].profile = {{0, 0}, {2, 0}, {7, 1}, {11, 1}, {16, 0}, {19, 0}};
   }
+  std::vector<rtc_test::TickRecord> rec;
+  if (case1) rtc_test::record_ticks(&h, &rec);
   std::vector<rtc_test::Stats> st;
   h.run(ph, &st, csv);
   const char* names[] = {"stand", case1 ? "case1" : "step", "walk"};
   for (size_t i = 0; i < st.size(); ++i) print(names[i], st[i]);
+  if (case1) {  // the 1 m/s plateau: 7..11 s into walking, after the 1 s stand
+    const rtc_test::GaitCompare g = rtc_test::compare_to_gait(rec, 8.0, 12.0, 1.0);
+    std::printf("plateau vs gait (%s, %d steps): rms sim-gait CoG vx %.4f m/s, CoG z %.4f m "
+                "(mean %+.4f), knee qd %.3f rad/s, knee tau %.2f N m; torso height - body_z rms "
+                "%.4f m; step time gait %.4f, left %.4f right %.4f s, max dev %.4f s; window",
+                g.ok ? "ok" : "no window", g.steps, g.rms_cog_vx, g.rms_cog_z, g.mean_cog_z_err,
+                g.rms_knee_qd, g.rms_knee_tau, g.rms_height, g.gait_step_time, g.step_time_left,
+                g.step_time_right, g.step_time_dev_max);
+    for (double x : g.window_step_times) std::printf(" %.4f", x);
+    std::printf("; plateau vx mean %.4f m/s\n", g.vx_mean);
+  }
   if (use_est || shadow)
     std::printf("velocity from the InEKF: horizontal error vs ground truth rms %.3f max %.3f m/s\n",
                 std::sqrt(h.v_err_sum2 / std::max(1L, h.v_err_n)), h.v_err_max);
