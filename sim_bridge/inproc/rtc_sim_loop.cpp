@@ -30,7 +30,7 @@ bool set_param(rtc_params* p, const char* kv) {
                      {"kd_pitch", &p->kd_att[1]}, {"kd_yaw", &p->kd_att[2]},
                      {"stand_height", &p->stand_height}, {"stand_com_x", &p->stand_com_x},
                      {"q_target_margin", &p->q_target_margin},
-                     {"walk_height_max", &p->walk_height_max}, {"fz_td", &p->fz_touchdown}, {"min_phase_td", &p->min_phase_touchdown},
+                     {"fz_td", &p->fz_touchdown}, {"min_phase_td", &p->min_phase_touchdown},
                      {"step_width", &p->step_width}, {"k_lat_v", &p->k_lat_v},
                      {"k_lat_y", &p->k_lat_y}, {"k_sole_level", &p->k_sole_level}, {"lat_y_max", &p->lat_y_max}, {"k_fp_v", &p->k_fp_v},
                      {"k_v_gait", &p->k_v_gait}, {"k_v_int", &p->k_v_int},
@@ -133,7 +133,8 @@ int main(int argc, char** argv) {
                 g.rms_knee_qd, g.rms_knee_tau, g.rms_height, g.gait_step_time, g.step_time_left,
                 g.step_time_right, g.step_time_dev_max);
     for (double x : g.window_step_times) std::printf(" %.4f", x);
-    std::printf("; plateau vx mean %.4f m/s\n", g.vx_mean);
+    std::printf("; plateau vx mean %.4f m/s; targets clamped %lld ticks\n", g.vx_mean,
+                (long long)h.controller()->targets_clamped);
   }
   if (use_est || shadow)
     std::printf("velocity from the InEKF: horizontal error vs ground truth rms %.3f max %.3f m/s\n",

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "gait_compare.hpp"
 #include "mj_harness.hpp"
 
 namespace {
@@ -20,7 +21,8 @@ void expect_upright(const rtc_test::Stats& s, const char* what) {
   EXPECT_GT(s.z_min, 0.50) << what;
   EXPECT_LT(s.z_max, 0.60) << what;
   EXPECT_LT(std::max(-s.roll_min, s.roll_max), 0.15) << what;
-  EXPECT_LT(std::max(-s.pitch_min, s.pitch_max), 0.15) << what;
+  // Walking, the torso pitches forward as the gait does (body_pitch up to 0.20 rad).
+  EXPECT_LT(std::max(-s.pitch_min, s.pitch_max), 0.25) << what;
   EXPECT_EQ(s.faults, 0u) << what;
 }
 
@@ -105,9 +107,9 @@ TEST(ClosedLoopTest, WalksForwardAtTheTargetSpeed) {
   EXPECT_LT(st[2].vx_mean, 0.25);
 }
 
-// Without the integral (k_v_int = 0) the optimised 1 m/s gait walks about 0.97 m/s here;
-// the velocity feedback's integral removes that steady error (paper 5.2.1). Estimated
-// velocity, as in the daemon.
+// The velocity feedback's integral removes the gait's steady speed error (paper 5.2.1).
+// Estimated velocity, as in the daemon. Tried (2026-12-20): with k_v_int = 0 this test fails
+// (the robot falls before the last 3 s).
 TEST(ClosedLoopTest, WalksOneMetrePerSecondWithoutSteadySpeedError) {
   rtc_params p;
   rtc_params_default(&p);
@@ -120,7 +122,43 @@ TEST(ClosedLoopTest, WalksOneMetrePerSecondWithoutSteadySpeedError) {
   EXPECT_FALSE(st[3].fell);
   EXPECT_EQ(st[3].faults, 0u);
   EXPECT_GT(st[3].z_min, 0.50);
-  EXPECT_NEAR(st[3].vx_mean, 1.0, 0.03) << "mean torso speed over the last 3 s (k_v_int = 0: 0.976 over 5 s)";
+  EXPECT_NEAR(st[3].vx_mean, 1.0, 0.03) << "mean torso speed over the last 3 s";
+}
+
+// Case 1's profile in process; the 1 m/s plateau against the looked-up gait (Fig. 13-14).
+rtc_test::GaitCompare case1_plateau(int use_ff, bool* fell) {
+  rtc_params p;
+  rtc_params_default(&p);
+  p.use_gait_tau_ff = use_ff;
+  std::unique_ptr<rtc_test::Harness> h(make(p));
+  h->use_estimator = true;
+  std::vector<rtc_test::TickRecord> rec;
+  rtc_test::record_ticks(h.get(), &rec);
+  rtc_test::Phase walk{RTC_MODE_WALK, 19.0, 0.0};
+  walk.profile = {{0, 0}, {2, 0}, {7, 1}, {11, 1}, {16, 0}, {19, 0}};
+  std::vector<rtc_test::Stats> st;
+  h->run({{RTC_MODE_STAND, 1.0, 0.0}, walk}, &st);
+  *fell = st[1].fell || st[1].faults != 0u;
+  return rtc_test::compare_to_gait(rec, 8.0, 12.0, 1.0);
+}
+
+// The controller plays the looked-up gait: its torso height (no cap: with the former 0.56 m
+// cap the torso ran 0.029 m rms below body_z), and its torques as feed-forward. Measured
+// (2026-12-20, estimator velocity): torso height - body_z rms 0.0092 m, CoG z 0.0090 m,
+// knee torque 10.2 N m; without the feed-forward (use_gait_tau_ff 0: tau_G only) Case 1
+// falls at 10.8 s
+// (joint-limit fault at the start of the plateau).
+TEST(ClosedLoopTest, PlaysTheGaitsHeightAndTorqueAtOneMetrePerSecond) {
+  bool fell = true, fell_noff = true;
+  const rtc_test::GaitCompare ff = case1_plateau(1, &fell);
+  ASSERT_FALSE(fell);
+  ASSERT_TRUE(ff.ok);
+  EXPECT_LT(ff.rms_height, 0.015) << "torso height above the stance sole - gait body_z, rms, m";
+  EXPECT_LT(ff.rms_cog_z, 0.015) << "CoG z - gait com_z, rms, m";
+  EXPECT_LT(std::fabs(ff.step_time_left - ff.step_time_right), 0.005) << "left and right steps alike";
+  const rtc_test::GaitCompare noff = case1_plateau(0, &fell_noff);
+  EXPECT_TRUE(fell_noff || !noff.ok || noff.rms_knee_tau > ff.rms_knee_tau + 2.0)
+      << "without feed-forward: knee torque rms " << noff.rms_knee_tau << " vs " << ff.rms_knee_tau;
 }
 
 }  // namespace

@@ -5,36 +5,26 @@
 #include "control.h"
 #include "slope_internal.h"
 
-/* Targets stay q_target_margin inside the joint range: a swing foot far behind asks for
- * more ankle dorsiflexion than the ankle has (the foot then pitches a little instead of
- * the joint-limit fault latching). */
-static void clamp_to_range(const rtc_controller *c, int leg, double q[5], double qd[5]) {
+/* Targets stay q_target_margin inside the joint range: a guard against a target beyond
+ * the joint's reach latching the joint-limit fault (the optimised gaits stay inside it,
+ * so on the plateau it does not act). Returns the number of joints clamped. */
+int rtc_clamp_targets(const rtc_controller *c, int leg, double q[5], double qd[5]) {
   const rtc_robot_params *rp = rtc_robot();
+  int n = 0;
   for (int k = 0; k < 5; ++k) {
     const double lo = rp->q_min[5 * leg + k] + c->p.q_target_margin;
     const double hi = rp->q_max[5 * leg + k] - c->p.q_target_margin;
-    if (q[k] < lo) q[k] = lo, qd[k] = 0;
-    if (q[k] > hi) q[k] = hi, qd[k] = 0;
+    if (q[k] < lo) q[k] = lo, qd[k] = 0, ++n;
+    if (q[k] > hi) q[k] = hi, qd[k] = 0, ++n;
   }
+  return n;
 }
 
-void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const double v[3],
-                     int world_placed, double q[5], double qd[5]) {
-  double s[3], sv[3], fp = rtc_slope_foot_pitch(c); /* soles parallel to the ground */
-  if (world_placed == 1) {
-    double R[9];
-    for (int i = 0; i < 9; ++i) R[i] = c->tree.R[0][i];
-    rtc_mat_tvec(R, p, s);
-    rtc_mat_tvec(R, v, sv);
-    fp -= c->rpy[1]; /* sole pitch set in the world, not the torso */
-  } else {
-    for (int i = 0; i < 3; ++i) s[i] = p[i], sv[i] = v[i];
-    /* Walking stance: the sole pitch target in the world, not the torso, as for the swing
-     * foot, scaled by k_sole_level: the torso pitches 0.1 rad at 1 m/s, and a sole set
-     * against the torso then rode on its toe or heel edge. Only the ankle turns: the
-     * hip and knee still hold the torso upright. */
-    if (world_placed == 2) fp -= c->p.k_sole_level * c->rpy[1];
-  }
+void rtc_leg_ik_at(const rtc_controller *c, int leg, const double R[9], const double p[3],
+                   const double v[3], double fp, double q[5], double qd[5]) {
+  double s[3], sv[3];
+  rtc_mat_tvec(R, p, s);
+  rtc_mat_tvec(R, v, sv);
   s[1] -= c->leg.hip_y[leg];
   /* The sole and the ankle lie in the leg plane (no ankle roll), so hip roll is exact. */
   const double r2 = s[1] * s[1] + s[2] * s[2], r = sqrt(r2);
@@ -49,7 +39,30 @@ void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const 
   qd[0] = r2 > 1e-9 ? (-s[2] * sv[1] + s[1] * sv[2]) / r2 : 0;
   qd[1] = 0;
   rtc_leg_ik_vel(&c->leg, q + 2, av, 0, qd + 2);
-  clamp_to_range(c, leg, q, qd);
+}
+
+void rtc_pitch_matrix(double pitch, double R[9]) {
+  const double cp = cos(pitch), sp = sin(pitch);
+  const double m[9] = {cp, 0, sp, 0, 1, 0, -sp, 0, cp};
+  for (int i = 0; i < 9; ++i) R[i] = m[i];
+}
+
+void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const double v[3],
+                     int world_placed, double q[5], double qd[5]) {
+  double R[9], fp = rtc_slope_foot_pitch(c); /* soles parallel to the ground */
+  if (world_placed == 1) {
+    for (int i = 0; i < 9; ++i) R[i] = c->tree.R[0][i];
+    fp -= c->rpy[1]; /* sole pitch set in the world, not the torso */
+  } else {
+    rtc_pitch_matrix(0, R);
+    /* Walking stance: the sole pitch target in the world, not the torso, as for the swing
+     * foot, scaled by k_sole_level: the torso pitches 0.1 rad at 1 m/s, and a sole set
+     * against the torso then rode on its toe or heel edge. Only the ankle turns: the
+     * hip and knee still hold the torso upright. */
+    if (world_placed == 2) fp -= c->p.k_sole_level * c->rpy[1];
+  }
+  rtc_leg_ik_at(c, leg, R, p, v, fp, q, qd);
+  rtc_clamp_targets(c, leg, q, qd);
 }
 
 static void copy_leg(int leg, const double q5[5], const double qd5[5], rtc_targets *t) {
@@ -79,5 +92,6 @@ void rtc_stand_targets(rtc_controller *c, double shift, rtc_targets *t) {
   c->support_w[0] = wl;
   c->support_w[1] = 1 - wl;
   t->posture_w[0] = t->posture_w[1] = 0.5;
-  t->ff_replaces_gravity = 0;
+  t->ff_w = 0;
+  t->pitch_ref = 0;
 }

@@ -20,9 +20,8 @@ void rtc_params_default(rtc_params *p) {
   p->k_sole_level = 1.0;
   p->kp_att[0] = 150; p->kp_att[1] = 600; p->kp_att[2] = 50;
   p->kd_att[0] = 10; p->kd_att[1] = 20; p->kd_att[2] = 5;
-  p->stand_height = 0.55;
+  p->stand_height = 0.575; /* the gaits walk at 0.575-0.585 m */
   p->stand_com_x = 0.0; /* CoM over the sole centre */
-  p->walk_height_max = 0.56;
   p->fz_touchdown = 40;
   p->min_phase_touchdown = 0.6;
   p->step_width = 0.07;
@@ -38,7 +37,7 @@ void rtc_params_default(rtc_params *p) {
   p->shift_y = 0.06;
   p->support_blend_time = 0.05;
   p->blend_time = 0.4;
-  p->use_gait_tau_ff = 0;
+  p->use_gait_tau_ff = 1;
   p->tilt_estop = 0.6;
   p->q_limit_margin = 0.05;
   p->q_target_margin = 0.1;

@@ -15,11 +15,11 @@ static void gravity_comp(const rtc_controller *c, double tg[RTC_NJ]) {
   }
 }
 
-/* Posture Control, eq. (29), with Psi_d = (0, 0, yaw_ref): applied at the stance hip's
+/* Posture Control, eq. (29), with Psi_d = (0, gait pitch, yaw_ref): applied at the stance hip's
  * roll, pitch and yaw joints. The joint torque acts on the torso with the opposite sign,
  * so +K * error at the joint turns the torso back. */
 static void posture(const rtc_controller *c, const rtc_targets *t, double tp[RTC_NJ]) {
-  const double e[3] = {c->rpy[0], c->rpy[1],
+  const double e[3] = {c->rpy[0], c->rpy[1] - t->pitch_ref,
                        atan2(sin(c->rpy[2] - c->yaw_ref), cos(c->rpy[2] - c->yaw_ref))};
   static const int joint_of_axis[3] = {0, 2, 1}; /* roll, pitch, yaw -> leg joint */
   for (int j = 0; j < RTC_NJ; ++j) tp[j] = 0;
@@ -32,17 +32,14 @@ static void posture(const rtc_controller *c, const rtc_targets *t, double tp[RTC
 int rtc_torques(rtc_controller *c, const rtc_sensors *s, const rtc_targets *t, rtc_output *o) {
   const double lim = rtc_robot()->tau_max;
   double tg[RTC_NJ], tp[RTC_NJ];
-  if (t->ff_replaces_gravity)
-    for (int j = 0; j < RTC_NJ; ++j) tg[j] = 0;
-  else
-    gravity_comp(c, tg);
+  gravity_comp(c, tg);
   posture(c, t, tp);
   int sat = 0;
   for (int j = 0; j < RTC_NJ; ++j) {
     const int k = j % 5, leg = j / 5;
     const double g = t->gain_scale[leg];
     const double tq = g * c->p.kp[k] * (t->q[j] - s->q[j]) + g * c->p.kd[k] * (t->qd[j] - s->qd[j]);
-    double tau = tq + tp[j] + tg[j] + t->tau_ff[j];
+    double tau = tq + tp[j] + (1 - t->ff_w) * tg[j] + t->ff_w * t->tau_ff[j];
     if (tau > lim) tau = lim, ++sat;
     if (tau < -lim) tau = -lim, ++sat;
     if (!isfinite(tau)) tau = 0;

@@ -39,25 +39,10 @@ static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   return p;
 }
 
-/* The gait's torso height above the stance sole, with its height above the gait's own
- * ground under the torso capped at walk_height_max. A slope gait's torso is body_x
- * slope_tan higher over that ground than over the stance sole: capping body_z itself
- * would make the torso rise and fall against the floor within each step (5 mm at
- * 0.4 m/s up 5 deg). Level gaits: body_z capped, its rate zero while capped. */
-static double body_height(const rtc_controller *c, const rtc_gait_sample *g, double *vz) {
-  const double rise = g->body_x * g->slope_tan;
-  if (g->body_z - rise <= c->p.walk_height_max) {
-    if (vz) *vz = g->body_vz;
-    return g->body_z;
-  }
-  if (vz) *vz = g->body_vx * g->slope_tan;
-  return c->p.walk_height_max + rise;
-}
-
 static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_gait_sample *g,
                     double pst[3], double psw[3]) {
   const int st = c->gg.stance;
-  const double bz = body_height(c, g, 0);
+  const double bz = g->body_z;
   const double omega = sqrt(rtc_robot()->gravity / g->body_z);
   /* Velocity feedback at joint level (Sec. 5.2.1): Raibert-style foot placement on the
    * speed error, with an integral term that removes the gait's steady speed error. */
@@ -89,15 +74,23 @@ static void capture_offsets(rtc_controller *c, const rtc_request *req) {
   c->capture = 0;
 }
 
-static void feed_forward(const rtc_controller *c, const rtc_gait_sample *g, rtc_targets *t) {
-  const int st = c->gg.stance;
-  for (int j = 0; j < RTC_NJ; ++j) t->tau_ff[j] = 0;
-  t->ff_replaces_gravity = c->p.use_gait_tau_ff == 2;
-  if (!c->p.use_gait_tau_ff) return;
+/* The gait's torque as feed-forward, mirrored for right stance. ff_w is the share of the
+ * measured normal load on the stance foot: the gait's stance torque carries the whole body
+ * on that foot, so it takes over from tau_G as the load arrives there (at the start of a
+ * step MuJoCo's soft contact still has the weight on the other foot). */
+static void feed_forward(rtc_controller *c, const rtc_gait_sample *g, rtc_targets *t) {
+  const int st = c->gg.stance, sw = 1 - st;
   for (int k = 0; k < 5; ++k) {
     const double m = (st == RTC_RIGHT && k < 2) ? -1.0 : 1.0; /* roll, yaw mirror */
     t->tau_ff[5 * st + k] = m * g->tau[k];
-    t->tau_ff[5 * (1 - st) + k] = m * g->tau[5 + k];
+    t->tau_ff[5 * sw + k] = m * g->tau[5 + k];
+  }
+  const double fst = c->fz[st] > 0 ? c->fz[st] : 0, fsw = c->fz[sw] > 0 ? c->fz[sw] : 0;
+  const double share = fst + fsw > 1.0 ? fst / (fst + fsw) : 1.0;
+  t->ff_w = c->p.use_gait_tau_ff ? share : 0;
+  if (c->p.use_gait_tau_ff) {
+    c->support_w[st] = share;
+    c->support_w[sw] = 1 - share;
   }
 }
 
@@ -115,23 +108,33 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
     if (i != 1) pst[i] += fade * c->start_off[st][i];
     psw[i] += fade * c->start_off[sw][i];
   }
-  double bvz;
-  body_height(c, &g, &bvz);
-  double vst[3] = {-g.body_vx, 0, -bvz};
-  double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - bvz};
+  double vst[3] = {-g.body_vx, 0, -g.body_vz};
+  double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - g.body_vz};
   rtc_slope_shear_rest(c, g.slope_tan, vst); /* linear: the rates shear with the positions */
   rtc_slope_shear_rest(c, g.slope_tan, vsw);
-  double q5[5], qd5[5];
-  rtc_leg_targets(c, st, pst, vst, 2, q5, qd5);
+  double q5[5], qd5[5], Rst[9], Rsw[9];
+  const double fp0 = rtc_slope_foot_pitch(c);
+  /* Stance: the torso assumed at the gait's pitch, so the stance leg's PD holds it there;
+   * the sole pitch set in the world with the measured pitch (k_sole_level). */
+  rtc_pitch_matrix(g.body_pitch, Rst);
+  const double fst = fp0 - g.body_pitch - c->p.k_sole_level * (c->rpy[1] - g.body_pitch);
+  rtc_leg_ik_at(c, st, Rst, pst, vst, fst, q5, qd5);
+  int clamped = rtc_clamp_targets(c, st, q5, qd5);
   for (int k = 0; k < 5; ++k) t->q[5 * st + k] = q5[k], t->qd[5 * st + k] = qd5[k];
-  rtc_leg_targets(c, sw, psw, vsw, 1, q5, qd5);
+  /* Swing: placed in the heading frame with the measured attitude, the sole at the gait's
+   * pitch in the world. */
+  for (int i = 0; i < 9; ++i) Rsw[i] = c->tree.R[0][i];
+  rtc_leg_ik_at(c, sw, Rsw, psw, vsw, fp0 + g.swing_pitch - c->rpy[1], q5, qd5);
+  clamped += rtc_clamp_targets(c, sw, q5, qd5);
+  if (clamped) c->targets_clamped++;
   double yaw_err = atan2(sin(c->rpy[2] - c->yaw_ref), cos(c->rpy[2] - c->yaw_ref));
   q5[1] = clampd(-yaw_err, -0.3, 0.3); /* swing toe along the held heading */
   for (int k = 0; k < 5; ++k) t->q[5 * sw + k] = q5[k], t->qd[5 * sw + k] = qd5[k];
-  feed_forward(c, &g, t);
   const double w = smooth01(c->since_switch / c->p.support_blend_time);
   c->support_w[st] = c->gg.steps == 0 ? 1.0 : w;
   c->support_w[sw] = 1 - c->support_w[st];
+  feed_forward(c, &g, t);
+  t->pitch_ref = g.body_pitch;
   t->gain_scale[st] = 1;
   t->gain_scale[sw] = c->p.kp_swing_scale;
   t->posture_w[st] = 1;

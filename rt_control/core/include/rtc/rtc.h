@@ -64,8 +64,6 @@ typedef struct {
                                  * the torso (0) */
   double stand_height;          /* torso origin above the soles when standing, m */
   double stand_com_x;           /* CoM ahead of the sole centre when standing, m */
-  double walk_height_max;       /* walking torso height above the stance sole is capped here, m
-                                 * (the optimised gaits' 0.585 m is a near-straight knee) */
   double fz_touchdown;          /* normal ankle force that means touchdown, N */
   double min_phase_touchdown;   /* phase before which touchdown is ignored */
   double step_width;            /* CoM inside the stance foot at the end of a step, m */
@@ -81,8 +79,8 @@ typedef struct {
   double shift_y;               /* torso shift toward the first stance foot, m */
   double support_blend_time;    /* weight transfer to the new stance leg, s */
   double blend_time;            /* phase fraction over which touchdown offsets fade */
-  int use_gait_tau_ff;          /* walking: 0 no gait torque; 1 add the gait's torque to
-                                 * tau_G; 2 the gait's torque replaces tau_G */
+  int use_gait_tau_ff;          /* walking: 1 the gait's joint torque as feed-forward, taking
+                                 * over from tau_G with the stance foot's load share; 0 tau_G */
   double tilt_estop;            /* torso tilt that means e-stop, rad */
   double q_limit_margin;        /* beyond the joint range by this much is a fault, rad */
   double q_target_margin;       /* joint targets stay this far inside the range, rad */
@@ -162,6 +160,8 @@ typedef struct {
   double com[3];          /* CoM relative to the torso origin, heading frame */
   int contact[2];
   rtc_slope slope;         /* measured ground slope (slope.c) */
+  int64_t targets_clamped;     /* walking ticks on which a joint target was clamped to the
+                                  range (q_target_margin) */
   int64_t gait_slope_rejected; /* walking ticks uphill while the library's uphill gait
                                   family was unusable (level gaits sheared instead) */
 } rtc_controller;
