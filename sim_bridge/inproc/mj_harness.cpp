@@ -111,7 +111,7 @@ static double body_yaw(const mjModel* m, const mjData* d, const char* name) {
 void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
                   const std::string& csv) {
   FILE* f = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
-  if (f) std::fprintf(f, "t,mode,faults,stance,phase,x,y,z,roll,pitch,yaw,vx,vy,fzl,fzr,steps,footly,footry,comy,footlx,footrx,comx,lfp,rfp,e_hp,e_kn,e_an,t_hp,t_kn,t_an,t_sw_hp,v_cmd,v_int,v_lookup,v_filt,gait_T,slope_est,lfyaw,rfyaw\n");
+  if (f) std::fprintf(f, "t,mode,faults,stance,phase,x,y,z,roll,pitch,yaw,vx,vy,fzl,fzr,steps,footly,footry,comy,footlx,footrx,comx,lfp,rfp,e_hp,e_kn,e_an,t_hp,t_kn,t_an,t_sw_hp,v_cmd,v_int,v_lookup,v_filt,gait_T,slope_est,lfyaw,rfyaw,gait_trust\n");
   const int sub = (int)std::lround(ctl_.p.dt / m_->opt.timestep);
   rtc_sensors s{};
   rtc_output o{};
@@ -160,7 +160,7 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
       rwin[k % 1000] = r.v_target;
       if (k >= 2000) st.vx_err_max = std::fmax(st.vx_err_max, std::fabs(vwin_sum - rwin_sum) / 1000);
       if (f && k % 10 == 0)
-        std::fprintf(f, "%.3f,%d,%u,%d,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.1f,%.1f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%.1f,%.1f,%.3f,%.3f,%.3f,%.3f,%.3f,%.5f,%.4f,%.4f\n",
+        std::fprintf(f, "%.3f,%d,%u,%d,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.1f,%.1f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%.1f,%.1f,%.3f,%.3f,%.3f,%.3f,%.3f,%.5f,%.4f,%.4f,%.3f\n",
                      d_->time, o.mode, o.faults, o.stance, o.phase, d_->qpos[0], d_->qpos[1], z,
                      rl, pt, ctl_.rpy[2], d_->qvel[0], d_->qvel[1], ctl_.fz[0], ctl_.fz[1],
                      ctl_.gg.steps, ctl_.foot[0][1], ctl_.foot[1][1], ctl_.com[1],
@@ -172,7 +172,7 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
                      o.tau_ff[5 * o.stance + 3], o.tau_ff[5 * o.stance + 4],
                      o.tau_ff[5 * (1 - o.stance) + 2], ctl_.v_cmd, ctl_.v_int, ctl_.gg.v_lookup,
                      ctl_.v_filt[0], ctl_.gg.step_time, ctl_.slope.est,
-                     body_yaw(m_, d_, "l_foot"), body_yaw(m_, d_, "r_foot"));
+                     body_yaw(m_, d_, "l_foot"), body_yaw(m_, d_, "r_foot"), ctl_.gait_trust);
     }
     st.steps = ctl_.gg.steps - steps0;
     st.faults = ctl_.faults;

@@ -3,6 +3,7 @@
 //   rtc_sim_loop [--stand 10] [--step 10] [--walk 0] [--v 0.2] [--slope DEG] [--csv log.csv]
 //                [--set k=v]...
 //   --case1: scenarios/level_walk.json's stand and velocity profile instead of the phases
+//   --walk05: scenarios/variants/walk05_base.json's, --push-x/--push-y (N, 0.1 s) at its 10 s
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -36,7 +37,11 @@ bool set_param(rtc_params* p, const char* kv) {
                      {"k_v_gait", &p->k_v_gait}, {"k_v_int", &p->k_v_int},
                      {"shift_time", &p->shift_time}, {"shift_y", &p->shift_y},
                      {"blend_time", &p->blend_time}, {"support_blend", &p->support_blend_time},
-                     {"tilt_estop", &p->tilt_estop}, {"v_accel", &p->v_accel_max}, {"v_tc", &p->v_filter_tc}};
+                     {"tilt_estop", &p->tilt_estop}, {"v_accel", &p->v_accel_max}, {"v_tc", &p->v_filter_tc},
+                     {"walk_height_max", &p->walk_height_max}, {"trust_v0", &p->trust_v0},
+                     {"trust_v1", &p->trust_v1}, {"trust_recover", &p->trust_recover_time},
+                     {"trust_drop", &p->trust_drop_time},
+                     {"trust_pose_drop", &p->trust_pose_drop_time}};
   const char* eq = std::strchr(kv, '=');
   if (!eq) return false;
   std::string name(kv, eq - kv);
@@ -64,7 +69,7 @@ void print(const char* what, const rtc_test::Stats& s) {
 int main(int argc, char** argv) {
   double stand = 10, step = 10, walk = 0, v = 0.2;
   std::string csv;
-  bool use_est = false, shadow = false, case1 = false;
+  bool use_est = false, shadow = false, case1 = false, walk05 = false;
   double push[3] = {0, 0, 0};  // N for 0.1 s, push_at s into stepping in place
   double push_at = 5.0;
   double mass_scale = 1.0;     // the simulated robot's masses vs the controller's model
@@ -80,6 +85,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--csv") && has) csv = argv[++i];
     else if (!std::strcmp(argv[i], "--estimator")) use_est = true;
     else if (!std::strcmp(argv[i], "--case1")) case1 = true;
+    else if (!std::strcmp(argv[i], "--walk05")) walk05 = true;
     else if (!std::strcmp(argv[i], "--push-x") && has) push[0] = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--mass-scale") && has) mass_scale = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--slope") && has) slope_deg = std::atof(argv[++i]);
@@ -117,6 +123,13 @@ int main(int argc, char** argv) {
   if (case1) {  // scenarios/level_walk.json: stand 1 s, then its profile for 19 s
     ph = {{RTC_MODE_STAND, 1.0, 0}, {RTC_MODE_WALK, 19.0, 0}};
     ph[1].profile = {{0, 0}, {2, 0}, {7, 1}, {11, 1}, {16, 0}, {19, 0}};
+  }
+  if (walk05) {  // scenarios/variants/walk05_base.json; --push-x/-y at scenario time 10 s
+    ph = {{RTC_MODE_STAND, 1.0, 0}, {RTC_MODE_WALK, 14.0, 0}};
+    ph[1].profile = {{0, 0}, {2, 0}, {4, 0.5}, {14, 0.5}};
+    for (int i = 0; i < 3; ++i) ph[1].push[i] = push[i];
+    ph[1].push_at = 9.0;
+    ph[1].push_for = 0.1;
   }
   std::vector<rtc_test::TickRecord> rec;
   if (case1) rtc_test::record_ticks(&h, &rec);

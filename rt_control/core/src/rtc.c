@@ -22,6 +22,12 @@ void rtc_params_default(rtc_params *p) {
   p->kd_att[0] = 10; p->kd_att[1] = 20; p->kd_att[2] = 5;
   p->stand_height = 0.575; /* the gaits walk at 0.575-0.585 m */
   p->stand_com_x = 0.0; /* CoM over the sole centre */
+  p->walk_height_max = 0.56;
+  p->trust_v0 = 0.15;
+  p->trust_v1 = 0.3;
+  p->trust_drop_time = 0.1;
+  p->trust_pose_drop_time = 0.1;
+  p->trust_recover_time = 1.0;
   p->fz_touchdown = 40;
   p->min_phase_touchdown = 0.6;
   p->step_width = 0.07;
@@ -139,6 +145,7 @@ static void update_mode(rtc_controller *c, const rtc_request *r) {
     c->shift_t = 0;
     c->stop_requested = 0;
     c->yaw_ref = c->rpy[2];
+    c->gait_trust = c->gait_trust_pose = 1;
     c->y_est = 0;
   }
 }

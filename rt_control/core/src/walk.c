@@ -12,6 +12,8 @@ static double smooth01(double x) {
 
 static double clampd(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
+#define RTC_LATERAL_SWAY 0.3 /* m/s: the gaits' lateral speed swings within this */
+
 /* Lateral Adjust: swing sole y (heading frame, relative to the torso origin). With the
  * hips 0.15 m apart and no ankle roll, lateral balance comes from where the swing foot
  * lands. LIP step-width rule: predict the CoM at the end of this step, then place the
@@ -39,10 +41,46 @@ static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   return p;
 }
 
+/* The torso height played: the gait's body_z, or far from the gait (gait_trust 0) at most
+ * walk_height_max above the gait's own ground under the torso (a slope gait's torso is
+ * body_x slope_tan higher over that ground than over the stance sole). The gaits walk on
+ * a near-straight knee (0.575-0.585 m), which leaves no reach for the recovery steps
+ * after a push. *vz: its rate. */
+static double body_height(const rtc_controller *c, const rtc_gait_sample *g, double *vz) {
+  const double rise = g->body_x * g->slope_tan;
+  double z = g->body_z, v = g->body_vz;
+  if (g->body_z - rise > c->p.walk_height_max) {
+    z = c->p.walk_height_max + rise;
+    v = g->body_vx * g->slope_tan;
+  }
+  const double a = c->gait_trust_pose;
+  if (vz) *vz = a * g->body_vz + (1 - a) * v;
+  return a * g->body_z + (1 - a) * z;
+}
+
+/* gait_trust: 1 near the gait, falling to 0 as the measured speed leaves it (a push), so
+ * the gait's height, pitch, sole pitch and torque, which assume the gait's state, give
+ * way to the feedback (upright torso, flat soles, tau_G, a bent knee); it falls over
+ * trust_drop_time (a step in the pitch target is itself a push) and comes back over
+ * trust_recover_time. Sagittal: |v - v_cmd|; lateral: the speed
+ * beyond the gait's own sway (about +-0.3 m/s at 0.5 m/s). */
+static void update_trust(rtc_controller *c) {
+  const double ex = fabs(c->v_filt[0] - c->v_cmd);
+  const double ey = fabs(c->v_filt[1]) - RTC_LATERAL_SWAY;
+  const double e = ex > ey ? ex : ey;
+  const double band = c->p.trust_v1 - c->p.trust_v0;
+  const double target = band > 0 ? 1 - smooth01((e - c->p.trust_v0) / band) : (e < c->p.trust_v0);
+  const double up = c->p.trust_recover_time > 0 ? c->p.dt / c->p.trust_recover_time : 1;
+  const double down = c->p.trust_drop_time > 0 ? c->p.dt / c->p.trust_drop_time : 1;
+  c->gait_trust = clampd(target, c->gait_trust - down, c->gait_trust + up);
+  const double pdown = c->p.trust_pose_drop_time > 0 ? c->p.dt / c->p.trust_pose_drop_time : 1;
+  c->gait_trust_pose = clampd(target, c->gait_trust_pose - pdown, c->gait_trust_pose + up);
+}
+
 static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_gait_sample *g,
                     double pst[3], double psw[3]) {
   const int st = c->gg.stance;
-  const double bz = g->body_z;
+  const double bz = body_height(c, g, 0);
   const double omega = sqrt(rtc_robot()->gravity / g->body_z);
   /* Velocity feedback at joint level (Sec. 5.2.1): Raibert-style foot placement on the
    * speed error, with an integral term that removes the gait's steady speed error. */
@@ -87,7 +125,7 @@ static void feed_forward(rtc_controller *c, const rtc_gait_sample *g, rtc_target
   }
   const double fst = c->fz[st] > 0 ? c->fz[st] : 0, fsw = c->fz[sw] > 0 ? c->fz[sw] : 0;
   const double share = fst + fsw > 1.0 ? fst / (fst + fsw) : 1.0;
-  t->ff_w = c->p.use_gait_tau_ff ? share : 0;
+  t->ff_w = c->p.use_gait_tau_ff ? share * c->gait_trust : 0;
   if (c->p.use_gait_tau_ff) {
     c->support_w[st] = share;
     c->support_w[sw] = 1 - share;
@@ -97,6 +135,7 @@ static void feed_forward(rtc_controller *c, const rtc_gait_sample *g, rtc_target
 void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t) {
   const int st = c->gg.stance, sw = 1 - st;
   if (c->capture) capture_offsets(c, req);
+  update_trust(c);
   rtc_gait_sample g;
   rtc_gait_sample_pick(&c->gg.pick, c->gg.phase, &g);
   if (c->gg.pick_status == RTC_GAIT_SLOPE_REJECTED && c->gg.slope > 0)
@@ -108,23 +147,26 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
     if (i != 1) pst[i] += fade * c->start_off[st][i];
     psw[i] += fade * c->start_off[sw][i];
   }
-  double vst[3] = {-g.body_vx, 0, -g.body_vz};
-  double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - g.body_vz};
+  double bvz;
+  body_height(c, &g, &bvz);
+  double vst[3] = {-g.body_vx, 0, -bvz};
+  double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - bvz};
+  const double pitch = c->gait_trust_pose * g.body_pitch, sole = c->gait_trust * g.swing_pitch;
   rtc_slope_shear_rest(c, g.slope_tan, vst); /* linear: the rates shear with the positions */
   rtc_slope_shear_rest(c, g.slope_tan, vsw);
   double q5[5], qd5[5], Rst[9], Rsw[9];
   const double fp0 = rtc_slope_foot_pitch(c);
   /* Stance: the torso assumed at the gait's pitch, so the stance leg's PD holds it there;
    * the sole pitch set in the world with the measured pitch (k_sole_level). */
-  rtc_pitch_matrix(g.body_pitch, Rst);
-  const double fst = fp0 - g.body_pitch - c->p.k_sole_level * (c->rpy[1] - g.body_pitch);
+  rtc_pitch_matrix(pitch, Rst);
+  const double fst = fp0 - pitch - c->p.k_sole_level * (c->rpy[1] - pitch);
   rtc_leg_ik_at(c, st, Rst, pst, vst, fst, q5, qd5);
   int clamped = rtc_clamp_targets(c, st, q5, qd5);
   for (int k = 0; k < 5; ++k) t->q[5 * st + k] = q5[k], t->qd[5 * st + k] = qd5[k];
   /* Swing: placed in the heading frame with the measured attitude, the sole at the gait's
    * pitch in the world. */
   for (int i = 0; i < 9; ++i) Rsw[i] = c->tree.R[0][i];
-  rtc_leg_ik_at(c, sw, Rsw, psw, vsw, fp0 + g.swing_pitch - c->rpy[1], q5, qd5);
+  rtc_leg_ik_at(c, sw, Rsw, psw, vsw, fp0 + sole - c->rpy[1], q5, qd5);
   clamped += rtc_clamp_targets(c, sw, q5, qd5);
   if (clamped) c->targets_clamped++;
   double yaw_err = atan2(sin(c->rpy[2] - c->yaw_ref), cos(c->rpy[2] - c->yaw_ref));
@@ -134,7 +176,7 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
   c->support_w[st] = c->gg.steps == 0 ? 1.0 : w;
   c->support_w[sw] = 1 - c->support_w[st];
   feed_forward(c, &g, t);
-  t->pitch_ref = g.body_pitch;
+  t->pitch_ref = pitch;
   t->gain_scale[st] = 1;
   t->gain_scale[sw] = c->p.kp_swing_scale;
   t->posture_w[st] = 1;

@@ -64,6 +64,14 @@ typedef struct {
                                  * the torso (0) */
   double stand_height;          /* torso origin above the soles when standing, m */
   double stand_com_x;           /* CoM ahead of the sole centre when standing, m */
+  double walk_height_max;       /* torso height above the stance sole held far from the gait
+                                 * (gait_trust 0), m: a bent knee keeps the reach to step */
+  double trust_v0, trust_v1;    /* speed error |v - v_cmd| (m/s, sagittal; lateral: beyond
+                                 * the gait's sway, see walk.c) where gait_trust starts to
+                                 * fall and where it is 0 */
+  double trust_drop_time;       /* s for gait_trust to fall from 1 to 0 */
+  double trust_pose_drop_time;  /* s for gait_trust_pose to fall from 1 to 0 */
+  double trust_recover_time;    /* s for gait_trust to come back from 0 to 1 */
   double fz_touchdown;          /* normal ankle force that means touchdown, N */
   double min_phase_touchdown;   /* phase before which touchdown is ignored */
   double step_width;            /* CoM inside the stance foot at the end of a step, m */
@@ -160,6 +168,9 @@ typedef struct {
   double com[3];          /* CoM relative to the torso origin, heading frame */
   int contact[2];
   rtc_slope slope;         /* measured ground slope (slope.c) */
+  double gait_trust;       /* walking: 1 plays the gait's height, pitch, sole pitch and
+                              torque; 0 holds the feedback's targets (after a push) */
+  double gait_trust_pose;  /* the same for the torso height and pitch (falls slower) */
   int64_t targets_clamped;     /* walking ticks on which a joint target was clamped to the
                                   range (q_target_margin) */
   int64_t gait_slope_rejected; /* walking ticks uphill while the library's uphill gait
