@@ -171,9 +171,7 @@ TEST(SlopeTest, WalksUpFiveDegreesAtTwentyAndFortyCentimetresPerSecond) {
     // the load; falling behind the floor would be 0.17 m over these 5 s at 0.4 m/s.
     EXPECT_NEAR(mean_torso_height(st[3], 5.0), nominal_walk_height(v, h->controller()->slope.est), 0.015)
         << "climbed with the floor, " << v;
-    // Playing the gait's torso and swing sole pitch, the estimate creeps down to 4.40-4.44 deg
-    // over these 15 s (2026-12-20; 0.3 deg held before): open, see rt_control/README.md.
-    EXPECT_NEAR(h->controller()->slope.est, 5.0 * kDeg, 0.7 * kDeg) << "measured while walking";
+    EXPECT_NEAR(h->controller()->slope.est, 5.0 * kDeg, 0.3 * kDeg) << "measured while walking";
   }
 }
 

@@ -33,6 +33,13 @@ static double flat_feet_pitch(rtc_controller *c, const rtc_sensors *s, double *w
     c->slope.cop_x[l] = c->fz[l] > 0 ? cop_x(s, l, c->fz[l]) : 0;
     const double off = fabs(c->slope.cop_x[l]) / RTC_SLOPE_COP_BAND;
     if (!(c->fz[l] > min_load && off < 1)) continue;
+    /* Walking: the stance foot in mid stance only. A foot that has just landed (heel
+     * first, at the gait's sole pitch) or is about to lift still rolls while its CoP
+     * crosses the centre; those samples pulled the estimate 0.6 deg under a 5 deg slope
+     * in 15 s, and it follows them, since the stance sole is set to the estimate. */
+    if (c->mode == RTC_MODE_WALK && c->gg.steps > 0 &&
+        (l != c->gg.stance || c->gg.phase < RTC_SLOPE_PHASE_MIN || c->gg.phase > RTC_SLOPE_PHASE_MAX))
+      continue;
     const double wl = c->fz[l] * (1 - off) * (1 - off);
     w_sum += wl;
     s_sum += wl * rtc_sole_pitch(c, l);

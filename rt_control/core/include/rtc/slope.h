@@ -14,6 +14,9 @@
  * little: walking 0.2 m/s up 5 deg the estimate crept down 0.02 deg/s with a 6 mm band
  * (4.65 deg after 17 s), 0.01 deg/s with 3 mm. */
 #define RTC_SLOPE_COP_BAND 0.003
+/* Walking: the stance foot counts between these step phases (mid stance) */
+#define RTC_SLOPE_PHASE_MIN 0.2
+#define RTC_SLOPE_PHASE_MAX 0.7
 
 typedef struct {
   double est;  /* ground pitch along the heading x axis, rad, + = uphill ahead */
