@@ -44,6 +44,8 @@ static const char *USAGE =
     "                          joints in CONVENTIONS order, spread evenly (<= 3 per bus)\n"
     "  --lcm-url URL           (default udpm://239.255.76.67:7667?ttl=0)\n"
     "  --prefix P              channel prefix (default COSMOS_, <= 32 characters)\n"
+    "  --lcm-any-source        no source-address filter on the LCM sockets (only on a host\n"
+    "                          that is isolated itself, such as the CAN test VM)\n"
     "Reset: a latched e-stop or fault is cleared only by SIGUSR1 to this process (a local\n"
     "act; REQUEST MODE_RESET over LCM is dropped). After it the controller idles until a\n"
     "new REQUEST.\n"
@@ -125,6 +127,7 @@ static int parse(int argc, char **argv, options *o) {
       o->c.motor_backend = rtcd_motors_parse_backend(v), ++i;
     else if (v && !strcmp(a, "--can-if")) o->can_if = v, ++i;
     else if (v && !strcmp(a, "--lcm-url")) o->c.lcm_url = v, ++i;
+    else if (!strcmp(a, "--lcm-any-source")) o->c.lcm_any_source = 1;
     else if (v && !strcmp(a, "--prefix") && strlen(v) <= 32) o->c.prefix = v, ++i;
     else {
       fprintf(stderr, "rt_control: bad option '%s' (see --help)\n", a);

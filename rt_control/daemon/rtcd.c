@@ -153,7 +153,8 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   snprintf(d->ch_req, sizeof d->ch_req, "%sREQUEST", cfg->prefix);
   snprintf(d->ch_tel, sizeof d->ch_tel, "%sTELEMETRY", cfg->prefix);
   snprintf(d->ch_gt, sizeof d->ch_gt, "%sGROUND_TRUTH", cfg->prefix);
-  if (!strncmp(cfg->lcm_url, "udpm", 4)) lcm_local_arm(); /* filtered before bound */
+  const int filtered = !strncmp(cfg->lcm_url, "udpm", 4) && !cfg->lcm_any_source;
+  if (filtered) lcm_local_arm(); /* filtered before bound */
   d->lcm = lcm_create(cfg->lcm_url);
   if (!d->lcm) {
     snprintf(err, (size_t)errlen, "cannot open LCM at '%s'", cfg->lcm_url);
@@ -177,7 +178,7 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   d->req_utime = INT64_MIN;
   /* Only this host talks to the controller: a source-address filter on LCM's sockets
    * (lcm_local.h). Other providers (memq://) have no network. */
-  if (!strncmp(cfg->lcm_url, "udpm", 4) && lcm_local_lock(2, err, errlen) < 0) return -1;
+  if (filtered && lcm_local_lock(2, err, errlen) < 0) return -1;
   if (prime_receive_pool(d, err, errlen) != 0) return -1;
   /* Lockstep: the motors' peer (sim_bridge) answers after stepping, so wait for it. */
   snprintf(d->ch_mot, sizeof d->ch_mot, "%sMOTOR_STATUS", cfg->prefix);

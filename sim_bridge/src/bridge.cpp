@@ -88,7 +88,8 @@ std::string Bridge::setup() {
   if (substeps_ < 1 || std::fabs(substeps_ * world_->timestep() - period) > 1e-9)
     return "the control period must be a whole number of model timesteps";
   std::string lcm_says;
-  if (opt_.lcm_url.compare(0, 4, "udpm") == 0) lcm_local_arm();  // filtered before bound
+  const bool filtered = opt_.lcm_url.compare(0, 4, "udpm") == 0 && !opt_.lcm_any_source;
+  if (filtered) lcm_local_arm();  // filtered before bound
   lcm_ = create_lcm_quietly(opt_.lcm_url, &lcm_says);
   if (!lcm_) return "cannot open LCM at '" + opt_.lcm_url + "': " + lcm_says;
   ch_state_ = opt_.prefix + "STATE";
@@ -104,7 +105,7 @@ std::string Bridge::setup() {
     if (!sub) return "cannot subscribe to " + ch_cmd_;
     lcm_subscription_set_queue_capacity(sub, 1000);
   }
-  if (opt_.lcm_url.compare(0, 4, "udpm") == 0) {  // only this host talks to the simulator
+  if (filtered) {  // only this host talks to the simulator
     // LCM's send socket, and its receive socket when CMD is subscribed.
     char e[160];
     if (lcm_local_lock(can_ ? 1 : 2, e, sizeof e) < 0) return e;

@@ -67,6 +67,8 @@ const char* usage() {
          "  --safe-kd KD          damping gain of the safe command (default 2, <= 100)\n"
          "  --summary FILE        write the exit summary as JSON (atomically)\n"
          "  --quiet               no summary line on stdout\n"
+         "  --lcm-any-source      no source-address filter on the LCM sockets (only on a host\n"
+         "                        that is isolated itself, such as the CAN test VM)\n"
          "  --motors lcm|can      joint commands from LCM CMD (default) or as MIT-mode CAN\n"
          "                        motors ids 1..10 (lockstep only; STATE still carries IMU, F/T)\n"
          "  --can-if LIST         CAN interfaces to answer on, e.g. vcan0,vcan1,vcan2,vcan3\n";
@@ -78,6 +80,7 @@ std::string parse_options(int argc, char** argv, Options* o) {
     if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h")) return "--help";
     if (!std::strcmp(a, "--realtime")) { o->realtime = true; continue; }
     if (!std::strcmp(a, "--quiet")) { o->quiet = true; continue; }
+    if (!std::strcmp(a, "--lcm-any-source")) { o->lcm_any_source = true; continue; }
     if (i + 1 >= argc) return std::string("unknown option or missing value: ") + a;
     const char* v = argv[++i];
     int n = 0;

@@ -19,6 +19,7 @@ constexpr double kMaxSafeKd = 100;  // N m s/rad
 struct Options {
   std::string model;                  // MJCF path
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+  bool lcm_any_source = false;  // no source-address filter (an isolated host: the CAN test VM)
   std::string prefix = "COSMOS_";
   double duration = 0;                // s of sim time; 0 = run until interrupted
   double rate_hz = 1000;              // control rate
