@@ -44,8 +44,12 @@ int rtc_torques(rtc_controller *c, const rtc_sensors *s, const rtc_targets *t, r
     if (tau < -lim) tau = -lim, ++sat;
     if (!isfinite(tau)) tau = 0;
     o->tau_ff[j] = tau;
-    o->q_des[j] = t->q[j];
-    o->qd_des[j] = t->qd[j];
+    /* kp = kd = 0, so q_des and qd_des only inform the drive; they are kept within the
+     * joint's range and speed limit so that a target the IK sends far off (a fall, a
+     * straight knee) never makes the command itself implausible to the receiver. */
+    const double qmin = rtc_robot()->q_min[j], qmax = rtc_robot()->q_max[j], vmax = rtc_robot()->qd_max;
+    o->q_des[j] = isfinite(t->q[j]) ? fmin(fmax(t->q[j], qmin), qmax) : s->q[j];
+    o->qd_des[j] = isfinite(t->qd[j]) ? fmin(fmax(t->qd[j], -vmax), vmax) : 0;
     o->kp[j] = 0;
     o->kd[j] = 0;
   }
