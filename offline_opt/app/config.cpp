@@ -60,7 +60,7 @@ const std::set<std::string> kFormKeys = {
     "friction_mu", "torso_x_range", "torso_y_range", "torso_z_range", "swing_pitch_range",
     "torso_pitch_max", "torso_roll_yaw_max", "foot_separation_min", "start_stance_tol_m", "impact_force_max",
     "stance_force_max", "cop_in_sole", "stance_constraint", "stability_criterion", "objective", "periodicity",
-    "torque_regularizer"};
+    "regularizer", "regularizer_weight", "energy_per_time", "energy_weight", "cop_margin_m", "knee_min_rad"};
 
 void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "steps", &f->steps, w);
@@ -87,7 +87,12 @@ void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "stability_criterion", &f->stability_criterion, w);
   get(j, "objective", &f->objective, w);
   get(j, "periodicity", &f->periodicity, w);
-  get(j, "torque_regularizer", &f->torque_regularizer, w);
+  get(j, "regularizer", &f->regularizer, w);
+  get(j, "regularizer_weight", &f->regularizer_weight, w);
+  get(j, "energy_per_time", &f->energy_per_time, w);
+  get(j, "energy_weight", &f->energy_weight, w);
+  get(j, "cop_margin_m", &f->cop_margin_m, w);
+  get(j, "knee_min_rad", &f->knee_min_rad, w);
 }
 
 void check_form(const FormulationOptions& f, const std::string& w) {
@@ -117,8 +122,17 @@ void check_form(const FormulationOptions& f, const std::string& w) {
   if (f.objective != "energy" && f.objective != "speed_mse")
     throw Bad{w + ".objective must be \"energy\" or \"speed_mse\""};
   if (f.periodicity && f.steps < 3) throw Bad{w + ".periodicity needs at least 3 steps"};
-  if (!(f.torque_regularizer >= 0 && f.torque_regularizer <= 1))
-    throw Bad{w + ".torque_regularizer must be in [0, 1]"};
+  if (f.regularizer != "torque" && f.regularizer != "torque_rate" &&
+      f.regularizer != "joint_acceleration")
+    throw Bad{w + ".regularizer must be \"torque\", \"torque_rate\" or \"joint_acceleration\""};
+  if (!(f.regularizer_weight >= 0 && f.regularizer_weight <= 1))
+    throw Bad{w + ".regularizer_weight must be in [0, 1]"};
+  if (!(f.energy_weight > 0 && f.energy_weight <= 1e3))
+    throw Bad{w + ".energy_weight must be in (0, 1000]"};
+  if (!(f.cop_margin_m >= 0 && f.cop_margin_m < 0.03))
+    throw Bad{w + ".cop_margin_m must be in [0, 0.03) (the sole is 6 cm wide)"};
+  if (!(f.knee_min_rad >= 0 && f.knee_min_rad < 1.5))
+    throw Bad{w + ".knee_min_rad must be in [0, 1.5)"};
 }
 
 std::string resolve(const std::string& p, const std::string& base) {

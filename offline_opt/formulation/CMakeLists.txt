@@ -18,7 +18,7 @@ add_library(cosmos_opt_formulation STATIC
   constraints/periodicity.cpp
   costs/energy_objective_eq27.cpp
   costs/speed_objective.cpp
-  costs/torque_regularizer.cpp)
+  costs/regularizer.cpp)
 target_include_directories(cosmos_opt_formulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosmos_opt_formulation PUBLIC cosmos_opt_nlp)
 target_compile_options(cosmos_opt_formulation PRIVATE -Wall -Wextra)

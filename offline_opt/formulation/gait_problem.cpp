@@ -37,7 +37,7 @@ GaitProblem::GaitProblem(const dyn::RobotModel& m, const RobotExtras& ex, const 
     add_energy_objective();                 // eq. (27)
   else
     add_speed_objective();                  // ablation (b)
-  if (f.torque_regularizer > 0) add_torque_regularizer();
+  if (f.regularizer_weight > 0) add_regularizer();
   initial_guess();                          // initial_guess.cpp
   p_.finalize();
 }

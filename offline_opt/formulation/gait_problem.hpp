@@ -105,7 +105,7 @@ class GaitProblem {
   void add_periodicity();                                  // periodicity.cpp
   void add_energy_objective();                             // costs/energy_objective_eq27.cpp
   void add_speed_objective();                              // costs/speed_objective.cpp
-  void add_torque_regularizer();                           // costs/torque_regularizer.cpp
+  void add_regularizer();                                  // costs/regularizer.cpp
   void initial_guess();                                    // initial_guess.cpp
 
   const dyn::RobotModel& m_;

@@ -38,10 +38,20 @@ struct FormulationOptions {
   bool stability_criterion = true;   // eq. (19)
   std::string objective = "energy";  // "energy" (eq. 20/27) or "speed_mse" (ablation b)
   bool periodicity = false;          // ablation c: stride-to-stride periodicity
-  // Weight of the torque regulariser w sum_s sum_k w_k |u_sk|^2 added to the objective
-  // (README deviation 9: the energy objective alone leaves the torques' null space free;
-  // 1e-4 rather than 1e-5: docs/benchmarks.md "Torque regulariser weight").
-  double torque_regularizer = 1e-4;
+  // The regulariser added to the objective (README deviation 9: the energy objective alone
+  // leaves a null space free): "torque" (sum w_k u^2), "torque_rate" (sum w_k (D u)^2) or
+  // "joint_acceleration" (sum w_k q̈_joint^2), times regularizer_weight
+  // (docs/benchmarks.md "offline_opt: regulariser").
+  std::string regularizer = "torque";
+  // Divide eq. (27) by the motion's duration sum_s t_s (README "The step time").
+  bool energy_per_time = false;
+  double energy_weight = 0.01;  // J^-2 s^-1: eq. (27) times this (the objective's scale)
+  double regularizer_weight = 1e-4;
+  // Margin of the centre of pressure inside the sole box, m, along and across the foot
+  // (stance wrench and impulse; README deviation 1).
+  double cop_margin_m = 0.0;
+  // Lower bound of both knees, rad (README deviation 8); the model's range starts at 0.
+  double knee_min_rad = 0.0;
 };
 
 struct GaitSpec {

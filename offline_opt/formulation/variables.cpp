@@ -35,6 +35,10 @@ void GaitProblem::add_variables() {
     qlo(i) = -f.torso_roll_yaw_max;
     qhi(i) = f.torso_roll_yaw_max;
   }
+  // Knee-bend margin: the controller plays the gait through leg IK and joint PD, and at a
+  // straight knee the leg's Jacobian is singular (the sole cannot move along the leg), so
+  // both lose authority; without the bound the 1 m/s gait reaches q_knee = 0.10 rad.
+  for (int i : {int(dyn::kLKnee), int(dyn::kRKnee)}) qlo(i) = std::max(qlo(i), f.knee_min_rad);
   for (int j = 0; j < kU; ++j) {
     ulo(j) = std::max(m_.tau_lower[dyn::kLegOffset + j], -ex_.torque_max);
     uhi(j) = std::min(m_.tau_upper[dyn::kLegOffset + j], ex_.torque_max);

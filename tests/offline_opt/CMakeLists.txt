@@ -1,7 +1,8 @@
 # offline_opt NLP tests: LGL and Hermite-Simpson, config errors, NLP/Ipopt scaffold, exact derivatives
 # (Ipopt's derivative checker), a reduced-size gait solve, and the CLI's bad input.
 add_executable(test_offline_opt
-  test_lgl.cpp test_transcription.cpp test_config.cpp test_nlp_ipopt.cpp test_gait_derivatives.cpp)
+  test_lgl.cpp test_transcription.cpp test_config.cpp test_nlp_ipopt.cpp test_gait_derivatives.cpp
+  test_library_criterion.cpp)
 target_link_libraries(test_offline_opt PRIVATE cosmos_opt_app GTest::gtest_main)
 target_compile_definitions(test_offline_opt PRIVATE
   COSMOS_SRC="${COSMOS_SOURCE_DIR}" COSMOS_OPT_MODEL="${COSMOS_MODEL_DIR}/cosmos_opt.xml")
@@ -15,6 +16,14 @@ target_link_libraries(test_offline_opt_hessian PRIVATE cosmos_opt_app GTest::gte
 target_compile_definitions(test_offline_opt_hessian PRIVATE COSMOS_OPT_MODEL="${COSMOS_MODEL_DIR}/cosmos_opt.xml")
 gtest_discover_tests(test_offline_opt_hessian DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
+# Fig. 6's ablation claim (a) vs (b) on a small problem (3 steps x 5 nodes), own binary for
+# its timeout.
+add_executable(test_offline_opt_ablation test_ablation_small.cpp)
+target_link_libraries(test_offline_opt_ablation PRIVATE cosmos_opt_app GTest::gtest_main)
+target_compile_definitions(test_offline_opt_ablation PRIVATE
+  COSMOS_OPT_MODEL="${COSMOS_MODEL_DIR}/cosmos_opt.xml" COSMOS_SIM_MODEL="${COSMOS_MODEL_DIR}/cosmos.xml")
+gtest_discover_tests(test_offline_opt_ablation DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 # The command line: --help and -h print the usage and exit 0.
 foreach(flag --help -h)
   add_test(NAME offline_opt_cli_help${flag} COMMAND offline_opt ${flag})
@@ -24,7 +33,7 @@ endforeach()
 # The command line: bad input gives one line on stderr and exit code 2.
 set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs)
 foreach(case unknown_key inverted_bounds speed_out_of_range missing_model negative_step_time even_nodes
-             bad_ipopt_option negative_torque_regularizer)
+             bad_ipopt_option negative_regularizer_weight)
   add_test(NAME offline_opt_cli_rejects_${case}
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt> -DCFG=${_bad}/${case}.json
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit2.cmake)
@@ -67,6 +76,9 @@ gtest_discover_tests(test_gaitlib_regen DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 
 # Benchmark (prints figures, not a test): exact vs L-BFGS Hessian, docs/benchmarks.md.
 add_executable(bench_hessian bench_hessian.cpp)
 target_link_libraries(bench_hessian PRIVATE cosmos_opt_app)
+# Cost terms, step times, knee and CoP of solved gaits (prints figures, not a test).
+add_executable(objective_terms objective_terms.cpp)
+target_link_libraries(objective_terms PRIVATE cosmos_opt_app)
 # MUMPS call counter (LD_PRELOAD), for the factorizations-per-iteration figure.
 include(CheckIncludeFile)
 check_include_file(dmumps_c.h COSMOS_HAVE_DMUMPS_C_H)

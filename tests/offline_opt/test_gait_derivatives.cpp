@@ -161,3 +161,49 @@ TEST(GaitDerivativesTest, HermiteSimpsonInitialGuessSatisfiesDefectsAndDynamicsE
   expect_guess_satisfies_defects_and_dynamics(
       GaitProblem(robot().m, robot().ex, tiny_hs(2, 9, "energy", false, 0.0)));
 }
+
+// The regularisers (formulation key `regularizer`, costs/regularizer.cpp): gradient against
+// central differences with a weight that makes them the larger part of the objective.
+TEST(GaitDerivativesTest, EveryRegularizerGradientMatchesCentralDifferences) {
+  for (const char* kind : {"torque", "torque_rate", "joint_acceleration"}) {
+    GaitSpec g = tiny(2, "energy", false, 0.0);
+    g.f.nodes_per_step = 5;
+    g.f.regularizer = kind;
+    g.f.regularizer_weight = 0.1;
+    GaitProblem gp(robot().m, robot().ex, g);
+    SCOPED_TRACE(kind);
+    expect_jacobian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 21));
+  }
+}
+
+// Closed forms: "torque_rate" is the exact integral of (du/dtau)^2 over each step (LGL, the
+// polynomial interpolant), so u = a + b tau on every joint gives 2 b^2 per joint and step,
+// and a constant costs nothing; "torque" with u = c gives 2 c^2 (the weights sum to 2).
+TEST(GaitDerivativesTest, RegularizerValuesHaveTheirClosedForms) {
+  auto value = [](const char* kind, double a, double b) {
+    GaitSpec g = tiny(2, "energy", false, 0.0);
+    g.f.nodes_per_step = 7;
+    g.f.regularizer = kind;
+    g.f.regularizer_weight = 1.0;
+    GaitProblem gp(robot().m, robot().ex, g);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(gp.nlp().n());
+    for (int s = 0; s < gp.steps(); ++s)
+      for (int k = 0; k < gp.nodes(); ++k)
+        for (int j = 0; j < 10; ++j) x(gp.step(s).u + 10 * k + j) = a + b * gp.transcription().tau(k);
+    for (const auto& c : gp.nlp().cost_terms())
+      if (c->name() == "regularizer") return c->value(x.data());
+    ADD_FAILURE() << "no regularizer cost term";
+    return 0.0;
+  };
+  EXPECT_NEAR(value("torque_rate", 3.0, 0.0), 0.0, 1e-9);
+  EXPECT_NEAR(value("torque_rate", 3.0, 2.0), 2 * 10 * 2 * 4.0, 1e-9);
+  EXPECT_NEAR(value("torque", 3.0, 0.0), 2 * 10 * 2 * 9.0, 1e-9);
+  EXPECT_NEAR(value("joint_acceleration", 3.0, 2.0), 0.0, 1e-12);  // reads q̈, not u
+}
+
+TEST(GaitDerivativesTest, EnergyPerTimeGradientMatchesCentralDifferences) {
+  GaitSpec g = tiny(2, "energy", false, 0.0);
+  g.f.energy_per_time = true;
+  GaitProblem gp(robot().m, robot().ex, g);
+  expect_jacobian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 43));
+}

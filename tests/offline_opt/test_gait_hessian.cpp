@@ -203,3 +203,26 @@ TEST(GaitHessianTest, ExactHessianRefusedWhenASetHasNoSecondDerivatives) {
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.status.find("no_hessian_set"), std::string::npos) << r.status;
 }
+
+// The regularisers' constant Hessians (costs/regularizer.cpp) against central differences
+// of the gradient, each with the energy objective and every constraint set.
+TEST(GaitHessianTest, EveryRegularizerMatchesCentralDifferences) {
+  for (const char* kind : {"torque_rate", "joint_acceleration"}) {
+    GaitSpec g = tiny(2, "energy", false, 0.0);
+    g.f.nodes_per_step = 5;
+    g.f.regularizer = kind;
+    g.f.regularizer_weight = 0.1;
+    GaitProblem gp(robot().m, robot().ex, g);
+    SCOPED_TRACE(kind);
+    expect_hessian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 31), 32);
+  }
+}
+
+// eq. (27) divided by the duration (energy_per_time, costs/per_time_cost.hpp): its Hessian,
+// with the t_s rows and columns it adds, against central differences of the gradient.
+TEST(GaitHessianTest, EnergyPerTimeMatchesCentralDifferences) {
+  GaitSpec g = tiny(2, "energy", false, 0.0);
+  g.f.energy_per_time = true;
+  GaitProblem gp(robot().m, robot().ex, g);
+  expect_hessian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 41), 42);
+}

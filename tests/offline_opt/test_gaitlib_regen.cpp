@@ -228,7 +228,12 @@ TEST(GaitlibRegenTest, HeaderExporterStatesTheLibrarysFormulation) {
     EXPECT_EQ(b.f.steps, a.f.steps) << a.name;
     EXPECT_EQ(b.f.nodes_per_step, a.f.nodes_per_step) << a.name;
     EXPECT_EQ(b.f.transcription, a.f.transcription) << a.name;
-    EXPECT_EQ(b.f.torque_regularizer, a.f.torque_regularizer) << a.name;
+    EXPECT_EQ(b.f.regularizer, a.f.regularizer) << a.name;
+    EXPECT_EQ(b.f.regularizer_weight, a.f.regularizer_weight) << a.name;
+    EXPECT_EQ(b.f.cop_margin_m, a.f.cop_margin_m) << a.name;
+    EXPECT_EQ(b.f.energy_per_time, a.f.energy_per_time) << a.name;
+    EXPECT_EQ(b.f.energy_weight, a.f.energy_weight) << a.name;
+    EXPECT_EQ(b.f.knee_min_rad, a.f.knee_min_rad) << a.name;
     EXPECT_EQ(b.f.start_stance_tol_m, a.f.start_stance_tol_m) << a.name;
     EXPECT_EQ(b.f.objective, a.f.objective) << a.name;
     EXPECT_EQ(b.f.stability_criterion, a.f.stability_criterion) << a.name;

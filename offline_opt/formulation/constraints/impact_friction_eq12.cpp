@@ -23,9 +23,9 @@ void GaitProblem::add_impact_friction(int s) {
   for (double sg : {1.0, -1.0}) {
     row(mu * g.n + sg * g.t, Vec3::Zero());
     row(mu * g.n + sg * g.l, Vec3::Zero());
-    if (g_.f.cop_in_sole) {
-      row(ex_.sole_half_length * g.n, sg * g.l);
-      row(ex_.sole_half_width * g.n, sg * g.t);
+    if (g_.f.cop_in_sole) {  // the same margin as the stance wrench (stance_wrench.cpp)
+      row((ex_.sole_half_length - g_.f.cop_margin_m) * g.n, sg * g.l);
+      row((ex_.sole_half_width - g_.f.cop_margin_m) * g.n, sg * g.t);
     }
   }
   p_.add_constraint(std::move(cone));

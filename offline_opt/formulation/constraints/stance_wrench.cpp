@@ -17,6 +17,14 @@ void GaitProblem::add_stance_wrench(int s) {
   const std::string p = "/step" + std::to_string(s);
   auto w = std::make_unique<LinearSet>(names::kWrench + p);
   const double mu = f.friction_mu / std::sqrt(2.0);
+  // The CoP stays cop_margin_m inside the sole's edges, along and across the foot. A CoP
+  // on the edge is the limit of a foot about to tip: any disturbance of the replay (model
+  // error, the controller's tracking error, the impact) rolls the foot about that edge.
+  // Without the margin the optimiser put the CoP on the lateral edge at 28 of 36 nodes of
+  // the 1 m/s gait, and the open-loop MuJoCo replay diverged through the impact; with the
+  // sole shrunk to 80 % that divergence halved (issue 14).
+  const double hl = ex_.sole_half_length - f.cop_margin_m;
+  const double hw = ex_.sole_half_width - f.cop_margin_m;
   for (int k = 0; k < N_; ++k) {
     const int c = si.lam + 6 * k;
     auto row = [&](const Vec3& fa, const Vec3& ma) {
@@ -29,8 +37,8 @@ void GaitProblem::add_stance_wrench(int s) {
       row(mu * g.n + sg * g.t, Vec3::Zero());
       row(mu * g.n + sg * g.l, Vec3::Zero());
       if (f.cop_in_sole) {
-        row(ex_.sole_half_length * g.n, sg * g.l);  // |m_l| <= hl f_n
-        row(ex_.sole_half_width * g.n, sg * g.t);   // |m_t| <= hw f_n
+        row(hl * g.n, sg * g.l);  // |m_l| <= (hl - margin) f_n
+        row(hw * g.n, sg * g.t);  // |m_t| <= (hw - margin) f_n
       }
     }
   }

@@ -1,6 +1,6 @@
 // Eq. (27), the objective (eq. 20 on the collocation nodes): the squared change of the total
 // energy E(t) - E(0), summed with the quadrature weights (cost "energy_change", weight
-// 0.01), with E(0) the variable "energy_ref" held equal to the first node's energy (set
+// `energy_weight`, 0.01), with E(0) the variable "energy_ref" held equal to the first node's energy (set
 // "energy_reference").
 #include "gait_problem.hpp"
 
@@ -8,6 +8,7 @@
 
 #include "blocks.hpp"
 #include "costs/node_quadrature_cost.hpp"
+#include "costs/per_time_cost.hpp"
 #include "terms.hpp"
 
 namespace cosmos::opt {
@@ -83,9 +84,12 @@ void GaitProblem::add_energy_objective() {
   ref->add_eq(cols_of<2 * kN + 1>({{st_[0].q, kN}, {st_[0].qd, kN}, {energy_ref_, 1}}), ref_fn, 1.0);
   p_.add_constraint(std::move(ref));
   using E = decltype(energy_fn(&m_, g));
-  p_.add_cost(std::make_unique<NodeQuadratureCost<E, EnergyNodeHessian<E>>>(
+  std::unique_ptr<CostTerm> c = std::make_unique<NodeQuadratureCost<E, EnergyNodeHessian<E>>>(
       "energy_change", energy_fn(&m_, g), EnergyNodeHessian<E>{energy_fn(&m_, g), &m_}, this,
-      0.01, energy_ref_, 0.0));
+      g_.f.energy_weight, energy_ref_, 0.0);
+  // energy_per_time: the integral's time average (README "The step time").
+  if (g_.f.energy_per_time) c = std::make_unique<PerTimeCost>(std::move(c), this);
+  p_.add_cost(std::move(c));
 }
 
 }  // namespace cosmos::opt
