@@ -44,6 +44,16 @@ inline GaitSpec tiny_hs(int steps, int nodes, const std::string& objective, bool
   return g;
 }
 
+// tiny(2, energy) at 5 nodes with a regulariser of `kind` (costs/regularizer.cpp) weighted
+// to be the larger part of the objective.
+inline GaitSpec tiny_regularized(const std::string& kind) {
+  GaitSpec g = tiny(2, "energy", false, 0.0);
+  g.f.nodes_per_step = 5;
+  g.f.regularizer = kind;
+  g.f.regularizer_weight = 0.1;
+  return g;
+}
+
 // The initial guess plus uniform noise of +-amplitude variable scales.
 inline Eigen::VectorXd perturbed_guess(const Problem& p, unsigned seed, double amplitude) {
   Eigen::VectorXd x(p.n());

@@ -166,11 +166,7 @@ TEST(GaitDerivativesTest, HermiteSimpsonInitialGuessSatisfiesDefectsAndDynamicsE
 // central differences with a weight that makes them the larger part of the objective.
 TEST(GaitDerivativesTest, EveryRegularizerGradientMatchesCentralDifferences) {
   for (const char* kind : {"torque", "torque_rate", "joint_acceleration"}) {
-    GaitSpec g = tiny(2, "energy", false, 0.0);
-    g.f.nodes_per_step = 5;
-    g.f.regularizer = kind;
-    g.f.regularizer_weight = 0.1;
-    GaitProblem gp(robot().m, robot().ex, g);
+    GaitProblem gp(robot().m, robot().ex, testutil::tiny_regularized(kind));
     SCOPED_TRACE(kind);
     expect_jacobian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 21));
   }

@@ -208,11 +208,7 @@ TEST(GaitHessianTest, ExactHessianRefusedWhenASetHasNoSecondDerivatives) {
 // of the gradient, each with the energy objective and every constraint set.
 TEST(GaitHessianTest, EveryRegularizerMatchesCentralDifferences) {
   for (const char* kind : {"torque_rate", "joint_acceleration"}) {
-    GaitSpec g = tiny(2, "energy", false, 0.0);
-    g.f.nodes_per_step = 5;
-    g.f.regularizer = kind;
-    g.f.regularizer_weight = 0.1;
-    GaitProblem gp(robot().m, robot().ex, g);
+    GaitProblem gp(robot().m, robot().ex, testutil::tiny_regularized(kind));
     SCOPED_TRACE(kind);
     expect_hessian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 31), 32);
   }
