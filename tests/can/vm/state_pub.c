@@ -50,8 +50,10 @@ int main(int argc, char **argv) {
   clock_gettime(CLOCK_MONOTONIC, &next);
   long n = 0;
   for (; now_us() - t0 < (int64_t)(seconds * 1e6); ++n) {
-    m.seq = n;
+    /* STATE's seq counts 1 ms control periods (robot_state_t.lcm), so at 20 Hz it advances
+     * by the periods elapsed: the daemon rejects a seq that lags its utime as a jump. */
     m.utime = now_us();
+    m.seq = (m.utime - t0) / 1000;
     m.sim_time = (double)(m.utime - t0) * 1e-6;
     cosmos_robot_state_t_publish(lcm, ch, &m);
     next.tv_nsec += (long)(period * 1000);
