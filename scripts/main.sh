@@ -23,7 +23,7 @@ if [ "$rc" -eq 0 ]; then
   echo "main: $(basename "$scen"): PASSES its criteria"
 elif [ "$rc" -eq 1 ]; then
   echo "main: $(basename "$scen"): run complete but it FAILS its pass criteria (listed above;"
-  echo "main: the controller with bootstrap gaits does not reproduce the paper yet, see docs/results.md)"
+  echo "main: docs/results.md says which paper claims are reproduced)"
 else
   echo "main: the run broke (exit $rc): see the logs in $out" >&2
   exit "$rc"
