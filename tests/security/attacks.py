@@ -198,7 +198,9 @@ def garbled_cmd(port):
 
 def replay_state(port):
     """2,000 recorded STATEs replayed: every one dropped as old (or conflicting)."""
-    r = Run(port, "rp", duration=12.0)
+    # 2,000 at ~1 ms each take 2-3 s of wall time; lockstep runs up to ~5x real time on a
+    # quiet machine, so the run must be long enough to still be going when they end.
+    r = Run(port, "rp", duration=40.0)
     r.wait_sim_time(1.5)
     with r.bus.lock:
         rec = list(r.bus.states[:2000])
