@@ -314,7 +314,7 @@ def huge_torque_race_realtime(port):
 
 def nan_and_stale_cmd(port):
     """NaN commands and commands for old seqs: counted as nonfinite / stale, no damping."""
-    r = Run(port, "ns", duration=10.0)
+    r = Run(port, "ns", duration=20.0)  # its 1.2 s of sends must end inside a quiet lockstep run
     r.wait_sim_time(0.5)
     for i in range(400):
         s = robot_state_t.decode(r.bus.latest_state())
