@@ -28,6 +28,7 @@
 #define _GNU_SOURCE
 #include <errno.h>
 #include <linux/can.h>
+#include <math.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
 #include <poll.h>
@@ -95,7 +96,19 @@ static int parse_ids(emu *e, const char *s) {
   return e->n > 0 ? 0 : -1;
 }
 
+/* A whole or decimal number in [lo, hi] (0x.. accepted); -1 for anything else. */
+static int num(const char *v, double lo, double hi, double *out) {
+  char *end = NULL;
+  errno = 0;
+  const double x = (!strncmp(v, "0x", 2) || !strncmp(v, "0X", 2)) ? (double)strtol(v, &end, 16)
+                                                                   : strtod(v, &end);
+  if (errno || end == v || *end || !isfinite(x) || x < lo || x > hi) return -1;
+  *out = x;
+  return 0;
+}
+
 static int parse_args(emu *e, int argc, char **argv) {
+  double x;
   mitcan_actuator type = MITCAN_COSMOS;
   for (int i = 1; i < argc; ++i) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -107,13 +120,13 @@ static int parse_args(emu *e, int argc, char **argv) {
     }
     else if (!strcmp(a, "--ids")) { if (parse_ids(e, v)) return -1; }
     else if (!strcmp(a, "--type")) { if (mitcan_range_find(v, &type)) return -1; }
-    else if (!strcmp(a, "--reply-len")) e->reply_len = atoi(v);
-    else if (!strcmp(a, "--master-id")) e->master_id = (int)strtol(v, NULL, 0);
-    else if (!strcmp(a, "--silent-id")) e->silent_id = atoi(v);
-    else if (!strcmp(a, "--silent-after")) e->silent_after = atol(v);
-    else if (!strcmp(a, "--seconds")) e->seconds = atof(v);
+    else if (!strcmp(a, "--reply-len")) { if (num(v, 6, 8, &x)) return -1; e->reply_len = (int)x; }
+    else if (!strcmp(a, "--master-id")) { if (num(v, 0, 0x7ff, &x)) return -1; e->master_id = (int)x; }
+    else if (!strcmp(a, "--silent-id")) { if (num(v, -1, 127, &x)) return -1; e->silent_id = (int)x; }
+    else if (!strcmp(a, "--silent-after")) { if (num(v, 0, 1e12, &x)) return -1; e->silent_after = (long)x; }
+    else if (!strcmp(a, "--seconds")) { if (num(v, 0, 1e6, &x)) return -1; e->seconds = x; }
     else if (!strcmp(a, "--ready-file")) e->ready_file = v;
-    else if (!strcmp(a, "--watchdog-ms")) e->p.watchdog_s = 1e-3 * atof(v);
+    else if (!strcmp(a, "--watchdog-ms")) { if (num(v, 0, 1e4, &x)) return -1; e->p.watchdog_s = 1e-3 * x; }
     else return -1;
   }
   e->p.r = mitcan_range_get(type);
