@@ -30,7 +30,8 @@ static void posture(const rtc_controller *c, const rtc_targets *t, double tp[RTC
 }
 
 int rtc_torques(rtc_controller *c, const rtc_sensors *s, const rtc_targets *t, rtc_output *o) {
-  const double lim = rtc_robot()->tau_max;
+  const rtc_robot_params *rp = rtc_robot();
+  const double lim = rp->tau_max;
   double tg[RTC_NJ], tp[RTC_NJ];
   gravity_comp(c, tg);
   posture(c, t, tp);
@@ -47,9 +48,8 @@ int rtc_torques(rtc_controller *c, const rtc_sensors *s, const rtc_targets *t, r
     /* kp = kd = 0, so q_des and qd_des only inform the drive; they are kept within the
      * joint's range and speed limit so that a target the IK sends far off (a fall, a
      * straight knee) never makes the command itself implausible to the receiver. */
-    const double qmin = rtc_robot()->q_min[j], qmax = rtc_robot()->q_max[j], vmax = rtc_robot()->qd_max;
-    o->q_des[j] = isfinite(t->q[j]) ? fmin(fmax(t->q[j], qmin), qmax) : s->q[j];
-    o->qd_des[j] = isfinite(t->qd[j]) ? fmin(fmax(t->qd[j], -vmax), vmax) : 0;
+    o->q_des[j] = isfinite(t->q[j]) ? fmin(fmax(t->q[j], rp->q_min[j]), rp->q_max[j]) : s->q[j];
+    o->qd_des[j] = isfinite(t->qd[j]) ? fmin(fmax(t->qd[j], -rp->qd_max), rp->qd_max) : 0;
     o->kp[j] = 0;
     o->kd[j] = 0;
   }

@@ -112,11 +112,11 @@ static void capture_offsets(rtc_controller *c, const rtc_request *req) {
   c->capture = 0;
 }
 
-/* The gait's torque as feed-forward, mirrored for right stance. ff_w is the share of the
+/* The gait's torque as feed-forward, mirrored for right stance. Returns the share of the
  * measured normal load on the stance foot: the gait's stance torque carries the whole body
  * on that foot, so it takes over from tau_G as the load arrives there (at the start of a
  * step MuJoCo's soft contact still has the weight on the other foot). */
-static void feed_forward(rtc_controller *c, const rtc_gait_sample *g, rtc_targets *t) {
+static double feed_forward(const rtc_controller *c, const rtc_gait_sample *g, rtc_targets *t) {
   const int st = c->gg.stance, sw = 1 - st;
   for (int k = 0; k < 5; ++k) {
     const double m = (st == RTC_RIGHT && k < 2) ? -1.0 : 1.0; /* roll, yaw mirror */
@@ -126,10 +126,7 @@ static void feed_forward(rtc_controller *c, const rtc_gait_sample *g, rtc_target
   const double fst = c->fz[st] > 0 ? c->fz[st] : 0, fsw = c->fz[sw] > 0 ? c->fz[sw] : 0;
   const double share = fst + fsw > 1.0 ? fst / (fst + fsw) : 1.0;
   t->ff_w = c->p.use_gait_tau_ff ? share * c->gait_trust : 0;
-  if (c->p.use_gait_tau_ff) {
-    c->support_w[st] = share;
-    c->support_w[sw] = 1 - share;
-  }
+  return share;
 }
 
 void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t) {
@@ -172,10 +169,12 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
   double yaw_err = atan2(sin(c->rpy[2] - c->yaw_ref), cos(c->rpy[2] - c->yaw_ref));
   q5[1] = clampd(-yaw_err, -0.3, 0.3); /* swing toe along the held heading */
   for (int k = 0; k < 5; ++k) t->q[5 * sw + k] = q5[k], t->qd[5 * sw + k] = qd5[k];
+  /* The legs' share of the weight: the measured load while the gait's torque plays, else
+   * a blend over support_blend_time after the switch. */
+  const double share = feed_forward(c, &g, t);
   const double w = smooth01(c->since_switch / c->p.support_blend_time);
-  c->support_w[st] = c->gg.steps == 0 ? 1.0 : w;
+  c->support_w[st] = c->p.use_gait_tau_ff ? share : (c->gg.steps == 0 ? 1.0 : w);
   c->support_w[sw] = 1 - c->support_w[st];
-  feed_forward(c, &g, t);
   t->pitch_ref = pitch;
   t->gain_scale[st] = 1;
   t->gain_scale[sw] = c->p.kp_swing_scale;
