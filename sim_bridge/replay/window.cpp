@@ -2,13 +2,12 @@
 
 #include <GLFW/glfw3.h>
 
+#include "scene_view.hpp"
+
 namespace simb {
 
 Window::~Window() {
-  if (have_scene_) {
-    mjr_freeContext(&con_);
-    mjv_freeScene(&scn_);
-  }
+  if (have_scene_) scene_view_free(&scn_, &con_);
   if (win_) glfwDestroyWindow(static_cast<GLFWwindow*>(win_));
   glfwTerminate();
 }
@@ -20,18 +19,8 @@ std::string Window::open(const mjModel* m, int w, int h, double fps, const char*
   win_ = win;
   glfwMakeContextCurrent(win);
   glfwSwapInterval(0);
-  mjv_defaultScene(&scn_);
-  mjv_defaultCamera(&cam_);
-  mjv_defaultOption(&opt_);
-  mjr_defaultContext(&con_);
-  mjv_makeScene(m, &scn_, 2000);
-  mjr_makeContext(m, &con_, mjFONTSCALE_100);
+  scene_view_make(m, &scn_, &cam_, &opt_, &con_);
   have_scene_ = true;
-  const int cam = mj_name2id(m, mjOBJ_CAMERA, "track");
-  if (cam >= 0) {
-    cam_.type = mjCAMERA_FIXED;
-    cam_.fixedcamid = cam;
-  }
   period_ = 1.0 / fps;
   next_ = glfwGetTime();
   return "";

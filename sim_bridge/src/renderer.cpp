@@ -1,4 +1,5 @@
 #include "renderer.hpp"
+#include "scene_view.hpp"
 
 #include <EGL/egl.h>
 
@@ -29,10 +30,7 @@ int Renderer::wait_ffmpeg() {
 
 Renderer::~Renderer() {
   wait_ffmpeg();
-  if (have_scene_) {
-    mjr_freeContext(&con_);
-    mjv_freeScene(&scn_);
-  }
+  if (have_scene_) scene_view_free(&scn_, &con_);
   if (context_) eglDestroyContext(display_, context_);
   if (display_) eglTerminate(display_);
 }
@@ -78,12 +76,7 @@ std::string Renderer::open(const mjModel* m, const std::string& path, int w, int
   if (access(dir.c_str(), W_OK) != 0) return "cannot write into directory '" + dir + "'";
   std::string err = init_egl();
   if (!err.empty()) return err;
-  mjv_defaultScene(&scn_);
-  mjv_defaultCamera(&cam_);
-  mjv_defaultOption(&opt_);
-  mjr_defaultContext(&con_);
-  mjv_makeScene(m, &scn_, 2000);
-  mjr_makeContext(m, &con_, mjFONTSCALE_100);
+  scene_view_make(m, &scn_, &cam_, &opt_, &con_);
   have_scene_ = true;
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
   if (con_.currentBuffer != mjFB_OFFSCREEN) return "mjr: no offscreen buffer";
@@ -91,11 +84,6 @@ std::string Renderer::open(const mjModel* m, const std::string& path, int w, int
   rect_ = {0, 0, std::min(w, con_.offWidth), std::min(h, con_.offHeight)};
   rect_.width -= rect_.width % 2;  // yuv420p wants even sizes
   rect_.height -= rect_.height % 2;
-  int cam = mj_name2id(m, mjOBJ_CAMERA, "track");
-  if (cam >= 0) {
-    cam_.type = mjCAMERA_FIXED;
-    cam_.fixedcamid = cam;
-  }
   rgb_.resize(3 * rect_.width * rect_.height);
   flipped_.resize(rgb_.size());
   path_ = path;
