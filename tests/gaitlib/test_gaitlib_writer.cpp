@@ -1,6 +1,10 @@
 // The gait-library writer contract (gaitlib/writer) and the build's model-hash check.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <mujoco/mujoco.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -132,17 +136,34 @@ TEST_F(WriterTest, ResamplesAnySampleCountToTheHeaderResolution) {
   EXPECT_NE(slurp(path).find("#define RTC_GAIT_COUNT 5"), std::string::npos);
 }
 
+// Runs argv (no shell) with its output discarded; returns the exit code, -1 if it could not.
+int run_quietly(const std::vector<std::string>& argv) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  std::vector<char*> a;
+  for (const std::string& x : argv) a.push_back(const_cast<char*>(x.c_str()));
+  a.push_back(nullptr);
+  pid_t pid;
+  const int e = posix_spawn(&pid, a[0], &fa, nullptr, a.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  int st = 0;
+  if (e != 0 || waitpid(pid, &st, 0) != pid) return -1;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
 TEST_F(WriterTest, BuildHashCheckFailsForAHeaderOfAnotherModel) {
   prov.model_hash = std::string(64, 'a');
   ASSERT_EQ(cosmos::write_gaitlib_header(m, prov, gaits, path), "");
   const std::string stamp = ::testing::TempDir() + "/hash.ok";
-  const std::string cmd = std::string(CMAKE_BIN) + " -DMODEL=" + kModel + " -DHEADER=" + path +
-                          " -DSTAMP=" + stamp + " -P " COSMOS_SOURCE_DIR
-                          "/gaitlib/check_model_hash.cmake > /dev/null 2>&1";
-  EXPECT_NE(std::system(cmd.c_str()), 0);
+  const std::vector<std::string> check = {CMAKE_BIN, "-DMODEL=" + kModel, "-DHEADER=" + path,
+                                          "-DSTAMP=" + stamp, "-P",
+                                          COSMOS_SOURCE_DIR "/gaitlib/check_model_hash.cmake"};
+  EXPECT_NE(run_quietly(check), 0);
   prov.model_hash = cosmos::model_hash(kModel);
   ASSERT_EQ(cosmos::write_gaitlib_header(m, prov, gaits, path), "");
-  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(run_quietly(check), 0);
 }
 
 }  // namespace

@@ -10,14 +10,14 @@ using namespace simtest;
 
 namespace {
 
-std::string run_capture(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[256];
-  while (fgets(buf, sizeof buf, p)) out += buf;
-  pclose(p);
-  return out;
+// A child's stdout, run with argv (no shell: any path works).
+std::string run_capture(const std::vector<std::string>& argv) {
+  const std::string out = tmp_path("capture.txt");
+  Proc p(argv, out);
+  p.wait(60);
+  std::string text = slurp(out);
+  std::remove(out.c_str());
+  return text;
 }
 
 struct VideoRun {
@@ -59,9 +59,9 @@ TEST(SimBridgeVideo, OneSecondRunWritesAnMp4WithFramesAndSameStates) {
     GTEST_SKIP() << "SKIPPED LOUDLY: EGL cannot create a context here: " << v.err;
   }
   ASSERT_EQ(v.rc, 0) << v.err;
-  std::string frames = run_capture(std::string(FFPROBE_EXE) +
-                                   " -v error -count_frames -select_streams v:0 -show_entries "
-                                   "stream=nb_read_frames -of csv=p=0 '" + mp4 + "'");
+  std::string frames = run_capture({FFPROBE_EXE, "-v", "error", "-count_frames", "-select_streams",
+                                    "v:0", "-show_entries", "stream=nb_read_frames", "-of",
+                                    "csv=p=0", mp4});
   EXPECT_GE(std::atoi(frames.c_str()), 30) << "ffprobe: " << frames;
   std::remove(mp4.c_str());
   VideoRun plain = run(7731, "vid", "");
