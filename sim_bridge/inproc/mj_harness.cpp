@@ -79,6 +79,22 @@ void Harness::apply(const rtc_output& o) {
   }
 }
 
+static uint64_t fnv1a(uint64_t h, const void* p, size_t n) {
+  const unsigned char* b = static_cast<const unsigned char*>(p);
+  for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  return h;
+}
+
+// Field by field: the struct's padding bytes are not part of the command.
+void Harness::add_to_digest(const rtc_output& o) {
+  const double* arrays[] = {o.tau_ff, o.q_des, o.qd_des, o.kp, o.kd};
+  for (const double* a : arrays) digest = fnv1a(digest, a, RTC_NJ * sizeof(double));
+  const int32_t ints[] = {o.mode, (int32_t)o.faults, o.stance, o.contact[0], o.contact[1]};
+  digest = fnv1a(digest, ints, sizeof ints);
+  digest = fnv1a(digest, &o.phase, sizeof o.phase);
+  digest = fnv1a(digest, &o.step_time, sizeof o.step_time);
+}
+
 static double profile_at(const Phase& ph, double t) {
   if (ph.profile.empty()) return ph.v_target;
   if (t <= ph.profile.front().first) return ph.profile.front().second;
@@ -130,6 +146,7 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
       const double prev_phase = ctl_.gg.phase;
       const uint32_t faults_before = ctl_.faults;
       rtc_step(&ctl_, &r, &s, s.t_us, &o);
+      add_to_digest(o);
       if (verbose && (ctl_.faults & ~faults_before)) {
         std::fprintf(stderr, "t=%.3f new faults 0x%x stance %d phase %.2f q:", d_->time,
                      ctl_.faults & ~faults_before, ctl_.gg.stance, ctl_.gg.phase);

@@ -4,6 +4,7 @@
 #pragma once
 #include <mujoco/mujoco.h>
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -62,9 +63,14 @@ class Harness {
   bool verbose = false;  // new faults (with the joint angles) on stderr  // run the estimator, measure its error, feed ground truth
   double v_err_max = 0, v_err_sum2 = 0;  // estimator - ground truth, horizontal, m/s
   long v_err_n = 0;
+  // FNV-1a over the bits of every tick's rtc_output (command and status fields): two runs
+  // with equal digests commanded the same motors bit for bit, which the printed summaries,
+  // rounded to a few digits, cannot show.
+  uint64_t digest = 1469598103934665603ull;
 
  private:
   void apply(const rtc_output& o);
+  void add_to_digest(const rtc_output& o);
   int sensor_adr(const char* name);
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;

@@ -4,6 +4,7 @@
 //                [--set k=v]...
 //   --case1: scenarios/level_walk.json's stand and velocity profile instead of the phases
 //   --walk05: scenarios/variants/walk05_base.json's, --push-x/--push-y (N, 0.1 s) at its 10 s
+//   --digest: a hash of every tick's command, for bit-exact comparison of two runs
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -69,7 +70,7 @@ void print(const char* what, const rtc_test::Stats& s) {
 int main(int argc, char** argv) {
   double stand = 10, step = 10, walk = 0, v = 0.2;
   std::string csv;
-  bool use_est = false, shadow = false, case1 = false, walk05 = false;
+  bool use_est = false, shadow = false, case1 = false, walk05 = false, digest = false;
   double push[3] = {0, 0, 0};  // N for 0.1 s, push_at s into stepping in place
   double push_at = 5.0;
   double mass_scale = 1.0;     // the simulated robot's masses vs the controller's model
@@ -92,11 +93,13 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--push-y") && has) push[1] = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--push-at") && has) push_at = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--estimator-shadow")) shadow = true;
+    else if (!std::strcmp(argv[i], "--digest")) digest = true;
     else if (!std::strcmp(argv[i], "--set") && has && set_param(&p, argv[i + 1])) ++i;
     else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
       std::puts("usage: rtc_sim_loop [--stand S] [--step S] [--walk S] [--v M_S] [--csv FILE] [--estimator]\n"
                 "  [--estimator-shadow] [--case1] [--push-x N] [--push-y N] [--push-at S] [--mass-scale K]\n"
-                "  [--slope DEG] [--set NAME=VALUE]   (rtc_core + MuJoCo in one process, lockstep)");
+                "  [--slope DEG] [--set NAME=VALUE] [--digest]   (rtc_core + MuJoCo in one process, lockstep)\n"
+                "  --digest: also print a hash of every tick's command (bit-exact run comparison)");
       return 0;
     }
     else {
@@ -158,5 +161,6 @@ int main(int argc, char** argv) {
   if (use_est || shadow)
     std::printf("velocity from the InEKF: horizontal error vs ground truth rms %.3f max %.3f m/s\n",
                 std::sqrt(h.v_err_sum2 / std::max(1L, h.v_err_n)), h.v_err_max);
+  if (digest) std::printf("command digest %016llx\n", (unsigned long long)h.digest);
   return 0;
 }

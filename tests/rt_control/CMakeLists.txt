@@ -49,3 +49,9 @@ add_test(NAME rt_control.test_daemon_can COMMAND test_daemon_can)
 
 # Slope handling (slope.c): stand, step and walk on a tilted floor, in-process.
 rtc_gtest(test_slope)
+
+# Determinism: the in-process Case 1 (and a slope walk) twice, outputs byte-identical.
+add_test(NAME rt_control.determinism_inproc
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rtc_sim_loop>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
+set_tests_properties(rt_control.determinism_inproc PROPERTIES LABELS "determinism" TIMEOUT 60)
