@@ -9,8 +9,11 @@
 extern "C" {
 #endif
 
-/* Robot parameters the library was generated for (models/cosmos.xml). */
+/* Robot parameters the library was generated for (models/cosmos.xml): the robot to pass
+ * to rtc_init and rtc_velest_init. */
 const rtc_robot_params *rtc_robot(void);
+/* The compiled-in gaits as one library, to pass to rtc_init. */
+const rtc_gaitlib *rtc_gaitlib_default(void);
 /* Number of gaits, and the library's static size in bytes (gaits + robot). */
 int rtc_gaitlib_count(void);
 unsigned long rtc_gaitlib_bytes(void);

@@ -63,6 +63,13 @@ typedef struct {
   double tau[RTC_GAIT_NPHASE][RTC_NJ]; /* N m, feed-forward */
 } rtc_gait;
 
+/* A gait library: `count` gaits, contiguous from `gaits`, sorted by slope, then speed.
+ * The controller takes it as a const input (rtc_init), as MuJoCo takes its mjModel. */
+typedef struct {
+  const rtc_gait *gaits;
+  int count;
+} rtc_gaitlib;
+
 /* Provenance of one gait, strings as written by the generator. */
 typedef struct {
   const char *name;

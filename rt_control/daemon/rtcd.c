@@ -3,6 +3,7 @@
 #include "rtcd.h"
 
 #include "lcm_local.h"
+#include "rtc_gaitlib.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -138,13 +139,13 @@ int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen) {
   rtc_params_default(&p);
   p.stale_us = cfg->stale_us;
   p.dt = 1e-9 * (double)cfg->period_ns;
-  if (rtc_init(&d->ctl, &p) != 0) {
+  if (rtc_init(&d->ctl, rtc_robot(), rtc_gaitlib_default(), &p) != 0) {
     snprintf(err, (size_t)errlen, "controller init failed");
     return -1;
   }
   d->req.mode = cfg->initial_mode;
   d->req.v_target = cfg->initial_v;
-  if (rtc_velest_init(&d->est) != 0) {
+  if (rtc_velest_init(&d->est, rtc_robot()) != 0) {
     snprintf(err, (size_t)errlen, "estimator init failed");
     return -1;
   }
@@ -229,10 +230,7 @@ static void fill_sensors(rtcd *d) {
   } else if (d->cfg.velocity_source == RTCD_VEL_ESTIMATOR && d->new_state) {
     /* Once per new packet, timed by the packet's own clock (arrival jitter is not dt).
      * A non-finite input gives NaN, which the controller turns into a safe fault. */
-    const int64_t age_ref = s->t_us;
-    s->t_us = m->utime;
-    rtc_velest_step(&d->est, s, s->v_world);
-    s->t_us = age_ref;
+    rtc_velest_step(&d->est, s, m->utime, s->v_world);
   } else if (d->cfg.velocity_source == RTCD_VEL_ZERO) {
     s->v_world[0] = s->v_world[1] = s->v_world[2] = 0;
   }

@@ -21,8 +21,9 @@ void rtc_velest_params_default(rtc_velest_params *p) {
   p->contact.debounce = 5;
 }
 
-int rtc_velest_init_with(rtc_velest *e, const rtc_velest_params *p) {
-  if (!(p->fk_var > 0.0) || !isfinite(p->fk_var)) return -1;
+int rtc_velest_init_with(rtc_velest *e, const rtc_robot_params *robot, const rtc_velest_params *p) {
+  if (!robot || !(p->fk_var > 0.0) || !isfinite(p->fk_var)) return -1;
+  e->robot = robot;
   e->started = 0;
   e->last_us = 0;
   e->faults = 0;
@@ -34,10 +35,10 @@ int rtc_velest_init_with(rtc_velest *e, const rtc_velest_params *p) {
   return rtc_inekf_init(&e->f, &p->ekf);
 }
 
-int rtc_velest_init(rtc_velest *e) {
+int rtc_velest_init(rtc_velest *e, const rtc_robot_params *robot) {
   rtc_velest_params p;
   rtc_velest_params_default(&p);
-  return rtc_velest_init_with(e, &p);
+  return rtc_velest_init_with(e, robot, &p);
 }
 
 static int finite_all(const double *v, int n) {
@@ -87,14 +88,14 @@ static void start(rtc_velest *e, const rtc_sensors *s) {
   e->started = 1;
 }
 
-int rtc_velest_step(rtc_velest *e, const rtc_sensors *s, double v_world[3]) {
+int rtc_velest_step(rtc_velest *e, const rtc_sensors *s, int64_t t_us, double v_world[3]) {
   if (!finite_all(s->q, RTC_NJ) || !finite_all(s->imu_quat, 4) || !finite_all(s->imu_gyro, 3) ||
       !finite_all(s->imu_accel, 3) || !finite_all(&s->ankle_force[0][0], 6)) {
     v_world[0] = v_world[1] = v_world[2] = NAN;
     return -1;
   }
   if (!e->started) start(e, s);
-  const rtc_robot_params *rp = rtc_robot();
+  const rtc_robot_params *rp = e->robot;
   const double zero[3] = {0, 0, 0}, unit[4] = {1, 0, 0, 0};
   rtc_tree_fk(rp, zero, unit, s->q, &e->tree);
   double fk[RTC_INEKF_MAX_FEET][3], cov[RTC_INEKF_MAX_FEET][3][3] = {{{0}}};
@@ -114,8 +115,8 @@ int rtc_velest_step(rtc_velest *e, const rtc_sensors *s, double v_world[3]) {
   }
   rtc_inekf_imu imu;
   for (int i = 0; i < 3; ++i) imu.gyro[i] = s->imu_gyro[i], imu.accel[i] = s->imu_accel[i];
-  const double dt = e->last_us ? 1e-6 * (double)(s->t_us - e->last_us) : 0.001;
-  e->last_us = s->t_us;
+  const double dt = e->last_us ? 1e-6 * (double)(t_us - e->last_us) : 0.001;
+  e->last_us = t_us;
   e->faults |= rtc_inekf_step(&e->f, &imu, contact, fk, cov, dt);
   double r[3], w[3], Rimu[3][3], Rm[9];
   torso_to_imu(&rp->imu, rp->body[0].com, r);

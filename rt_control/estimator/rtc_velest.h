@@ -11,6 +11,7 @@
 #include "rtc_inekf_kinvel.h"
 
 typedef struct {
+  const rtc_robot_params *robot; /* the robot's kinematic tree (rtc_velest_init) */
   rtc_inekf f;
   rtc_tree_state tree;   /* scratch */
   int started;
@@ -35,12 +36,17 @@ typedef struct {
 
 void rtc_velest_params_default(rtc_velest_params *p);
 /* Returns 0, or -1 if a block rejects its parameters (or fk_var is not > 0). */
-int rtc_velest_init_with(rtc_velest *e, const rtc_velest_params *p);
+/* robot (kept as a pointer, must outlive e; rtc_robot() is the compiled-in one) gives the
+ * feet's kinematics. Returns 0, or -1 if robot is NULL or a block rejects its parameters
+ * (or fk_var is not > 0). */
+int rtc_velest_init_with(rtc_velest *e, const rtc_robot_params *robot, const rtc_velest_params *p);
 /* rtc_velest_init_with the defaults: what the daemon runs. */
-int rtc_velest_init(rtc_velest *e);
-/* One tick with the sensor packet taken at s->t_us. Writes the velocity of the torso's
- * centre of mass in the world frame (m/s) to v_world, and updates e->v_baseline. Returns 0,
- * or -1 if the packet is non-finite (v_world then set to NaN so the controller faults
- * safely; the baseline holds). */
-int rtc_velest_step(rtc_velest *e, const rtc_sensors *s, double v_world[3]);
+int rtc_velest_init(rtc_velest *e, const rtc_robot_params *robot);
+/* One tick with the sensor packet s taken at t_us on the sensors' clock (the filter's dt
+ * is the difference of successive t_us; s->t_us, the controller's staleness reference,
+ * is not read). Writes the velocity of the torso's centre of mass in the world frame
+ * (m/s) to v_world, and updates e->v_baseline. Returns 0, or -1 if the packet is
+ * non-finite (v_world then set to NaN so the controller faults safely; the baseline
+ * holds). */
+int rtc_velest_step(rtc_velest *e, const rtc_sensors *s, int64_t t_us, double v_world[3]);
 #endif

@@ -4,6 +4,7 @@
 #include <stdint.h>
 
 #include "rtc/rtc.h"
+#include "rtc_gaitlib.h"
 #include "rtc_velest.h"
 static rtc_velest g_est;
 
@@ -41,9 +42,9 @@ volatile double g_sink;
 int main(void) {
   rtc_params p;
   rtc_params_default(&p);
-  if (rtc_init(&g_ctl, &p) != 0) return 1;
-  if (rtc_velest_init(&g_est) != 0) return 1;
   const rtc_robot_params *rp = rtc_robot();
+  if (rtc_init(&g_ctl, rp, rtc_gaitlib_default(), &p) != 0) return 1;
+  if (rtc_velest_init(&g_est, rp) != 0) return 1;
   for (int l = 0; l < 2; ++l)
     for (int k = 0; k < 3; ++k) g_sens.q[5 * l + 2 + k] = rp->stand_sagittal[k];
   g_sens.imu_quat[0] = 1;
@@ -52,7 +53,7 @@ int main(void) {
   for (int64_t t = 0;; t += 1000) {
     g_sens.t_us = t;
     g_sens.imu_accel[2] = 9.81;
-    rtc_velest_step(&g_est, &g_sens, g_sens.v_world);
+    rtc_velest_step(&g_est, &g_sens, t, g_sens.v_world);
     rtc_step(&g_ctl, &req, &g_sens, t, &g_out);
     g_sink = g_out.tau_ff[3];
   }

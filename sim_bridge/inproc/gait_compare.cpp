@@ -30,9 +30,9 @@ void record_ticks(Harness* h, std::vector<TickRecord>* rec) {
     const mjData* d = hh.data();
     const rtc_controller* c = hh.controller();
     rtc_gait_sample g;
-    rtc_gait_sample_pick(&c->gg.pick, c->gg.phase, &g);
+    rtc_gait_sample_pick(c->lib, &c->gg.pick, c->gg.phase, &g);
     rec->push_back({d->time, o.mode, o.stance, d->sensordata[pos + 2], d->sensordata[vel],
-                    d->sensordata[qd], d->sensordata[tau], -c->foot[c->gg.stance][2], g.body_z});
+                    d->sensordata[qd], d->sensordata[tau], -c->meas.foot[c->gg.stance][2], g.body_z});
   };
 }
 

@@ -31,8 +31,8 @@ std::string Harness::init(const std::string& path, const rtc_params& p) {
   adr_v_ = sensor_adr("gt_torso_linvel");
   adr_pos_ = sensor_adr("gt_torso_pos");
   if (adr_q_ < 0 || adr_f_[1] < 0 || adr_v_ < 0) return "model lacks the expected sensors";
-  if (rtc_init(&ctl_, &p) != 0) return "rtc_init failed";
-  if (rtc_velest_init(&est_) != 0) return "rtc_velest_init failed";
+  if (rtc_init(&ctl_, rtc_robot(), rtc_gaitlib_default(), &p) != 0) return "rtc_init failed";
+  if (rtc_velest_init(&est_, rtc_robot()) != 0) return "rtc_velest_init failed";
   return "";
 }
 
@@ -61,7 +61,7 @@ void Harness::read_sensors(rtc_sensors* s) {
   }
   if (!use_estimator && !shadow_estimator) return;
   double v[3];
-  rtc_velest_step(&est_, s, v);
+  rtc_velest_step(&est_, s, s->t_us, v);
   const double ex = v[0] - s->v_world[0], ey = v[1] - s->v_world[1];
   v_err_max = std::fmax(v_err_max, std::sqrt(ex * ex + ey * ey));
   v_err_sum2 += ex * ex + ey * ey;
@@ -179,9 +179,9 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
       if (f && k % 10 == 0)
         std::fprintf(f, "%.3f,%d,%u,%d,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.1f,%.1f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.1f,%.1f,%.1f,%.1f,%.3f,%.3f,%.3f,%.3f,%.3f,%.5f,%.4f,%.4f,%.3f\n",
                      d_->time, o.mode, o.faults, o.stance, o.phase, d_->qpos[0], d_->qpos[1], z,
-                     rl, pt, ctl_.rpy[2], d_->qvel[0], d_->qvel[1], ctl_.fz[0], ctl_.fz[1],
-                     ctl_.gg.steps, ctl_.foot[0][1], ctl_.foot[1][1], ctl_.com[1],
-                     ctl_.foot[0][0], ctl_.foot[1][0], ctl_.com[0],
+                     rl, pt, ctl_.meas.rpy[2], d_->qvel[0], d_->qvel[1], ctl_.meas.fz[0], ctl_.meas.fz[1],
+                     ctl_.gg.steps, ctl_.meas.foot[0][1], ctl_.meas.foot[1][1], ctl_.meas.com[1],
+                     ctl_.meas.foot[0][0], ctl_.meas.foot[1][0], ctl_.meas.com[0],
                      body_pitch(m_, d_, "l_foot"), body_pitch(m_, d_, "r_foot"),
                      o.q_des[5 * o.stance + 2] - s.q[5 * o.stance + 2],
                      o.q_des[5 * o.stance + 3] - s.q[5 * o.stance + 3],
@@ -196,7 +196,7 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
     st.final_mode = ctl_.mode;
     st.x_final = d_->qpos[0];
     st.y_final = d_->qpos[1];
-    st.yaw_final = ctl_.rpy[2];
+    st.yaw_final = ctl_.meas.rpy[2];
     st.vx_mean = n ? vx_sum / n : 0;
     st.x_mean = n ? x_sum / n : 0;
     st.z_mean = n ? z_sum / n : 0;

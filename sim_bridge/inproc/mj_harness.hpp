@@ -11,6 +11,7 @@
 
 extern "C" {
 #include "rtc/rtc.h"
+#include "rtc_gaitlib.h"
 #include "rtc_velest.h"
 }
 

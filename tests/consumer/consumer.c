@@ -15,7 +15,7 @@ int main(void) {
   static rtc_controller c;
   rtc_params p;
   rtc_params_default(&p);
-  if (rtc_init(&c, &p) != 0) {
+  if (rtc_init(&c, rtc_robot(), rtc_gaitlib_default(), &p) != 0) {
     fprintf(stderr, "consumer: rtc_init failed\n");
     return 1;
   }

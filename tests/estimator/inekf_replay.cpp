@@ -21,6 +21,7 @@
 extern "C" {
 #include "cosmos_robot_state_t.h"
 #include "cosmos_sim_ground_truth_t.h"
+#include "rtc_gaitlib.h"
 #include "rtc_velest.h"
 }
 
@@ -153,7 +154,7 @@ int main(int argc, char** argv) {
   if (!read_log(argv[1], argv[2], &st, &gt) || st.empty() || gt.empty())
     return usage((std::string("no STATE/GROUND_TRUTH for prefix in ") + argv[1]).c_str());
   static rtc_velest e;
-  if (rtc_velest_init_with(&e, &prm) != 0) return usage("parameters rejected by rtc_velest");
+  if (rtc_velest_init_with(&e, rtc_robot(), &prm) != 0) return usage("parameters rejected by rtc_velest");
   for (const auto& kv : st) {
     const cosmos_robot_state_t& m = kv.second;
     rtc_sensors s{};
@@ -167,7 +168,7 @@ int main(int argc, char** argv) {
     std::memcpy(s.ankle_force, m.ankle_force, sizeof s.ankle_force);
     std::memcpy(s.ankle_torque, m.ankle_torque, sizeof s.ankle_torque);
     double v[3];
-    if (rtc_velest_step(&e, &s, v) != 0) continue;
+    if (rtc_velest_step(&e, &s, s.t_us, v) != 0) continue;
     const auto g = gt.find(kv.first);
     if (g == gt.end()) continue;
     const double* q = g->second.base_quat;

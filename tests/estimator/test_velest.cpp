@@ -7,6 +7,7 @@
 #include <cstring>
 
 extern "C" {
+#include "rtc_gaitlib.h"
 #include "rtc_velest.h"
 }
 
@@ -35,7 +36,7 @@ void left_sole(const double q[RTC_NJ], double out[3]) {
 
 TEST(VelestBaselineTest, StanceLegVelocityMatchesFiniteDifferenceOfTreeKinematics) {
   static rtc_velest e;
-  ASSERT_EQ(rtc_velest_init(&e), 0);
+  ASSERT_EQ(rtc_velest_init(&e, rtc_robot()), 0);
   const rtc_robot_params *rp = rtc_robot();
   double q[RTC_NJ] = {0}, qd[RTC_NJ] = {0};
   for (int leg = 0; leg < 2; ++leg)
@@ -46,7 +47,7 @@ TEST(VelestBaselineTest, StanceLegVelocityMatchesFiniteDifferenceOfTreeKinematic
   double v[3];
   for (int k = 0; k < 20; ++k) {  // the detector needs its debounce ticks
     const rtc_sensors s = packet(q, qd, 1000 * (k + 1));
-    ASSERT_EQ(rtc_velest_step(&e, &s, v), 0);
+    ASSERT_EQ(rtc_velest_step(&e, &s, s.t_us, v), 0);
   }
   ASSERT_TRUE(e.contact[0]);
   ASSERT_FALSE(e.contact[1]);
@@ -69,7 +70,7 @@ TEST(VelestBaselineTest, StanceLegVelocityMatchesFiniteDifferenceOfTreeKinematic
 
 TEST(VelestBaselineTest, ZeroBeforeAnyStanceAndHeldOnNonFinitePacket) {
   static rtc_velest e;
-  ASSERT_EQ(rtc_velest_init(&e), 0);
+  ASSERT_EQ(rtc_velest_init(&e, rtc_robot()), 0);
   const rtc_robot_params *rp = rtc_robot();
   double q[RTC_NJ] = {0}, qd[RTC_NJ] = {0};
   for (int k = 0; k < 3; ++k) q[2 + k] = q[7 + k] = rp->stand_sagittal[k];
@@ -77,18 +78,18 @@ TEST(VelestBaselineTest, ZeroBeforeAnyStanceAndHeldOnNonFinitePacket) {
   rtc_sensors s = packet(q, qd, 1000);
   s.ankle_force[0][2] = 0.0;  // no load: no stance, no baseline yet
   double v[3];
-  ASSERT_EQ(rtc_velest_step(&e, &s, v), 0);
+  ASSERT_EQ(rtc_velest_step(&e, &s, s.t_us, v), 0);
   for (double b : e.v_baseline) EXPECT_EQ(b, 0.0);
   for (int k = 0; k < 20; ++k) {
     s = packet(q, qd, 2000 + 1000 * k);
-    ASSERT_EQ(rtc_velest_step(&e, &s, v), 0);
+    ASSERT_EQ(rtc_velest_step(&e, &s, s.t_us, v), 0);
   }
   double held[3];
   std::memcpy(held, e.v_baseline, sizeof held);
   EXPECT_GT(std::fabs(held[0]) + std::fabs(held[2]), 0.01);
   s = packet(q, qd, 30000);
   s.imu_gyro[1] = NAN;
-  EXPECT_EQ(rtc_velest_step(&e, &s, v), -1);
+  EXPECT_EQ(rtc_velest_step(&e, &s, s.t_us, v), -1);
   EXPECT_TRUE(std::isnan(v[0]));
   for (int a = 0; a < 3; ++a) EXPECT_EQ(e.v_baseline[a], held[a]);
 }

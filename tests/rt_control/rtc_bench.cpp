@@ -53,13 +53,13 @@ int compute_bench(int ticks) {
   ns.reserve(ticks);
   ns_est.reserve(ticks);
   static rtc_velest est;
-  rtc_velest_init(&est);
+  rtc_velest_init(&est, rtc_robot());
   for (int k = 0; k < ticks + 1000; ++k) {
     rtc_request r{k < 1000 ? RTC_MODE_STAND : RTC_MODE_WALK, 0.0, 0.0};
     h.read_sensors(&s);
     double v[3];
     const int64_t te = now_ns();
-    rtc_velest_step(&est, &s, v);  // timed alone; the loop keeps the ground-truth input
+    rtc_velest_step(&est, &s, s.t_us, v);  // timed alone; the loop keeps the ground-truth input
     if (k >= 1000) ns_est.push_back((int32_t)(now_ns() - te));
     const int64_t t0 = now_ns();
     rtc_step(c, &r, &s, s.t_us, &o);

@@ -11,6 +11,7 @@
 #include "alloc_counter.h"
 
 extern "C" {
+#include "rtc_gaitlib.h"
 #include "rtcd.h"
 }
 

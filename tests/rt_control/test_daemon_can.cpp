@@ -16,6 +16,7 @@
 #include "fake_bus.h"
 
 extern "C" {
+#include "rtc_gaitlib.h"
 #include "rtcd.h"
 }
 

@@ -22,6 +22,7 @@
 
 extern "C" {
 #include "rtc/rtc.h"
+#include "rtc_gaitlib.h"
 }
 
 namespace {

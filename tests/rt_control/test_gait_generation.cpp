@@ -8,6 +8,7 @@
 extern "C" {
 #include "cosmos_gaitlib.h"
 #include "rtc/rtc.h"
+#include "rtc_gaitlib.h"
 }
 
 namespace {
@@ -25,7 +26,7 @@ TEST(GaitLookupTest, IsExactAtLibraryGridPoints) {
     if (g.slope != 0) continue;  // the level lookup serves the zero-slope entries only
     for (int k = 0; k < RTC_GAIT_NPHASE; ++k) {
       rtc_gait_sample s;
-      rtc_gait_lookup(g.target_speed, 0.0, (double)k / (RTC_GAIT_NPHASE - 1), &s);
+      rtc_gait_lookup(rtc_gaitlib_default(), g.target_speed, 0.0, (double)k / (RTC_GAIT_NPHASE - 1), &s);
       EXPECT_DOUBLE_EQ(s.body_x, g.body_x[k]) << "gait " << i << " sample " << k;
       EXPECT_DOUBLE_EQ(s.body_z, g.body_z[k]);
       EXPECT_DOUBLE_EQ(s.swing_x, g.swing_x[k]);
@@ -42,9 +43,9 @@ TEST(GaitLookupTest, IsContinuousInPhaseAndSpeed) {
   for (double v = 0; v <= vmax; v += vmax / 37) {
     for (double ph = 0; ph < 1 - eps; ph += 1.0 / 113) {
       rtc_gait_sample a, b, c;
-      rtc_gait_lookup(v, 0.0, ph, &a);
-      rtc_gait_lookup(v, 0.0, ph + eps, &b);
-      rtc_gait_lookup(v + eps, 0.0, ph, &c);
+      rtc_gait_lookup(rtc_gaitlib_default(), v, 0.0, ph, &a);
+      rtc_gait_lookup(rtc_gaitlib_default(), v, 0.0, ph + eps, &b);
+      rtc_gait_lookup(rtc_gaitlib_default(), v + eps, 0.0, ph, &c);
       EXPECT_NEAR(a.swing_x, b.swing_x, 1e-5);
       EXPECT_NEAR(a.swing_z, b.swing_z, 1e-5);
       EXPECT_NEAR(a.body_x, b.body_x, 1e-5);
@@ -58,16 +59,16 @@ TEST(GaitLookupTest, InterpolatesLinearlyBetweenLibrarySpeeds) {
   ASSERT_GE(RTC_GAIT_COUNT, 2);
   const rtc_gait &g0 = rtc_gaitlib_gaits[0], &g1 = rtc_gaitlib_gaits[1];
   rtc_gait_sample s;
-  rtc_gait_lookup(0.25 * g0.target_speed + 0.75 * g1.target_speed, 0.0, 1.0, &s);
+  rtc_gait_lookup(rtc_gaitlib_default(), 0.25 * g0.target_speed + 0.75 * g1.target_speed, 0.0, 1.0, &s);
   EXPECT_NEAR(s.swing_x, 0.25 * g0.swing_x[RTC_GAIT_NPHASE - 1] + 0.75 * g1.swing_x[RTC_GAIT_NPHASE - 1], 1e-12);
 }
 
 TEST(GaitLookupTest, ClampsSpeedAndPhaseOutsideTheLibrary) {
   rtc_gait_sample a, b;
-  rtc_gait_lookup(100.0, 0.0, 2.0, &a);
-  rtc_gait_lookup(rtc_gaitlib_gaits[fastest_level()].target_speed, 0.0, 1.0, &b);
+  rtc_gait_lookup(rtc_gaitlib_default(), 100.0, 0.0, 2.0, &a);
+  rtc_gait_lookup(rtc_gaitlib_default(), rtc_gaitlib_gaits[fastest_level()].target_speed, 0.0, 1.0, &b);
   EXPECT_DOUBLE_EQ(a.swing_x, b.swing_x);
-  rtc_gait_lookup(-5.0, 0.0, NAN, &a);
+  rtc_gait_lookup(rtc_gaitlib_default(), -5.0, 0.0, NAN, &a);
   EXPECT_DOUBLE_EQ(a.swing_x, rtc_gaitlib_gaits[0].swing_x[0]);
 }
 
@@ -188,7 +189,7 @@ TEST(GaitLookupTest, SlopeGaitsAreAlreadyOnTheSlopeAndServedAtTheirSlope) {
     EXPECT_NEAR(g.swing_z[e], g.swing_x[e] * std::tan(g.slope), 1e-3) << i;
     EXPECT_NEAR(g.swing_z[0], g.swing_x[0] * std::tan(g.slope), 1e-3) << i;
     rtc_gait_sample s;
-    EXPECT_EQ(rtc_gait_lookup(g.target_speed, g.slope, 0.5, &s), RTC_GAIT_SLOPE_OK);
+    EXPECT_EQ(rtc_gait_lookup(rtc_gaitlib_default(), g.target_speed, g.slope, 0.5, &s), RTC_GAIT_SLOPE_OK);
     EXPECT_DOUBLE_EQ(s.swing_z, g.swing_z[(RTC_GAIT_NPHASE - 1) / 2]) << i;
     EXPECT_DOUBLE_EQ(s.body_x, g.body_x[(RTC_GAIT_NPHASE - 1) / 2]) << i;
     EXPECT_NEAR(s.slope_tan, std::tan(g.slope), 1e-15);
@@ -215,7 +216,7 @@ class GaitGenTest : public ::testing::Test {
  protected:
   void SetUp() override {
     rtc_params_default(&p);
-    rtc_gait_generation_init(&g);
+    rtc_gait_generation_init(&g, rtc_gaitlib_default());
   }
   rtc_params p;
   rtc_gait_generation g;
@@ -224,17 +225,17 @@ class GaitGenTest : public ::testing::Test {
 TEST_F(GaitGenTest, FallsBackToTheStepTimeWithoutTouchdown) {
   const int n = (int)std::lround(rtc_gaitlib_gaits[0].step_time / p.dt);
   int k = 0;
-  while (!rtc_gait_generation_step(&g, &p, 0.0, 0.0, 0) && k < 10 * n) ++k;
+  while (!rtc_gait_generation_step(&g, rtc_gaitlib_default(), &p, 0.0, 0.0, 0) && k < 10 * n) ++k;
   EXPECT_NEAR(k + 1, n, 1);
   EXPECT_EQ(g.stance, RTC_RIGHT);
   EXPECT_EQ(g.phase, 0.0);
 }
 
 TEST_F(GaitGenTest, SwitchesAtTouchdownAfterTheMinimumPhase) {
-  while (g.phase < p.min_phase_touchdown - 0.05) ASSERT_EQ(rtc_gait_generation_step(&g, &p, 0.0, 0.0, 0), 0);
-  EXPECT_EQ(rtc_gait_generation_step(&g, &p, 0.0, 0.0, 1), 0) << "touchdown too early must be ignored";
-  while (g.phase < p.min_phase_touchdown) rtc_gait_generation_step(&g, &p, 0.0, 0.0, 0);
-  EXPECT_EQ(rtc_gait_generation_step(&g, &p, 0.0, 0.0, 1), 1);
+  while (g.phase < p.min_phase_touchdown - 0.05) ASSERT_EQ(rtc_gait_generation_step(&g, rtc_gaitlib_default(), &p, 0.0, 0.0, 0), 0);
+  EXPECT_EQ(rtc_gait_generation_step(&g, rtc_gaitlib_default(), &p, 0.0, 0.0, 1), 0) << "touchdown too early must be ignored";
+  while (g.phase < p.min_phase_touchdown) rtc_gait_generation_step(&g, rtc_gaitlib_default(), &p, 0.0, 0.0, 0);
+  EXPECT_EQ(rtc_gait_generation_step(&g, rtc_gaitlib_default(), &p, 0.0, 0.0, 1), 1);
   EXPECT_EQ(g.stance, RTC_RIGHT);
   EXPECT_EQ(g.steps, 1);
 }

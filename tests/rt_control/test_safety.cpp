@@ -6,6 +6,7 @@
 
 extern "C" {
 #include "rtc/rtc.h"
+#include "rtc_gaitlib.h"
 }
 
 namespace {
@@ -14,7 +15,7 @@ class SafetyTest : public ::testing::Test {
  protected:
   void SetUp() override {
     rtc_params_default(&p);
-    ASSERT_EQ(rtc_init(&c, &p), 0);
+    ASSERT_EQ(rtc_init(&c, rtc_robot(), rtc_gaitlib_default(), &p), 0);
     // Standing pose, upright, both feet loaded, fresh timestamp.
     s = rtc_sensors{};
     const rtc_robot_params* rp = rtc_robot();
@@ -88,7 +89,7 @@ TEST_F(SafetyTest, StaleSensorDataSwitchesToDampingAndLatches) {
 
 TEST_F(SafetyTest, StaleThresholdIsConfigurable) {
   p.stale_us = 20000;
-  ASSERT_EQ(rtc_init(&c, &p), 0);
+  ASSERT_EQ(rtc_init(&c, rtc_robot(), rtc_gaitlib_default(), &p), 0);
   tick(RTC_MODE_STAND);
   fresh = false;
   tick(RTC_MODE_STAND, 10);
@@ -176,10 +177,14 @@ TEST(RtcInitTest, RejectsNullAndBadParameters) {
   static rtc_controller c;
   rtc_params p;
   rtc_params_default(&p);
-  EXPECT_EQ(rtc_init(nullptr, &p), -1);
-  EXPECT_EQ(rtc_init(&c, nullptr), -1);
+  EXPECT_EQ(rtc_init(nullptr, rtc_robot(), rtc_gaitlib_default(), &p), -1);
+  EXPECT_EQ(rtc_init(&c, rtc_robot(), rtc_gaitlib_default(), nullptr), -1);
+  EXPECT_EQ(rtc_init(&c, nullptr, rtc_gaitlib_default(), &p), -1);
+  EXPECT_EQ(rtc_init(&c, rtc_robot(), nullptr, &p), -1);
+  const rtc_gaitlib empty = {rtc_gaitlib_default()->gaits, 0};
+  EXPECT_EQ(rtc_init(&c, rtc_robot(), &empty, &p), -1);
   p.dt = 0;
-  EXPECT_EQ(rtc_init(&c, &p), -1);
+  EXPECT_EQ(rtc_init(&c, rtc_robot(), rtc_gaitlib_default(), &p), -1);
 }
 
 }  // namespace

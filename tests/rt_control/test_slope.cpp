@@ -40,7 +40,7 @@ double nominal_walk_height(double v, double slope_rad) {
   const int n = 101;
   for (int k = 0; k < n; ++k) {
     rtc_gait_sample g;
-    rtc_gait_lookup(v, slope_rad, double(k) / (n - 1), &g);
+    rtc_gait_lookup(rtc_gaitlib_default(), v, slope_rad, double(k) / (n - 1), &g);
     sum += g.body_z - g.body_x * g.slope_tan;
   }
   return sum / n;
@@ -92,7 +92,7 @@ TEST(SlopeTest, MeasuresTheSolePitchOnlyWhileTheFootIsLoadedAndFlat) {
   rtc_params p;
   rtc_params_default(&p);
   rtc_controller c;
-  ASSERT_EQ(rtc_init(&c, &p), 0);
+  ASSERT_EQ(rtc_init(&c, rtc_robot(), rtc_gaitlib_default(), &p), 0);
   tick(&c, standing(0.0, 0.0), 1);
   EXPECT_NEAR(c.slope.est, 0.0, 1e-9) << "first tick taken as is";
   tick(&c, standing(0.1, 0.035), 3000);  // CoP 35 mm ahead: the foot tips on its toe edge
@@ -112,7 +112,7 @@ TEST(SlopeTest, ANonFiniteSensorPacketOnAResetTickLeavesTheEstimateFinite) {
   rtc_params p;
   rtc_params_default(&p);
   rtc_controller c;
-  ASSERT_EQ(rtc_init(&c, &p), 0);
+  ASSERT_EQ(rtc_init(&c, rtc_robot(), rtc_gaitlib_default(), &p), 0);
   tick(&c, standing(0.05, 0.0), 10);
   const double before = c.slope.est;
   rtc_sensors bad = standing(0.05, 0.0);

@@ -129,45 +129,47 @@ static void mix(rtc_gait_sample *a, const rtc_gait_sample *b, double w) {
 #undef RTC_MIX
 }
 
-void rtc_gait_sample_pick(const rtc_gait_pick *pick, double s, rtc_gait_sample *out) {
+void rtc_gait_sample_pick(const rtc_gaitlib *lib, const rtc_gait_pick *pick, double s,
+                          rtc_gait_sample *out) {
   if (!(s >= 0)) s = 0;
   if (s > 1) s = 1;
-  sample_one(rtc_gait_at(pick->idx[0]), s, out);
+  sample_one(&lib->gaits[pick->idx[0]], s, out);
   /* Mixing in order with w_k / (w_0 + ... + w_k) gives the weighted mean. */
   double acc = pick->w[0];
   for (int k = 1; k < pick->n; ++k) {
     acc += pick->w[k];
     if (!(acc > 0)) continue;
     rtc_gait_sample b;
-    sample_one(rtc_gait_at(pick->idx[k]), s, &b);
+    sample_one(&lib->gaits[pick->idx[k]], s, &b);
     mix(out, &b, pick->w[k] / acc);
   }
   out->slope_tan = pick->slope_tan;
 }
 
-int rtc_gait_lookup(double v, double slope, double s, rtc_gait_sample *out) {
+int rtc_gait_lookup(const rtc_gaitlib *lib, double v, double slope, double s,
+                    rtc_gait_sample *out) {
   rtc_gait_pick pick;
-  const int status = rtc_gait_select(rtc_gait_at(0), rtc_gaitlib_count(), v, slope, &pick);
-  rtc_gait_sample_pick(&pick, s, out);
+  const int status = rtc_gait_select(lib->gaits, lib->count, v, slope, &pick);
+  rtc_gait_sample_pick(lib, &pick, s, out);
   return status;
 }
 
-void rtc_gait_generation_init(rtc_gait_generation *g) {
+void rtc_gait_generation_init(rtc_gait_generation *g, const rtc_gaitlib *lib) {
   g->stance = RTC_LEFT;
   g->phase = 0;
-  g->step_time = rtc_gait_at(0)->step_time;
+  g->step_time = lib->gaits[0].step_time;
   g->v_lookup = 0;
   g->slope = 0;
-  g->pick_status = rtc_gait_select(rtc_gait_at(0), rtc_gaitlib_count(), 0, 0, &g->pick);
+  g->pick_status = rtc_gait_select(lib->gaits, lib->count, 0, 0, &g->pick);
   g->steps = 0;
   g->just_switched = 0;
 }
 
-int rtc_gait_generation_step(rtc_gait_generation *g, const rtc_params *p, double v_lookup, double slope,
-                     int swing_contact) {
+int rtc_gait_generation_step(rtc_gait_generation *g, const rtc_gaitlib *lib, const rtc_params *p,
+                             double v_lookup, double slope, int swing_contact) {
   rtc_gait_sample smp;
-  g->pick_status = rtc_gait_select(rtc_gait_at(0), rtc_gaitlib_count(), v_lookup, slope, &g->pick);
-  rtc_gait_sample_pick(&g->pick, g->phase, &smp);
+  g->pick_status = rtc_gait_select(lib->gaits, lib->count, v_lookup, slope, &g->pick);
+  rtc_gait_sample_pick(lib, &g->pick, g->phase, &smp);
   g->v_lookup = v_lookup;
   g->slope = slope;
   g->step_time = smp.step_time;

@@ -52,28 +52,31 @@ void rtc_params_default(rtc_params *p) {
 
 /* CoM x relative to the torso origin at the nominal upright stand pose. */
 static void stand_com_offset(rtc_controller *c) {
-  const rtc_robot_params *rp = rtc_robot();
+  const rtc_robot_params *rp = c->robot;
   double q[RTC_NJ] = {0}, com[3];
   const double zero[3] = {0, 0, 0}, quat[4] = {1, 0, 0, 0};
   for (int l = 0; l < 2; ++l)
     for (int k = 0; k < 3; ++k) q[5 * l + 2 + k] = rp->stand_sagittal[k];
-  rtc_tree_fk(rp, zero, quat, q, &c->tree);
-  rtc_tree_com(rp, &c->tree, com);
+  rtc_tree_fk(rp, zero, quat, q, &c->meas.tree);
+  rtc_tree_com(rp, &c->meas.tree, com);
   c->com_stand_x = com[0];
 }
 
-int rtc_init(rtc_controller *c, const rtc_params *p) {
-  if (!c || !p || !(p->dt > 0) || rtc_gaitlib_count() < 1) return -1;
+int rtc_init(rtc_controller *c, const rtc_robot_params *robot, const rtc_gaitlib *lib,
+             const rtc_params *p) {
+  if (!c || !robot || !lib || !lib->gaits || lib->count < 1 || !p || !(p->dt > 0)) return -1;
   memset(c, 0, sizeof *c);
+  c->robot = robot;
+  c->lib = lib;
   c->p = *p;
-  rtc_leg_geom_from_robot(rtc_robot(), &c->leg);
+  rtc_leg_geom_from_robot(robot, &c->leg);
   stand_com_offset(c);
   rtc_reset(c);
   return 0;
 }
 
 void rtc_reset(rtc_controller *c) {
-  rtc_gait_generation_init(&c->gg);
+  rtc_gait_generation_init(&c->gg, c->lib);
   c->mode = RTC_MODE_IDLE;
   c->mode_time = 0;
   c->v_int = 0;
@@ -107,12 +110,12 @@ static uint32_t input_faults(const rtc_controller *c, const rtc_request *r, cons
 }
 
 static uint32_t state_faults(rtc_controller *c, const rtc_sensors *s) {
-  const rtc_robot_params *rp = rtc_robot();
+  const rtc_robot_params *rp = c->robot;
   uint32_t f = 0;
   for (int j = 0; j < RTC_NJ; ++j)
     if (s->q[j] < rp->q_min[j] - c->p.q_limit_margin || s->q[j] > rp->q_max[j] + c->p.q_limit_margin)
       f |= RTC_FAULT_JOINT_LIMIT;
-  if (c->tilt > c->p.tilt_estop) f |= RTC_FAULT_TILT;
+  if (c->meas.tilt > c->p.tilt_estop) f |= RTC_FAULT_TILT;
   return f;
 }
 
@@ -141,10 +144,10 @@ static void update_mode(rtc_controller *c, const rtc_request *r) {
   if (r->mode == RTC_MODE_STAND && c->mode == RTC_MODE_WALK) c->stop_requested = 1;
   if (r->mode == RTC_MODE_WALK && c->mode != RTC_MODE_WALK) {
     set_mode(c, RTC_MODE_WALK);
-    rtc_gait_generation_init(&c->gg);
+    rtc_gait_generation_init(&c->gg, c->lib);
     c->shift_t = 0;
     c->stop_requested = 0;
-    c->yaw_ref = c->rpy[2];
+    c->yaw_ref = c->meas.rpy[2];
     c->gait_trust = c->gait_trust_pose = 1;
     c->y_est = 0;
   }
@@ -167,7 +170,7 @@ static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
     c->shift_t += c->p.dt;
     double x = c->shift_t / c->p.shift_time;
     rtc_stand_targets(c, c->p.shift_y * x * x * (3 - 2 * x), t);
-    c->capture = 1;
+    c->start_pending = 1; /* the first step starts after the shift */
     return;
   }
   /* Tasks: the speed command follows the target at a bounded acceleration. */
@@ -179,16 +182,18 @@ static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
   const double v_lookup = c->v_cmd + c->p.k_v_gait * (c->v_cmd - c->v_filt[0]);
   const int swing = 1 - c->gg.stance;
   c->since_switch += c->p.dt;
-  if (rtc_gait_generation_step(&c->gg, &c->p, v_lookup, c->slope.est, c->contact[swing])) {
+  if (rtc_gait_generation_step(&c->gg, c->lib, &c->p, v_lookup, c->slope.est,
+                               c->meas.contact[swing])) {
     c->since_switch = 0;
-    c->capture = 1;
+    c->start_pending = 1;
     if (c->stop_requested) {
       set_mode(c, RTC_MODE_STAND);
       rtc_stand_targets(c, 0, t);
       return;
     }
   }
-  rtc_walk_targets(c, r, t);
+  rtc_walk_targets(c, r, c->start_pending, t);
+  c->start_pending = 0;
 }
 
 static void fill_status(const rtc_controller *c, rtc_output *o) {
@@ -197,8 +202,8 @@ static void fill_status(const rtc_controller *c, rtc_output *o) {
   o->stance = c->gg.stance;
   o->phase = c->gg.phase;
   o->step_time = c->gg.step_time;
-  o->contact[0] = c->contact[0];
-  o->contact[1] = c->contact[1];
+  o->contact[0] = c->meas.contact[0];
+  o->contact[1] = c->meas.contact[1];
 }
 
 void rtc_step(rtc_controller *c, const rtc_request *r, const rtc_sensors *s, int64_t now_us,

@@ -7,7 +7,7 @@
 #include "slope_internal.h"
 
 double rtc_sole_pitch(const rtc_controller *c, int leg) {
-  const double *R = c->tree.R[rtc_robot()->sole[leg].body];
+  const double *R = c->meas.tree.R[c->robot->sole[leg].body];
   /* The sole's x axis (first column) in the heading frame: its rise over its run. */
   return atan2(R[6], R[0]);
 }
@@ -15,8 +15,7 @@ double rtc_sole_pitch(const rtc_controller *c, int leg) {
 /* Centre of pressure ahead of the sole centre, m, from the ankle F/T (the wrench on the
  * foot from the shank, in the ankle site frame): a light foot in balance carries the
  * ground force at the CoP, so tau_y = h f_ground_x + dx f_ground_z about the ankle. */
-static double cop_x(const rtc_sensors *s, int leg, double load) {
-  const rtc_robot_params *rp = rtc_robot();
+static double cop_x(const rtc_robot_params *rp, const rtc_sensors *s, int leg, double load) {
   const double h = rp->ankle_ft[leg].pos[2] - rp->sole[leg].pos[2];
   const double dx = (s->ankle_torque[leg][1] + h * s->ankle_force[leg][0]) / load;
   return dx - (rp->sole[leg].pos[0] - rp->ankle_ft[leg].pos[0]);
@@ -26,13 +25,13 @@ static double cop_x(const rtc_sensors *s, int leg, double load) {
  * CoP is to the sole centre (the soft contact turns the sole by the torque about its
  * centre). Returns the weighted mean pitch, rad; *w is the weight, N (0: no such foot). */
 static double flat_feet_pitch(rtc_controller *c, const rtc_sensors *s, double *w) {
-  const rtc_robot_params *rp = rtc_robot();
+  const rtc_robot_params *rp = c->robot;
   const double min_load = RTC_SLOPE_MIN_LOAD * rp->total_mass * rp->gravity;
   double w_sum = 0, s_sum = 0;
   for (int l = 0; l < 2; ++l) {
-    c->slope.cop_x[l] = c->fz[l] > 0 ? cop_x(s, l, c->fz[l]) : 0;
+    c->slope.cop_x[l] = c->meas.fz[l] > 0 ? cop_x(c->robot, s, l, c->meas.fz[l]) : 0;
     const double off = fabs(c->slope.cop_x[l]) / RTC_SLOPE_COP_BAND;
-    if (!(c->fz[l] > min_load && off < 1)) continue;
+    if (!(c->meas.fz[l] > min_load && off < 1)) continue;
     /* Walking: the stance foot in mid stance only. A foot that has just landed (heel
      * first, at the gait's sole pitch) or is about to lift still rolls while its CoP
      * crosses the centre; those samples pulled the estimate 0.6 deg under a 5 deg slope
@@ -40,7 +39,7 @@ static double flat_feet_pitch(rtc_controller *c, const rtc_sensors *s, double *w
     if (c->mode == RTC_MODE_WALK && c->gg.steps > 0 &&
         (l != c->gg.stance || c->gg.phase < RTC_SLOPE_PHASE_MIN || c->gg.phase > RTC_SLOPE_PHASE_MAX))
       continue;
-    const double wl = c->fz[l] * (1 - off) * (1 - off);
+    const double wl = c->meas.fz[l] * (1 - off) * (1 - off);
     w_sum += wl;
     s_sum += wl * rtc_sole_pitch(c, l);
   }
@@ -53,7 +52,7 @@ static double clamp_slope(double m) {
 }
 
 void rtc_slope_update(rtc_controller *c, const rtc_sensors *s) {
-  const rtc_robot_params *rp = rtc_robot();
+  const rtc_robot_params *rp = c->robot;
   double w;
   const double m = flat_feet_pitch(c, s, &w);
   if (!c->slope.valid) { /* first tick: the robot starts with its soles on the ground */

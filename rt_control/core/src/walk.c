@@ -21,10 +21,10 @@ static double clampd(double x, double lo, double hi) { return x < lo ? lo : (x >
  * the symmetric orbit of stepping in place (deadbeat for the linear pendulum). */
 static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   const double side = st == RTC_LEFT ? -1.0 : 1.0; /* the swing foot's side */
-  const double h = c->com[2] - c->foot[st][2];
-  const double w = sqrt(rtc_robot()->gravity / (h > 0.2 ? h : 0.2));
+  const double h = c->meas.com[2] - c->meas.foot[st][2];
+  const double w = sqrt(c->robot->gravity / (h > 0.2 ? h : 0.2));
   const double T = c->gg.step_time, rem = (1 - c->gg.phase) * T;
-  const double y = c->com[1] - c->foot[st][1], v = c->v_now[1];
+  const double y = c->meas.com[1] - c->meas.foot[st][1], v = c->meas.v_now[1];
   const double ch = cosh(w * rem), sh = sinh(w * rem);
   const double yT = y * ch + v / w * sh, vT = y * w * sh + v * ch;
   const double y0 = (-side * c->p.step_width - c->p.k_lat_v * vT / w * sinh(w * T)) / cosh(w * T);
@@ -32,12 +32,12 @@ static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   /* Position feedback, bounded: after a push y is off by decimetres, and the full term
    * would widen or narrow the recovery steps toward their limits. */
   const double dy = clampd(c->p.k_lat_y * (c->y_est - req->y_target), -c->p.lat_y_max, c->p.lat_y_max);
-  double p = c->foot[st][1] + yT - y0 + dy;
-  const double d = side * (p - c->foot[st][1]); /* width from the stance foot */
-  if (d < 0.10) p = c->foot[st][1] + side * 0.10; /* the soles must not touch */
+  double p = c->meas.foot[st][1] + yT - y0 + dy;
+  const double d = side * (p - c->meas.foot[st][1]); /* width from the stance foot */
+  if (d < 0.10) p = c->meas.foot[st][1] + side * 0.10; /* the soles must not touch */
   /* 0.60, not 0.40: with 0.40, after a 7.5-10 N s sideways push the steps alternate between
    * the two limits while the robot walks sideways faster and faster until it falls. */
-  if (d > 0.60) p = c->foot[st][1] + side * 0.60;
+  if (d > 0.60) p = c->meas.foot[st][1] + side * 0.60;
   return p;
 }
 
@@ -81,35 +81,34 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
                     double pst[3], double psw[3]) {
   const int st = c->gg.stance;
   const double bz = body_height(c, g, 0);
-  const double omega = sqrt(rtc_robot()->gravity / g->body_z);
+  const double omega = sqrt(c->robot->gravity / g->body_z);
   /* Velocity feedback at joint level (Sec. 5.2.1): Raibert-style foot placement on the
    * speed error, with an integral term that removes the gait's steady speed error. */
   const double dx = c->p.k_fp_v * (c->v_filt[0] - c->v_cmd - c->v_int) / omega;
   pst[0] = -g->body_x;
-  pst[1] = c->foot[st][1];
+  pst[1] = c->meas.foot[st][1];
   pst[2] = -bz;
   /* The gait's swing foot relative to its CoM, placed relative to the measured CoM, so a
    * torso pitch error does not bias the foothold. */
-  psw[0] = c->com[0] + g->swing_x - g->com_x + dx;
+  psw[0] = c->meas.com[0] + g->swing_x - g->com_x + dx;
   psw[1] = swing_y(c, req, st);
   psw[2] = g->swing_z - bz;
   rtc_slope_shear_rest(c, g->slope_tan, pst);
   rtc_slope_shear_rest(c, g->slope_tan, psw);
 }
 
-/* At a stance switch, remember how far each foot is from its nominal start, and fade
- * that offset out, so targets do not jump. */
-static void capture_offsets(rtc_controller *c, const rtc_request *req) {
+/* At the start of a step: how far each foot is from the gait's start (off, per leg), the
+ * offset the targets fade out over the step so that they do not jump. */
+static void start_offsets(const rtc_controller *c, const rtc_request *req, double off[2][3]) {
   rtc_gait_sample g0;
   double pst[3], psw[3];
-  rtc_gait_sample_pick(&c->gg.pick, 0, &g0); /* this tick's selection (rtc_gait_generation_step) */
+  rtc_gait_sample_pick(c->lib, &c->gg.pick, 0, &g0); /* this tick's selection (rtc_gait_generation_step) */
   nominal(c, req, &g0, pst, psw);
   const int st = c->gg.stance, sw = 1 - st;
   for (int i = 0; i < 3; ++i) {
-    c->start_off[st][i] = c->foot[st][i] - pst[i];
-    c->start_off[sw][i] = c->foot[sw][i] - psw[i];
+    off[st][i] = c->meas.foot[st][i] - pst[i];
+    off[sw][i] = c->meas.foot[sw][i] - psw[i];
   }
-  c->capture = 0;
 }
 
 /* The gait's torque as feed-forward, mirrored for right stance. Returns the share of the
@@ -120,21 +119,21 @@ static double feed_forward(const rtc_controller *c, const rtc_gait_sample *g, rt
   const int st = c->gg.stance, sw = 1 - st;
   for (int k = 0; k < 5; ++k) {
     const double m = (st == RTC_RIGHT && k < 2) ? -1.0 : 1.0; /* roll, yaw mirror */
-    t->tau_ff[5 * st + k] = m * g->tau[k];
-    t->tau_ff[5 * sw + k] = m * g->tau[5 + k];
+    t->tau_gait[5 * st + k] = m * g->tau[k];
+    t->tau_gait[5 * sw + k] = m * g->tau[5 + k];
   }
-  const double fst = c->fz[st] > 0 ? c->fz[st] : 0, fsw = c->fz[sw] > 0 ? c->fz[sw] : 0;
+  const double fst = c->meas.fz[st] > 0 ? c->meas.fz[st] : 0, fsw = c->meas.fz[sw] > 0 ? c->meas.fz[sw] : 0;
   const double share = fst + fsw > 1.0 ? fst / (fst + fsw) : 1.0;
-  t->ff_w = c->p.use_gait_tau_ff ? share * c->gait_trust : 0;
+  t->gait_w = c->p.use_gait_tau_ff ? share * c->gait_trust : 0;
   return share;
 }
 
-void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t) {
+void rtc_walk_targets(rtc_controller *c, const rtc_request *req, int step_start, rtc_targets *t) {
   const int st = c->gg.stance, sw = 1 - st;
-  if (c->capture) capture_offsets(c, req);
+  if (step_start) start_offsets(c, req, c->start_off);
   update_trust(c);
   rtc_gait_sample g;
-  rtc_gait_sample_pick(&c->gg.pick, c->gg.phase, &g);
+  rtc_gait_sample_pick(c->lib, &c->gg.pick, c->gg.phase, &g);
   if (c->gg.pick_status == RTC_GAIT_SLOPE_REJECTED && c->gg.slope > 0)
     c->gait_slope_rejected++; /* walking uphill on the level family and the shear */
   double pst[3], psw[3];
@@ -156,25 +155,25 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, rtc_targets *t)
   /* Stance: the torso assumed at the gait's pitch, so the stance leg's PD holds it there;
    * the sole pitch set in the world with the measured pitch (k_sole_level). */
   rtc_pitch_matrix(pitch, Rst);
-  const double fst = fp0 - pitch - c->p.k_sole_level * (c->rpy[1] - pitch);
+  const double fst = fp0 - pitch - c->p.k_sole_level * (c->meas.rpy[1] - pitch);
   rtc_leg_ik_at(c, st, Rst, pst, vst, fst, q5, qd5);
   int clamped = rtc_clamp_targets(c, st, q5, qd5);
   for (int k = 0; k < 5; ++k) t->q[5 * st + k] = q5[k], t->qd[5 * st + k] = qd5[k];
   /* Swing: placed in the heading frame with the measured attitude, the sole at the gait's
    * pitch in the world. */
-  for (int i = 0; i < 9; ++i) Rsw[i] = c->tree.R[0][i];
-  rtc_leg_ik_at(c, sw, Rsw, psw, vsw, fp0 + sole - c->rpy[1], q5, qd5);
+  for (int i = 0; i < 9; ++i) Rsw[i] = c->meas.tree.R[0][i];
+  rtc_leg_ik_at(c, sw, Rsw, psw, vsw, fp0 + sole - c->meas.rpy[1], q5, qd5);
   clamped += rtc_clamp_targets(c, sw, q5, qd5);
   if (clamped) c->targets_clamped++;
-  double yaw_err = atan2(sin(c->rpy[2] - c->yaw_ref), cos(c->rpy[2] - c->yaw_ref));
+  double yaw_err = atan2(sin(c->meas.rpy[2] - c->yaw_ref), cos(c->meas.rpy[2] - c->yaw_ref));
   q5[1] = clampd(-yaw_err, -0.3, 0.3); /* swing toe along the held heading */
   for (int k = 0; k < 5; ++k) t->q[5 * sw + k] = q5[k], t->qd[5 * sw + k] = qd5[k];
   /* The legs' share of the weight: the measured load while the gait's torque plays, else
    * a blend over support_blend_time after the switch. */
   const double share = feed_forward(c, &g, t);
   const double w = smooth01(c->since_switch / c->p.support_blend_time);
-  c->support_w[st] = c->p.use_gait_tau_ff ? share : (c->gg.steps == 0 ? 1.0 : w);
-  c->support_w[sw] = 1 - c->support_w[st];
+  t->support_w[st] = c->p.use_gait_tau_ff ? share : (c->gg.steps == 0 ? 1.0 : w);
+  t->support_w[sw] = 1 - t->support_w[st];
   t->pitch_ref = pitch;
   t->gain_scale[st] = 1;
   t->gain_scale[sw] = c->p.kp_swing_scale;

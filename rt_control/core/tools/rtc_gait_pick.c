@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "rtc/rtc.h"
+#include "rtc_gaitlib.h"
 
 static int parse(const char *s, double lo, double hi, double *out) {
   char *end = NULL;
@@ -35,7 +36,7 @@ int main(int argc, char **argv) {
     return 2;
   }
   rtc_gait_pick pick;
-  const int status = rtc_gait_select(rtc_gait_at(0), rtc_gaitlib_count(), v, slope, &pick);
+  const int status = rtc_gait_select(rtc_gaitlib_default()->gaits, rtc_gaitlib_default()->count, v, slope, &pick);
   printf("{\"status\": %d, \"n\": %d, \"names\": [", status, pick.n);
   for (int k = 0; k < pick.n; ++k)
     printf("%s\"%s\"", k ? ", " : "", rtc_gait_provenance_at(pick.idx[k])->name);

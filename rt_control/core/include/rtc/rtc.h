@@ -8,7 +8,7 @@
 #include "rtc/faults.h"
 #include "rtc/kin.h"
 #include "rtc/slope.h"
-#include "rtc_gaitlib.h"
+#include "rtc_gaitlib_types.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -27,7 +27,8 @@ typedef struct {
 
 /* One sensor packet (robot_state_t) plus the velocity input. */
 typedef struct {
-  int64_t t_us;                 /* time the sample was taken, us */
+  int64_t t_us;                 /* when the sample was taken (or arrived), on the clock of
+                                 * rtc_step's now_us, us: the staleness reference */
   double q[RTC_NJ];             /* rad */
   double qd[RTC_NJ];            /* rad/s */
   double tau[RTC_NJ];           /* measured actuator torque, N m */
@@ -39,11 +40,14 @@ typedef struct {
   double v_world[3];            /* torso linear velocity, world, m/s (estimator input) */
 } rtc_sensors;
 
-/* Joint command, MIT style: tau = tau_ff + kp (q_des - q) + kd (qd_des - qd). While
- * controlling, kp = kd = 0 and tau_ff is the full torque; in damping, tau_ff = 0 and kd is
- * the damping gain, so the drive damps even if the controller stops. */
+/* Joint command, MIT style: tau = tau_ff + kp (q_des - q) + kd (qd_des - qd). tau_ff is
+ * the motor command's feed-forward term (cosmos_joint_cmd_t.tau_ff), not the gait's torque
+ * (rtc_gait_sample.tau): while controlling, kp = kd = 0 and tau_ff is the whole clamped
+ * torque (joint PD, posture, gravity and the gait's share); in damping, tau_ff = 0 and kd
+ * is the damping gain, so the drive damps even if the controller stops. */
 typedef struct {
-  double tau_ff[RTC_NJ], q_des[RTC_NJ], qd_des[RTC_NJ], kp[RTC_NJ], kd[RTC_NJ];
+  double tau_ff[RTC_NJ];  /* total torque sent to the motor, N m */
+  double q_des[RTC_NJ], qd_des[RTC_NJ], kp[RTC_NJ], kd[RTC_NJ];
   int mode;        /* RTC_MODE_* actually running */
   uint32_t faults; /* latched RTC_FAULT_* bits */
   int stance;      /* RTC_LEFT / RTC_RIGHT */
@@ -132,15 +136,34 @@ typedef struct {
   double body_x, body_z, body_pitch, swing_x, swing_z, swing_pitch, com_x, com_z;
   double body_vx, body_vz, swing_vx, swing_vz; /* m/s */
   double step_time;
-  double tau[RTC_NJ];
+  double tau[RTC_NJ]; /* the gait's joint torque (the optimiser's), LEFT stance, N m */
   double slope_tan; /* the ground the positions are on: z rises slope_tan per m of x (the
                        weighted tan(slope) of the gaits mixed); the shear adds the rest */
 } rtc_gait_sample;
 
 
+/* One tick's measurements: rtc_measure's output, which the blocks after it read in the
+ * same tick. Rewritten by every measured tick; the blocks never write it. */
 typedef struct {
+  rtc_tree_state tree;    /* FK in the heading frame, measured attitude and joints */
+  double rpy[3], rpy_rate[3]; /* torso roll, pitch, yaw (ZYX) and their rates */
+  double tilt;            /* angle of the torso z axis from vertical, rad */
+  double v_now[3];        /* measured velocity, heading frame, m/s */
+  double fz[2];           /* ankle normal load [left, right], N */
+  double foot[2][3];      /* sole positions relative to the torso origin, heading frame */
+  double com[3];          /* CoM relative to the torso origin, heading frame */
+  int contact[2];         /* touchdown detector [left, right] */
+} rtc_measurement;
+
+typedef struct {
+  /* Model: set by rtc_init, constant afterwards. */
+  const rtc_robot_params *robot; /* the robot (kinematic tree, limits, mass) */
+  const rtc_gaitlib *lib;        /* the gaits the lookup mixes */
   rtc_params p;
   rtc_leg_geom leg;
+  double com_stand_x;     /* CoM x relative to the torso at the upright stand pose, m */
+
+  /* State carried from tick to tick. */
   rtc_gait_generation gg;
   int mode;
   uint32_t faults;
@@ -152,21 +175,13 @@ typedef struct {
   double v_cmd;           /* slew-limited speed command, m/s */
   double y_est;           /* lateral position integrated from v, m */
   double yaw_ref;         /* heading held while walking, rad */
-  double start_off[2][3]; /* per leg: measured - nominal foot position at step start, m */
-  double support_w[2];    /* weight carried by each leg, 0..1 */
-  rtc_tree_state tree;    /* scratch: FK in the heading frame */
-  double rpy[3], rpy_rate[3]; /* torso roll, pitch, yaw (ZYX) and their rates */
-  double tilt;            /* angle of the torso z axis from vertical, rad */
-  double v_now[3];        /* measured velocity, heading frame, m/s */
-  double fz[2];           /* ankle normal load [left, right], N */
+  double start_off[2][3]; /* per leg: measured - nominal foot position at the start of the
+                             current step (faded out over blend_time), m */
+  int start_pending;      /* a step started (weight shift, stance switch) whose start_off
+                             the walking targets have not taken yet */
   double shift_t;         /* s into the weight shift before walking */
   double since_switch;    /* s since the last stance switch */
   int stop_requested;     /* walking: stand at the next touchdown */
-  double com_stand_x;     /* CoM x relative to the torso at the upright stand pose, m */
-  int capture;            /* capture touchdown offsets on the next walk tick */
-  double foot[2][3];      /* sole positions relative to the torso origin, heading frame */
-  double com[3];          /* CoM relative to the torso origin, heading frame */
-  int contact[2];
   rtc_slope slope;         /* measured ground slope (slope.c) */
   double gait_trust;       /* walking: 1 plays the gait's height, pitch, sole pitch and
                               torque; 0 holds the feedback's targets (after a push) */
@@ -175,10 +190,16 @@ typedef struct {
                                   range (q_target_margin) */
   int64_t gait_slope_rejected; /* walking ticks uphill while the library's uphill gait
                                   family was unusable (level gaits sheared instead) */
+
+  /* Per tick. */
+  rtc_measurement meas;   /* this tick's rtc_measure output */
 } rtc_controller;
 
-/* Returns 0, or -1 if p is NULL or invalid. */
-int rtc_init(rtc_controller *c, const rtc_params *p);
+/* robot and lib are kept as pointers and must outlive c (rtc_robot() and
+ * rtc_gaitlib_default() give the compiled-in ones). Returns 0, or -1 if an argument is
+ * NULL, p is invalid or lib has no gait. */
+int rtc_init(rtc_controller *c, const rtc_robot_params *robot, const rtc_gaitlib *lib,
+             const rtc_params *p);
 /* Back to idle; latched faults are kept (only a RESET request clears them). */
 void rtc_reset(rtc_controller *c);
 /* One control tick. now_us is the controller's clock for the staleness check. */
@@ -193,25 +214,39 @@ void rtc_step(rtc_controller *c, const rtc_request *req, const rtc_sensors *s, i
  * fastest speed. An uphill family with speeds out of order, a bad step time or a slope
  * beyond RTC_SLOPE_MAX is not used (RTC_GAIT_SLOPE_REJECTED). Returns RTC_GAIT_SLOPE_*. */
 int rtc_gait_select(const rtc_gait *lib, int n, double v, double slope, rtc_gait_pick *pick);
-/* The gaits of pick (from the compiled-in library) at phase s (0..1), linear between
- * phase samples, mixed by pick's weights. */
-void rtc_gait_sample_pick(const rtc_gait_pick *pick, double s, rtc_gait_sample *out);
+/* The gaits of pick (indices into lib) at phase s (0..1), linear between phase samples,
+ * mixed by pick's weights. */
+void rtc_gait_sample_pick(const rtc_gaitlib *lib, const rtc_gait_pick *pick, double s,
+                          rtc_gait_sample *out);
 /* Gait library lookup at speed v (m/s), ground slope (rad) and phase s (0..1): the
  * selection above, then rtc_gait_sample_pick. Returns rtc_gait_select's status. */
-int rtc_gait_lookup(double v, double slope, double s, rtc_gait_sample *out);
-void rtc_gait_generation_init(rtc_gait_generation *g);
+int rtc_gait_lookup(const rtc_gaitlib *lib, double v, double slope, double s,
+                    rtc_gait_sample *out);
+void rtc_gait_generation_init(rtc_gait_generation *g, const rtc_gaitlib *lib);
 /* Selects the gaits for (v_lookup, slope) into g->pick, advances the phase; switches
  * stance at touchdown of the swing foot (after min_phase) or when the phase reaches 1.
  * Returns 1 on a switch. */
-int rtc_gait_generation_step(rtc_gait_generation *g, const rtc_params *p, double v_lookup, double slope,
-                     int swing_contact);
+int rtc_gait_generation_step(rtc_gait_generation *g, const rtc_gaitlib *lib, const rtc_params *p,
+                             double v_lookup, double slope, int swing_contact);
+
+/* How rtc_leg_targets relates the foot target to the torso. */
+typedef enum {
+  /* The torso assumed upright and the sole parallel to the ground against it: the leg's PD
+   * then holds the torso upright (standing). */
+  RTC_LEG_TORSO_UPRIGHT = 0,
+  /* The foot placed in the heading frame with the measured attitude, the sole parallel to
+   * the ground in the world (a swing leg). */
+  RTC_LEG_WORLD_PLACED = 1,
+  /* The torso assumed upright as in RTC_LEG_TORSO_UPRIGHT, the sole pitch set in the
+   * world by k_sole_level: only the ankle turns with the measured torso pitch. */
+  RTC_LEG_TORSO_UPRIGHT_SOLE_LEVEL = 2
+} rtc_leg_frame;
 
 /* Inverse Kinematics block: joint targets putting leg's sole at p (heading frame,
- * relative to the torso origin, m) with velocity v (m/s). world_placed = 1 places the
- * foot in the heading frame given the measured attitude (swing leg); 0 assumes the torso
- * upright, which makes the stance leg's PD hold the torso upright (stance legs). */
+ * relative to the torso origin, m) with velocity v (m/s), clamped q_target_margin inside
+ * the joint range. */
 void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const double v[3],
-                     int world_placed, double q[5], double qd[5]);
+                     rtc_leg_frame frame, double q[5], double qd[5]);
 
 #ifdef __cplusplus
 }
