@@ -143,7 +143,8 @@ typedef struct {
 
 
 /* One tick's measurements: rtc_measure's output, which the blocks after it read in the
- * same tick. Rewritten by every measured tick; the blocks never write it. */
+ * same tick. Rewritten by every measured tick; the blocks never write it (rtc_init
+ * uses its tree as scratch). */
 typedef struct {
   rtc_tree_state tree;    /* FK in the heading frame, measured attitude and joints */
   double rpy[3], rpy_rate[3]; /* torso roll, pitch, yaw (ZYX) and their rates */
