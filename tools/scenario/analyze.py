@@ -45,6 +45,14 @@ DEFINITIONS = {
     "baseline_velocity_rmse_mps": "the same for telemetry v_baseline (stance-leg kinematic "
                                   "velocity, low-passed, computed in the same run; all zero "
                                   "unless the controller runs its estimator)",
+    "step_table": "per complete walking step: start and end (stance switches), mean CoM x "
+                  "velocity, the reference at the step's mid time and its rate there (m/s^2, "
+                  "central difference over 0.1 s), on_plateau (wholly inside a flat non-zero "
+                  f"segment, starting >= {PLATEAU_SETTLE_S} s into it), the range (max - min) of "
+                  "CoM height above the ground, toe_cross_phase = (first time the CoM x passes "
+                  "the stance sole's toe, stance sole in contact - start) / step time, null if "
+                  "it does not pass in the step, and the mean distance of the CoP behind the "
+                  "stance toe (stance sole in contact)",
     "controller_tick_p99_us": "99th percentile of telemetry compute_ns (wall clock)",
     "slope_fit_residual_m": "RMS residual of a straight-line fit of CoM z against time, from "
                             f"{SLOPE_SETTLE_S} s after the speed plateau starts to the end",
@@ -206,33 +214,45 @@ def analyze(s, a, tel):
     if s["slope_deg"] != 0:
         _slope_fit(s, a, out)
     out["regimes"] = _regimes(s, a, walking)
+    out["step_table"] = step_table(s, a, steps)
     return out
+
+
+def _stance_rel(a):
+    """Per ground-truth sample: the stance sole (the foot the controller calls stance) in
+    contact, and the CoP, CoG and torso x relative to that sole's centre."""
+    t = a["t"]
+    stance = np.interp(t, a["tel_t"], a["tel_stance"]).round().astype(int)
+    idx = np.arange(len(t))
+    fx = a["foot_pos"][idx, stance, 0]
+    return {"in_contact": a["foot_contact"][idx, stance] > 0, "cop": a["cop"][:, 0] - fx,
+            "cog": a["com_pos"][:, 0] - fx, "body": a["base_pos"][:, 0] - fx}
 
 
 def _regimes(s, a, walking):
     """Per speed regime of the reference (walking samples only): where the CoP and CoG sit
     relative to the stance sole (the foot in contact the controller calls stance).
-    slow: reference < 0.3 m/s (in place and the start of the ramp, as the paper's [0, 4] s); accelerating: reference rising; fast:
-    reference >= 0.9 m/s. front_edge: CoP within 15 % of the half-length from the toe."""
+    slow: reference < 0.3 m/s (in place and the start of the ramp, as the paper's [0, 4] s);
+    accelerating: reference rising; accelerating_to_0.3: rising and < 0.3 m/s (Fig. 9's
+    "accelerating from 0 to 0.3 m/s"); fast: reference >= 0.9 m/s; in_place: reference 0 and
+    not rising; walking: reference > 0. front_edge: CoP within 15 % of the half-length from
+    the toe."""
     t = a["t"]
     if not len(a["tel_t"]):
         return {}
     prof = s["velocity_profile"]
     ref = np.array([scen.velocity_at(prof, x) for x in t])
     dref = np.array([scen.velocity_at(prof, x + 0.05) for x in t]) - ref
-    stance = np.interp(t, a["tel_t"], a["tel_stance"]).round().astype(int)
-    idx = np.arange(len(t))
-    fx = a["foot_pos"][idx, stance, 0]
-    in_contact = a["foot_contact"][idx, stance] > 0
-    cop_rel = a["cop"][:, 0] - fx
-    cog_rel = a["com_pos"][:, 0] - fx
+    rel = _stance_rel(a)
+    cop_rel, cog_rel = rel["cop"], rel["cog"]
     body_minus_cog = a["base_pos"][:, 0] - a["com_pos"][:, 0]
     L = SOLE_HALF_LEN_M
-    regimes = {"slow": ref < 0.3, "accelerating": dref > 1e-9, "fast": ref >= 0.9,
-               "in_place": (ref == 0) & (dref == 0)}
+    regimes = {"slow": ref < 0.3, "accelerating": dref > 1e-9,
+               "accelerating_to_0.3": (dref > 1e-9) & (ref < 0.3), "fast": ref >= 0.9,
+               "in_place": (ref == 0) & (dref == 0), "walking": ref > 0}
     out = {}
     for name, sel in regimes.items():
-        sel = sel & walking & in_contact
+        sel = sel & walking & rel["in_contact"]
         n = int(np.count_nonzero(sel))
         if n == 0:
             out[name] = {"samples": 0}
@@ -244,8 +264,46 @@ def _regimes(s, a, walking):
             "cop_mean_from_toe_m": float(np.mean(L - cop_rel[sel])),
             "cog_ahead_of_toe_fraction": float(np.mean(cog_rel[sel] > L)),
             "body_minus_cog_x_mean_m": float(np.mean(body_minus_cog[sel])),
+            "body_minus_stance_sole_x_mean_m": float(np.mean(rel["body"][sel])),
         }
     return out
+
+
+STEP_TABLE_COLUMNS = ("t_start_s", "t_end_s", "v_mean_mps", "ref_mid_mps", "ref_rate_mps2",
+                      "on_plateau", "cog_z_range_m", "toe_cross_phase", "cop_from_toe_mean_m")
+
+
+def step_table(s, a, steps):
+    """One row per complete walking step (columns STEP_TABLE_COLUMNS, defined in
+    DEFINITIONS["step_table"]): what the paper's per-step trends are read from."""
+    t = a["t"]
+    prof = s["velocity_profile"]
+    segs = _flat_segments(prof, s["duration_s"])
+    rel = _stance_rel(a) if len(a["tel_t"]) else None
+    h = a["com_pos"][:, 2] - a["ground_com"]
+    vx = a["com_vel"][:, 0]
+    L = SOLE_HALF_LEN_M
+    rows = []
+    for t0, t1 in steps:
+        sel = (t >= t0) & (t < t1)
+        if not np.any(sel) or rel is None:
+            continue
+        tm = 0.5 * (t0 + t1)
+        rate = (scen.velocity_at(prof, tm + 0.05) - scen.velocity_at(prof, tm - 0.05)) / 0.1
+        con = sel & rel["in_contact"]
+        ahead = np.nonzero(con & (rel["cog"] > L))[0]
+        phase = float((t[ahead[0]] - t0) / (t1 - t0)) if len(ahead) else None
+        cop = float(np.mean(L - rel["cop"][con])) if np.any(con) else None
+        rows.append([round(float(t0), 4), round(float(t1), 4), float(np.mean(vx[sel])),
+                     float(scen.velocity_at(prof, tm)), round(float(rate), 6),
+                     _on_plateau(t0, t1, segs), float(np.ptp(h[sel])), phase, cop])
+    return {"columns": list(STEP_TABLE_COLUMNS), "rows": rows}
+
+
+def _on_plateau(t0, t1, segs):
+    """The step lies wholly inside a flat non-zero segment and starts >= PLATEAU_SETTLE_S
+    into it (the steps the plateau speed error is taken over)."""
+    return any(t0 >= ts + PLATEAU_SETTLE_S and t1 <= te for ts, te, _v in segs)
 
 
 def _speed_metrics(s, a, steps, out):

@@ -32,6 +32,8 @@ DEFINITIONS = {
     "opt_vs_sim.rms_sim_minus_*": "RMS over the window of simulation minus the other gait, each "
                                   f"step resampled on {NPH} phase points (the optimiser's step 0, "
                                   "its free-start transient, is left out)",
+    "opt_vs_sim.optimiser.mean_sim_minus_optimiser_cog_vx_per_step": "per window step 1..3: "
+        "mean over the step's phase points of simulated minus optimised CoG x velocity",
     "opt_vs_sim.energy": "total mechanical energy KE + PE (sim: MuJoCo's, PE relative to z = 0; "
                          "optimiser: its node energy); *_step_change_j = E at the next step's "
                          "start - E at this step's start (includes the impact)",
@@ -297,6 +299,8 @@ def _add_optimiser(s, top, v, sim_sh, block, series):
     ob_blk["mean_sim_minus_optimiser"] = {
         k: float(np.mean(np.concatenate(sim_sh[k][1:n])) - np.mean(np.concatenate(osh[k][1:n])))
         for k in ("cog_vx", "cog_z", "knee_qd", "knee_tau")}
+    ob_blk["mean_sim_minus_optimiser_cog_vx_per_step"] = [
+        float(np.mean(sim_sh["cog_vx"][k]) - np.mean(osh["cog_vx"][k])) for k in range(1, n)]
     block["optimiser"] = ob_blk
     series["opt"] = o
     series["opt_bounds"] = ob
