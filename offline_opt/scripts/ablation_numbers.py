@@ -13,19 +13,15 @@ import os
 import sys
 
 
-def main(argv):
-    if len(argv) >= 2 and argv[1] in ("-h", "--help"):
-        print(__doc__)
-        return 0
-    if len(argv) != 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    d = argv[1]
-    rep = json.load(open(os.path.join(d, "report.json")))
-    print("| gait | converged | dE per step (J) | spread steps 1-3 (J) | stride diff q, 1->3 (rad, m) | stride diff qd, 1->3 | E at step starts (J) | trend (J/step) |")
-    print("|---|---|---|---|---|---|---|---|")
+def numbers(d):
+    """One dict per gait of ABLDIR's report (the table's columns); raises OSError/ValueError
+    /KeyError on an unreadable directory."""
+    with open(os.path.join(d, "report.json")) as f:
+        rep = json.load(f)
+    out = []
     for g in rep["gaits"]:
-        tr = json.load(open(os.path.join(d, g["name"] + ".json")))
+        with open(os.path.join(d, g["name"] + ".json")) as f:
+            tr = json.load(f)
         starts = {}
         for n in tr["nodes"]:
             starts.setdefault(n["step"], n)
@@ -35,11 +31,29 @@ def main(argv):
         dv = max((max(abs(a - b) for a, b in zip(st[s + 2]["qd"], st[s]["qd"]))
                   for s in range(1, len(st) - 2)), default=float("nan"))
         e = [n["energy"] for n in st]
-        trend = (e[-1] - e[0]) / (len(e) - 1) if len(e) > 1 else float("nan")
         de = g["energy_change_per_step_j"]
+        out.append({"name": g["name"], "converged": g["converged"], "de": de,
+                    "stability_criterion": g.get("stability_criterion"), "periodicity": g.get("periodicity"),
+                    "spread_j": max(de[1:]) - min(de[1:]), "stride_dq": dq, "stride_dqd": dv,
+                    "e_starts": e,
+                    "trend_j_per_step": (e[-1] - e[0]) / (len(e) - 1) if len(e) > 1 else float("nan")})
+    return out
+
+
+def main(argv):
+    if len(argv) >= 2 and argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return 0
+    if len(argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    print("| gait | converged | dE per step (J) | spread steps 1-3 (J) | stride diff q, 1->3 (rad, m) | stride diff qd, 1->3 | E at step starts (J) | trend (J/step) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in numbers(argv[1]):
         print("| %s | %s | %s | %.3f | %.4f | %.4f | %s | %+.3f |" % (
-            g["name"], g["converged"], ", ".join("%.2f" % v for v in de),
-            max(de[1:]) - min(de[1:]), dq, dv, ", ".join("%.2f" % v for v in e), trend))
+            r["name"], r["converged"], ", ".join("%.2f" % v for v in r["de"]), r["spread_j"],
+            r["stride_dq"], r["stride_dqd"], ", ".join("%.2f" % v for v in r["e_starts"]),
+            r["trend_j_per_step"]))
     return 0
 
 

@@ -31,6 +31,8 @@ scenario_check(level_walk_full pass level_walk.json 7856 300)
 scenario_check(slope_walk_full pass slope_walk.json 7857 300)
 
 add_test(NAME scenario.analysis_definitions COMMAND ${_py} ${_t}/test_analyze.py ${COSMOS_SOURCE_DIR}/tools/scenario)
+# docs/results.md's row logic (results_md.py, opt_claims.py) and the per-step table.
+add_test(NAME scenario.results_rows COMMAND ${_py} ${_t}/test_results_md.py ${COSMOS_SOURCE_DIR}/tools/scenario)
 add_test(NAME scenario.lcmlog_truncated COMMAND ${_py} ${_t}/test_lcmlog.py
          ${COSMOS_SOURCE_DIR}/tools/scenario ${CMAKE_BINARY_DIR})
 add_test(NAME scenario.slope_fit COMMAND ${_py} ${_t}/test_slope_fit.py ${COSMOS_SOURCE_DIR}/tools/scenario)

@@ -1,15 +1,24 @@
 #!/usr/bin/python3
 """Writes docs/results.md from the latest scenario runs' summary.json files.
 
-usage: tools/scenario/results_md.py --level DIR --slope DIR [--extra NAME=DIR ...] --out FILE
-One row per claim of the paper's Sec. 5.2-5.3 and conclusion, with the value measured here
-and whether this robot reproduces it. Nothing is typed in by hand: every value comes from
-a summary.json; a missing value says "not measured".
+usage: tools/scenario/results_md.py --level DIR --slope DIR [--extra NAME=DIR ...]
+         [--library DIR] [--ablations DIR] --out FILE
+One row per claim of the paper's Sec. 5.1-5.3 and conclusion, with the value measured here
+and whether this robot reproduces it. Nothing is typed in by hand: the simulation rows come
+from the runs' summary.json, the Sec. 5.1 rows from the optimiser's stored library
+(--library, default offline_opt/results/library) and from the Fig. 6 ablation solves
+(--ablations: offline_opt's output of configs/ablations.json, e.g. paper_figures.sh's
+OUT/ablations); a missing value says "not measured".
 """
 import argparse
 import json
 import os
 import sys
+
+TOP = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+sys.path.insert(0, os.path.join(TOP, "offline_opt", "scripts"))
+import ablation_numbers  # noqa: E402
+import opt_claims  # noqa: E402
 
 
 def load(d):
@@ -66,6 +75,7 @@ def rows(lv, sl, ovs):
     r.append(("5.2.1, Fig. 8: CoG height stays within (-0.03, 0.02) m of nominal",
               f"range {f3(zr, ' m')} (walking part, up to a fall)",
               verdict(None if zr is None else (zr[0] > -0.03 and zr[1] < 0.02 and not fell))))
+    r += cog_z_trend_row(lv)
     slow = g(lv, "regimes", "slow", "cop_in_stance_foot_fraction")
     r.append(("5.2.1, Fig. 9: below 0.3 m/s the CoP stays inside the foot (here: >= 90 % of samples)",
               f"CoP inside the stance sole in {f3(slow)} of slow-walking samples",
@@ -75,14 +85,9 @@ def rows(lv, sl, ovs):
               f"CoP in the front 15 % of the half-sole in {f3(front)} of >= 0.9 m/s samples"
               + ("" if fast_ok else " (this robot never reached 1 m/s)"),
               verdict(None if front is None else (front >= 0.5 and fast_ok))))
-    acc = g(lv, "regimes", "accelerating", "cog_ahead_of_toe_fraction")
-    r.append(("5.2.1, Fig. 9: the CoG runs ahead of the stance toe when accelerating (here: > 10 % of samples)",
-              f"CoG ahead of the stance toe in {f3(acc)} of accelerating samples",
-              verdict(None if acc is None else acc > 0.1)))
-    inpl = g(lv, "regimes", "in_place", "body_minus_cog_x_mean_m")
-    r.append(("5.2.1, Fig. 10: walking in place, the body position stays behind the CoG",
-              f"mean torso x - CoG x in place {f3(inpl, ' m')}",
-              verdict(None if inpl is None else inpl < 0)))
+    r += fig9_accel_row(lv)
+    r += toe_accel_row(lv)
+    r += fig10_rows(lv)
     sfell = g(sl, "fell")
     spe = g(sl, "plateau_speed_error_mps")
     r.append(("5.2.2, Fig. 11: 5 deg slope at 0.2 m/s, tracked, no fall",
@@ -93,15 +98,263 @@ def rows(lv, sl, ovs):
               f"fit rate {f3(g(sl, 'slope_fit_rate_mps'), ' m/s')} (expected "
               f"{f3(g(sl, 'slope_expected_rate_mps'), ' m/s')}), RMS residual {f3(res, ' m')}",
               verdict(None if res is None else (res < 0.01 and not sfell))))
-    sl_walked = (g(sl, "steps") or 0) >= 4
-    d_sl = g(sl, "regimes", "slow", "cop_mean_from_toe_m") if sl_walked else None
-    d_lv = g(lv, "regimes", "slow", "cop_mean_from_toe_m")
-    r.append(("5.2.2, Fig. 12: on the slope the CoP sits nearer the foot's front edge than on level ground",
-              f"mean CoP distance from the toe: slope {f3(d_sl, ' m')}, level slow walking {f3(d_lv, ' m')}"
-              + ("" if sl_walked else f" (the slope run took {f3(g(sl, 'steps'))} steps: no comparison)"),
-              verdict(None if d_sl is None or d_lv is None else d_sl < d_lv)))
+    r += fig12_rows(lv, sl)
     r += ovs_rows(ovs)
     return r
+
+
+# Where the CoP, CoG or body sit along x: differences smaller than a tenth of the half-sole
+# (4.25 mm) are not visible at the scale Figs. 9-12 are drawn at (the 85 mm sole), and the
+# per-step means scatter by about that much from step to step in steady walking.
+POS_MARGIN_M = 0.1 * 0.0425
+# Trends over steps: the effect must exceed two standard errors of its estimate.
+N_SE = 2.0
+ACCEL_FROM_MPS = 0.4   # Case 1's ramp above this is the paper's [5, 8] s, below it [3, 5] s
+
+
+def step_rows(summ):
+    """summary.json's step_table as a list of dicts (empty if absent)."""
+    t = g(summ, "step_table") or {}
+    cols = t.get("columns") or []
+    return [dict(zip(cols, row)) for row in t.get("rows") or []]
+
+
+def _phase(st):
+    """Toe-crossing phase of a step; a step whose CoG never passes the stance toe counts as
+    1 (it passes, if at all, no earlier than the switch), so "later" is never overstated."""
+    p = st["toe_cross_phase"]
+    return 1.0 if p is None else p
+
+
+def _sig(d, sign):
+    """d (mean_diff / fit_slope output) shows an effect of the given sign beyond N_SE SE."""
+    if d is None:
+        return None
+    v = d["diff"] if "diff" in d else d["slope"]
+    return sign * v > N_SE * d["se"]
+
+
+def cog_z_trend_row(lv):
+    st = step_rows(lv)
+    fit = opt_claims.fit_slope([x["v_mean_mps"] for x in st], [x["cog_z_range_m"] for x in st])
+    ip = [x["cog_z_range_m"] for x in st if x["ref_mid_mps"] == 0]
+    top = [x["cog_z_range_m"] for x in st if x["on_plateau"]]
+    m = lambda v: sum(v) / len(v) if v else None  # noqa: E731
+    meas = ("not measured (no step table)" if fit is None else
+            f"per-step CoG z range (max - min) against step-averaged CoG vx over {fit['n']} steps: "
+            f"slope {fit['slope'] * 1000:+.1f} +- {fit['se'] * 1000:.1f} mm per m/s (r {fit['r']:.2f}); "
+            f"mean range {f3(m(ip), ' m')} in place, {f3(m(top), ' m')} on the top-speed plateau")
+    return [("5.2.1, Fig. 8: the CoG z variation grows with the walking speed (here: slope of the "
+             f"per-step z range against speed > {N_SE:g} standard errors)", meas, verdict(_sig(fit, +1)))]
+
+
+def fig9_accel_row(lv):
+    acc = g(lv, "regimes", "accelerating_to_0.3", "cog_ahead_of_toe_fraction")
+    ramp = g(lv, "regimes", "accelerating", "cog_ahead_of_toe_fraction")
+    inpl = g(lv, "regimes", "in_place", "cog_ahead_of_toe_fraction")
+    cross = [x["ref_mid_mps"] for x in step_rows(lv)
+             if x["ref_rate_mps2"] > 0 and x["toe_cross_phase"] is not None]
+    ok = None if acc is None else acc > 0.1
+    meas = (f"CoG ahead of the stance toe in {f3(acc)} of the samples accelerating from 0 to 0.3 m/s "
+            f"({f3(g(lv, 'regimes', 'accelerating_to_0.3', 'samples'))} samples; in place {f3(inpl)}, "
+            f"the whole 0 -> 1 m/s ramp {f3(ramp)})")
+    if ok is False:
+        meas += ("; the first step of the ramp whose CoG passes the stance toe has a reference of "
+                 f"{f3(min(cross), ' m/s') if cross else 'none'}")
+    return [("5.2.1, Fig. 9: the CoG is slightly ahead of the stance toe when accelerating from 0 to "
+             "0.3 m/s (here: > 10 % of those samples)", meas, verdict(ok))]
+
+
+def fig10_rows(lv):
+    reg = lambda k, f: g(lv, "regimes", k, f)  # noqa: E731
+    bc_ip, bc_w = reg("in_place", "body_minus_cog_x_mean_m"), reg("walking", "body_minus_cog_x_mean_m")
+    bf_ip, bf_f = (reg("in_place", "body_minus_stance_sole_x_mean_m"),
+                   reg("fast", "body_minus_stance_sole_x_mean_m"))
+    mm = f"{POS_MARGIN_M * 1000:.2f} mm"
+    ok1 = None if None in (bc_ip, bc_w) else bc_ip < bc_w - POS_MARGIN_M
+    ok2 = None if None in (bf_ip, bf_f) else (bf_ip < -POS_MARGIN_M and bf_ip < bf_f - POS_MARGIN_M)
+    m1 = f"mean torso x - CoG x: in place {f3(bc_ip, ' m')}, walking (reference > 0) {f3(bc_w, ' m')}"
+    if ok1 is False:
+        m1 += ": the torso sits behind the CoG by about the same amount in every regime"
+    return [("5.2.1, Fig. 10: the body position is behind the CoG when the target velocity is zero "
+             f"(here: in place, torso - CoG x more negative than while walking by > {mm})", m1, verdict(ok1)),
+            ("5.2.1, Fig. 10: stepping in place the body is slightly behind the feet, unlike fast walking "
+             f"(here: torso - stance sole x in place < -{mm} and below its 1 m/s value by > {mm})",
+             f"mean torso x - stance sole x: in place {f3(bf_ip, ' m')}, at >= 0.9 m/s {f3(bf_f, ' m')}",
+             verdict(ok2))]
+
+
+def _slow_level_steps(lv):
+    """Case 1's ramp below ACCEL_FROM_MPS (the paper's [3, 5] s, "about 0.3 m/s")."""
+    return [x for x in step_rows(lv) if x["ref_rate_mps2"] > 0 and 0 < x["ref_mid_mps"] <= ACCEL_FROM_MPS]
+
+
+def fig12_rows(lv, sl):
+    """Fig. 12: Case 2's steady 0.2 m/s plateau against Case 1's slow ramp."""
+    sls = [x for x in step_rows(sl) if x["on_plateau"]]
+    lvs = _slow_level_steps(lv)
+    what = (f"slope plateau ({len(sls)} steps) against Case 1 accelerating below "
+            f"{ACCEL_FROM_MPS} m/s ({len(lvs)} steps)")
+    cop = opt_claims.mean_diff([x["cop_from_toe_mean_m"] for x in sls if x["cop_from_toe_mean_m"] is not None],
+                               [x["cop_from_toe_mean_m"] for x in lvs if x["cop_from_toe_mean_m"] is not None])
+    ok = None if cop is None else -cop["diff"] > max(POS_MARGIN_M, N_SE * cop["se"])
+    m = ("not measured (too few steps)" if cop is None else
+         f"{what}: mean per-step CoP distance behind the stance toe {cop['mean_a']:.4f} m on the slope, "
+         f"{cop['mean_b']:.4f} m level (difference {cop['diff'] * 1000:+.1f} +- {cop['se'] * 1000:.1f} mm)")
+    r = [("5.2.2, Fig. 12: on the slope the CoP sits nearer the foot's front edge than in Case 1's slow walking "
+          f"(here: nearer by more than {POS_MARGIN_M * 1000:.2f} mm and {N_SE:g} standard errors)", m, verdict(ok))]
+    ph = opt_claims.mean_diff([_phase(x) for x in sls], [_phase(x) for x in lvs])
+    okp = _sig(ph, +1)
+    n_sl = sum(x["toe_cross_phase"] is not None for x in sls)
+    n_lv = sum(x["toe_cross_phase"] is not None for x in lvs)
+    m = ("not measured (too few steps)" if ph is None else
+         f"{what}: the CoG passes the stance toe in {n_sl} of {len(sls)} slope steps and {n_lv} of "
+         f"{len(lvs)} level steps; mean crossing phase (1 = does not pass) {ph['mean_a']:.3f} slope, "
+         f"{ph['mean_b']:.3f} level (difference {ph['diff']:+.3f} +- {ph['se']:.3f})")
+    r.append(("5.2.2, Fig. 12: the CoG passes the stance toe later in the step on the slope (steady) than in "
+              f"Case 1's slow accelerating walk (here: later by > {N_SE:g} standard errors)", m, verdict(okp)))
+    return r
+
+
+def toe_accel_row(lv):
+    """Fig. 9: the CoG passes the toe earlier in the step while accelerating (the ramp above
+    ACCEL_FROM_MPS, the paper's [5, 8] s) than at the steady top speed."""
+    st = step_rows(lv)
+    acc = [_phase(x) for x in st if x["ref_rate_mps2"] > 0 and x["ref_mid_mps"] >= ACCEL_FROM_MPS]
+    top = max((x["ref_mid_mps"] for x in st if x["on_plateau"]), default=None)
+    steady = [_phase(x) for x in st if x["on_plateau"] and x["ref_mid_mps"] == top]
+    dec = [_phase(x) for x in st if x["ref_rate_mps2"] < 0 and x["ref_mid_mps"] >= ACCEL_FROM_MPS]
+    d = opt_claims.mean_diff(acc, steady)
+    m = ("not measured (too few steps)" if d is None else
+         f"mean phase of the step at which the CoG passes the stance toe: accelerating "
+         f"{ACCEL_FROM_MPS}-{top} m/s {d['mean_a']:.3f} ({d['n_a']} steps), steady {top} m/s "
+         f"{d['mean_b']:.3f} ({d['n_b']} steps), difference {d['diff']:+.3f} +- {d['se']:.3f}; "
+         f"decelerating over the same speeds {f3(sum(dec) / len(dec) if dec else None)} ({len(dec)} steps)")
+    ok = None if d is None else (d["mean_b"] > 0.5 and _sig(d, -1))
+    return [("5.2.1, Fig. 9: the CoG passes the stance toe after half the stance at 1 m/s, and earlier "
+             f"when accelerating (here: steady phase > 0.5, accelerating earlier by > {N_SE:g} standard errors)",
+             m, verdict(ok))]
+
+
+FIGS_GAIT = "level_1.00"     # the gait of the paper's Figs. 3-6
+PAPER_COG_SPEED, COG_SPEED_TOL = 0.9, 0.05
+ABL_RATIO = 0.1              # "much smaller" in Fig. 6: (a) below a tenth of (b)
+
+
+def load_library(lib_dir):
+    """{name: (report entry, nodes)} of the stored library; {} if unreadable."""
+    try:
+        with open(os.path.join(lib_dir, "report.json")) as f:
+            rep = json.load(f)
+        out = {}
+        for gt in rep["gaits"]:
+            with open(os.path.join(lib_dir, gt["name"] + ".json")) as f:
+                out[gt["name"]] = (gt, json.load(f)["nodes"])
+        return out
+    except (OSError, ValueError, KeyError):
+        return {}
+
+
+def opt_rows(lib, abl):
+    """Sec. 5.1 rows: lib from load_library, abl from ablation_numbers.numbers (or None)."""
+    r = []
+    fg = lib.get(FIGS_GAIT)
+    c = opt_claims.gait_claims(fg[1], fg[0].get("slope_deg", 0.0)) if fg else None
+    allc = {n: opt_claims.gait_claims(nodes, rep.get("slope_deg", 0.0)) for n, (rep, nodes) in lib.items()}
+    held = [opt_claims.claims_hold(x) for x in allc.values()]
+    nlib = f"of the {len(allc)} library gaits"
+    v = c["cog_speed_mps"] if c else None
+    torso = fg[0].get("torso_speed_per_step_mps") if fg else None
+    ok = None if v is None else abs(v - PAPER_COG_SPEED) <= COG_SPEED_TOL
+    m = f"`{FIGS_GAIT}`: CoG x displacement / time over its 4 steps {f3(v, ' m/s')}"
+    if ok is False:
+        m += (f"; the NLP holds the torso's step-averaged speed at the target (report: "
+              f"{', '.join(f'{x:.3f}' for x in torso or [])} m/s per step), and the CoG moves with it")
+    r.append(("5.1, Fig. 4: the 1 m/s gait's CoG speed is slightly below the target, about 0.9 m/s "
+              f"(here: within {COG_SPEED_TOL} m/s of {PAPER_COG_SPEED})", m, verdict(ok)))
+    zf = f"{opt_claims.ZERO_SPEED_FRAC * 100:g} % of the step's peak swing-sole speed"
+    if c:
+        m = (f"`{FIGS_GAIT}`: stance sole drift {c['stance_drift_max_m'] * 1000:.3f} mm, speed at most "
+             f"{c['stance_speed_ratio_max'] * 100:.2f} % of the swing peak; holds in "
+             f"{sum(h[0] for h in held)} {nlib}")
+        r.append(("5.1, Fig. 3: the stance foot is fixed (here: its sole moves < "
+                  f"{opt_claims.STANCE_DRIFT_M * 1000:g} mm and its speed stays < {zf}, every step)",
+                  m, verdict(opt_claims.claims_hold(c)[0])))
+        m = (f"`{FIGS_GAIT}`: swing-sole speed along the ground at lift-off / touchdown at most "
+             f"{c['swing_end_ratio_max'] * 100:.2f} % of the peak in steps 1-3, landing normal speed at most "
+             f"{c['landing_vn_max_mps']:+.3f} m/s; holds in {sum(h[1] for h in held)} {nlib}. Step 0 "
+             f"(free initial state) lifts off at {c['step0_swing_start_mps']:.2f} m/s")
+        r.append(("5.1, Fig. 3: the swing foot's speed rises from zero and returns to zero at touchdown, "
+                  f"not moving up at landing (here: < {zf} at both ends in steps >= 1, normal speed <= 0)",
+                  m, verdict(opt_claims.claims_hold(c)[1])))
+        ok = opt_claims.claims_hold(c)[2]
+        m = (f"`{FIGS_GAIT}`, steps 1-3: RMS ankle torque swinging {c['swing_ankle_rms_nm']:.2f} N m, "
+             f"in stance {c['stance_ankle_rms_nm']:.2f} N m (ratio {c['ankle_swing_ratio']:.2f}); "
+             f"holds in {sum(h[2] for h in held)} {nlib}")
+        if not ok:
+            m += (f". Without the first and last two nodes of the swing the RMS is "
+                  f"{c['swing_ankle_mid_rms_nm']:.2f} N m: the swing ankle works at lift-off and touchdown")
+        r.append(("5.1, Fig. 5: the ankle is barely actuated while its leg swings (here: swing-ankle RMS "
+                  f"torque < {opt_claims.ANKLE_SWING_RATIO_MAX:g} x the stance ankle's)", m, verdict(ok)))
+    else:
+        for claim in ("5.1, Fig. 3: the stance foot is fixed",
+                      "5.1, Fig. 3: the swing foot's speed is zero at both ends",
+                      "5.1, Fig. 5: the ankle is barely actuated while its leg swings"):
+            r.append((claim, f"not measured (no `{FIGS_GAIT}` in the library)", verdict(None)))
+    r += ablation_rows(abl)
+    return r
+
+
+def ablation_rows(abl):
+    """Fig. 6 rows from ablation_numbers.numbers: (a) the gait with (19), (b) without it or
+    periodicity, (c) without it, with periodicity (as configs/ablations.json solves them)."""
+    by = {}
+    for x in abl or []:
+        by["a" if x["stability_criterion"] else ("c" if x["periodicity"] else "b")] = x
+    a, b, c = by.get("a"), by.get("b"), by.get("c")
+    have = a is not None and b is not None and c is not None
+    conv = have and all(x["converged"] for x in (a, b, c))
+    nm = ("not measured (no ablation solves: `offline_opt/scripts/paper_figures.sh OUT`, then "
+          "`--ablations OUT/ablations`)")
+    if have and not conv:
+        nm = "not measured: an ablation solve did not converge (" + ", ".join(
+            x["name"] for x in (a, b, c) if not x["converged"]) + ")"
+    rr = "(a) criterion + energy objective, (b) speed-MSE without (19), (c) (b) + periodicity"
+    if not conv:
+        return [(f"5.1, Fig. 6: {k}", nm, verdict(None)) for k in (
+            "the criterion keeps the energy change the same every step", "the criterion gives a cyclic gait",
+            "the periodic run's energy creeps up")]
+    ok = a["spread_j"] <= ABL_RATIO * b["spread_j"]
+    r = [(f"5.1, Fig. 6: with (19) the energy change per step is the same in steps 1-3; without it, it varies "
+          f"(here: spread (a) < {ABL_RATIO:g} x spread (b))",
+          f"{rr}: spread (max - min) of the energy change per step over steps 1-3 {a['spread_j']:.3f} / "
+          f"{b['spread_j']:.3f} / {c['spread_j']:.3f} J", verdict(ok))]
+    ok = a["stride_dq"] <= ABL_RATIO * b["stride_dq"] and a["stride_dqd"] <= ABL_RATIO * b["stride_dqd"]
+    m = (f"{rr}: largest |x(step 3 start) - x(step 1 start)| over q but x {a['stride_dq']:.4f} / "
+         f"{b['stride_dq']:.4f} / {c['stride_dq']:.4f}, over qd {a['stride_dqd']:.3f} / {b['stride_dqd']:.3f} / "
+         f"{c['stride_dqd']:.3f}")
+    if not ok:
+        m += ": (19) fixes the energy change per step, not the state, and (a) repeats no better than (b)"
+    r.append(("5.1, Fig. 6: the criterion alone gives a cyclic gait, without a periodicity constraint "
+              f"(here: stride difference (a) < {ABL_RATIO:g} x (b), positions and velocities)", m, verdict(ok)))
+    ok = c["trend_j_per_step"] > abs(a["trend_j_per_step"])
+    m = (f"energy at the step starts, trend (last - first) / 3: (c) {c['trend_j_per_step']:+.3f} J/step "
+         f"({', '.join(f'{x:.2f}' for x in c['e_starts'])} J), (a) {a['trend_j_per_step']:+.3f} J/step")
+    e = c["e_starts"]
+    if not ok and len(e) >= 3 and all(abs(e[k + 2] - e[k]) < 1e-3 for k in range(len(e) - 2)):
+        m += ": (c)'s periodicity constraint repeats the state every two steps, so its energy cannot creep"
+    r.append(("5.1, Fig. 6: the periodic run's energy slowly creeps up from its initial value "
+              "(here: its trend is positive and larger than the criterion gait's |trend|)", m, verdict(ok)))
+    return r
+
+
+def read_ablations(d):
+    if not d:
+        return None
+    try:
+        return ablation_numbers.numbers(d)
+    except (OSError, ValueError, KeyError):
+        return None
 
 
 OVS_VX_RMS, OVS_Z_RMS = 0.1, 0.02  # m/s, m: "follows the optimised gait" here
@@ -135,6 +388,12 @@ def ovs_rows(ovs):
           f"{f3(rms.get('knee_tau'), ' N m')}; the controller plays `{gen}` (RMS sim - that gait: "
           f"CoG vx {f3(hrms.get('cog_vx'), ' m/s')}, knee tau {f3(hrms.get('knee_tau'), ' N m')})",
           verdict(None if vx is None else (vx <= OVS_VX_RMS and z <= OVS_Z_RMS)))]
+    dv = g(o, "optimiser", "mean_sim_minus_optimiser_cog_vx_per_step")
+    mv = g(o, "optimiser", "mean_sim_minus_optimiser", "cog_vx")
+    r.append(("5.3, Fig. 13: the simulation walks slightly faster than the optimisation (here: mean simulated "
+              "minus optimised CoG vx > 0 in every step of the window)",
+              f"{where}: mean sim - optimiser CoG vx {f3(mv, ' m/s')}; per step 1-3 {f3(dv, ' m/s')}",
+              verdict(None if not dv else all(x > 0 for x in dv))))
     per = g(s, "sim_period_steps")
     e = g(o, "period_tests", "energy") or {}
     r.append(("5.3, Fig. 15: the simulated energy has period two (steps)",
@@ -203,6 +462,15 @@ def notes(lv, sl, ovs=(None, None)):
     return n
 
 
+def failed_line(table):
+    bad = sum(v == verdict(False) for _c, _m, v in table)
+    part = sum(v.startswith("**partly") for _c, _m, v in table)
+    if not bad and not part:
+        return "- Every claim in the table above is reproduced."
+    return (f"- {bad} of the {len(table)} claims above are NOT reproduced and {part} partly; each such "
+            "row gives what was measured instead.")
+
+
 FAULTS = {1: "stale sensor", 2: "non-finite", 4: "joint limit", 8: "torque limit", 16: "tilt",
           32: "e-stop", 64: "bad request"}
 
@@ -260,6 +528,9 @@ def main():
     ap.add_argument("--extra", action="append", default=[], help="NAME=DIR of further runs")
     ap.add_argument("--rt", action="append", default=[], help="NAME=DIR of a --realtime run")
     ap.add_argument("--push", action="append", default=[], help="push_sweep.py result JSON")
+    ap.add_argument("--library", default=os.path.join(TOP, "offline_opt", "results", "library"),
+                    help="the optimiser's stored library (Sec. 5.1 rows)")
+    ap.add_argument("--ablations", help="offline_opt output of configs/ablations.json (Fig. 6 rows)")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     lv, sl = load(a.level), load(a.slope)
@@ -275,15 +546,18 @@ def main():
         name, _, d = e.partition("=")
         rt_runs.append((name, d, load(d)))
     ovs = pick_ovs(runs)
-    L = ["# Results: the paper's simulations (Sec. 5.2-5.3) on this robot", "",
-         "GENERATED by `tools/scenario/results_md.py` from the runs' `summary.json` files; do not "
-         "edit. Definitions of every metric are in each `summary.json` under `definitions`.", "",
+    L = ["# Results: the paper's optimisation and simulations (Sec. 5.1-5.3) on this robot", "",
+         "GENERATED by `tools/scenario/results_md.py` from the runs' `summary.json` files, the "
+         "optimiser's stored library and the Fig. 6 ablation solves; do not edit. Definitions of "
+         "every metric are in each `summary.json` under `definitions`, the Sec. 5.1 ones in "
+         "`tools/scenario/opt_claims.py`.", "",
          gait_line(runs), "",
          "| claim (paper section) | measured here | verdict |", "|---|---|---|"]
-    for c, m, v in rows(lv, sl, ovs):
-        L.append(f"| {c} | {m} | {v} |")
-    L += ["", "## Where this robot does not reproduce the paper", ""] + (
-        notes(lv, sl, ovs) or ["- Every claim in the table above is reproduced."])
+    table = opt_rows(load_library(a.library), read_ablations(a.ablations)) + rows(lv, sl, ovs)
+    for c, m, v in table:
+        L.append("| " + " | ".join(x.replace("|", "\\|") for x in (c, m)) + f" | {v} |")
+    L += ["", "## Where this robot does not reproduce the paper", ""] + notes(lv, sl, ovs) + [
+        failed_line(table)]
     if ovs[0]:
         L += ["", f"Fig. 13-15 of run `{ovs[0]}`: `fig13_opt_vs_sim_cog.png`, `fig14_opt_vs_sim_knee.png`, "
               f"`fig15_opt_vs_sim_energy.png` in its output folder (`{dict((n, d) for n, d, _ in runs)[ovs[0]]}`)."]

@@ -152,14 +152,14 @@ def velocity_at(profile, t):
     return profile[-1][1]
 
 
-def module_main(path, what):
+def module_main(path, what, importer="run_scenario.py"):
     """The `python3 MODULE.py` entry of the runner's modules: --help says what the module
     is for and exits 0; anything else exits 2."""
     import os
     import sys
-    usage = ("usage: %s is a module of the scenario runner, not a program: run_scenario.py "
-             "imports it (%s). See /usr/bin/python3 tools/scenario/run_scenario.py --help."
-             % (os.path.basename(path), what))
+    usage = ("usage: %s is a module of the scenario runner, not a program: %s "
+             "imports it (%s). See /usr/bin/python3 tools/scenario/%s --help."
+             % (os.path.basename(path), importer, what, importer))
     if sys.argv[1:] in (["--help"], ["-h"]):
         print(usage)
         return 0
