@@ -3,7 +3,8 @@
 
 usage: run_checks.py CHECK RUNNER BUILD SCENARIO OUTDIR PORT
   pass         the runner exits 0 (all the scenario's pass criteria hold)
-  pass_ovs     pass, and it writes the optimisation-against-simulation block and Fig. 13-15
+  pass_ovs     pass, and it writes the optimisation-against-simulation block and Fig. 13-15,
+               and the simulated energy has period two (period_ok)
   xfail        EXPECTED FAILURE: the runner must exit 1 (criteria fail, run itself fine);
                prints the failed criteria; an unexpected pass fails the test so the mark
                gets removed
@@ -29,6 +30,7 @@ check, runner, build, scen, out, port = sys.argv[1:7]
 port = int(port)
 sys.path.insert(0, os.path.dirname(runner))
 import analyze  # noqa: E402
+import opt_vs_sim  # noqa: E402
 
 
 def run(out_dir, p, video=False, extra=()):
@@ -45,6 +47,22 @@ def summary(d):
         return json.load(f)
 
 
+def period_ok(s):
+    """Fig. 15: the simulated total energy has period two. The energy-waveform test ran over
+    >= 4 plateau steps with non-zero lag-1 differences, the summary's period is the one its
+    lag-2 / lag-1 ratio gives, and that period is 2."""
+    e = (s.get("opt_vs_sim") or {}).get("period_tests", {}).get("energy", {})
+    d1, d2 = e.get("lag1_rms"), e.get("lag2_rms")
+    if (e.get("steps") or 0) < 4 or not d1 or d2 is None:
+        print(f"period: no energy-waveform test over >= 4 steps: {e}")
+        return False
+    ratio = d2 / d1
+    implied = 2 if ratio < opt_vs_sim.PERIOD_RATIO else 1
+    print(f"period: {e['steps']} steps, lag-2 / lag-1 RMS {ratio:.3f} (period two below "
+          f"{opt_vs_sim.PERIOD_RATIO}), summary sim_period_steps {s.get('sim_period_steps')}")
+    return s.get("sim_period_steps") == implied == 2
+
+
 def main():
     if check == "pass":
         return 0 if run(out, port) == 0 else 1
@@ -56,11 +74,10 @@ def main():
         ovs, figs = s["opt_vs_sim"], s["files"]["figures"]
         want = ["fig13_opt_vs_sim_cog.png", "fig14_opt_vs_sim_knee.png", "fig15_opt_vs_sim_energy.png"]
         ok = (ovs.get("status") == "ok" and ovs["optimiser"]["status"] == "ok"
-              and ovs["controller_gait"]["status"] == "ok" and s["sim_period_steps"] in (1, 2)
+              and ovs["controller_gait"]["status"] == "ok"
               and all(f in figs and os.path.getsize(os.path.join(out, f)) > 0 for f in want))
-        print(f"opt_vs_sim: status {ovs.get('status')}, window {ovs.get('window_s')}, "
-              f"sim period {s['sim_period_steps']} step(s), figures {figs}")
-        return 0 if ok else 1
+        print(f"opt_vs_sim: status {ovs.get('status')}, window {ovs.get('window_s')}, figures {figs}")
+        return 0 if ok and period_ok(s) else 1
     if check == "xfail":
         rc = run(out, port, extra=["--no-figures"])
         if rc == 1:

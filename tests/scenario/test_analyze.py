@@ -92,6 +92,24 @@ class PeriodTest(unittest.TestCase):
         self.assertIsNone(opt_vs_sim.period_test(alt[:3])["period_steps"], "too few steps")
         self.assertEqual(opt_vs_sim._scalar_period([0.3, 0.4] * 4)["period_steps"], 2)
 
+    def test_the_period_follows_the_lag_ratio_on_either_side_of_the_threshold(self):
+        # Steps alternate by +-a and each step differs from all others by an independent
+        # offset b: lag 1 sees both, lag 2 only b.
+        ph = np.linspace(0, 1, opt_vs_sim.NPH)
+        for b, want in ((0.2, 2), (0.45, 1)):
+            shapes = [np.sin(2 * np.pi * ph) + (0.5 if k % 2 else -0.5) * ph + b * (k % 3) for k in range(9)]
+            r = opt_vs_sim.period_test(shapes)
+            self.assertEqual(r["period_steps"], 2 if r["lag2_rms"] < opt_vs_sim.PERIOD_RATIO * r["lag1_rms"] else 1)
+            self.assertEqual(r["period_steps"], want, r)
+
+    def test_sim_period_is_the_energy_waveform_test(self):
+        blk = {"period_tests": {"energy": {"period_steps": 2}, "cog_vx": {"period_steps": 1}}}
+        self.assertEqual(opt_vs_sim.sim_period(blk), 2)
+        blk["period_tests"]["energy"]["period_steps"] = 1
+        blk["period_tests"]["cog_vx"]["period_steps"] = 2
+        self.assertEqual(opt_vs_sim.sim_period(blk), 1)
+        self.assertIsNone(opt_vs_sim.sim_period({"status": "no plateau"}))
+
 
 def _gait(name, v, knee_l, knee_r, step_time=0.4):
     n = 51
