@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Re-runs every scenario reported in docs/results.md and regenerates it.
 #   nice -n 10 tools/scenario/reproduce.sh [BUILD_DIR]
-# About 30-40 min on the shared 2 cores (the push sweeps are 26 runs); the two paper cases
-# render video. The real-time runs put sim_bridge, rt_control and the logger under SCHED_FIFO
-# (the runner does it; nice does not apply to them) and take their duration in wall time.
+# About 35-45 min on the shared 2 cores (the push sweeps are 26 runs, the optimiser's solves
+# 1-5 min); the two paper cases render video. The real-time runs put sim_bridge, rt_control
+# and the logger under SCHED_FIFO (the runner does it; nice does not apply to them) and take
+# their duration in wall time.
 set -uo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
-  echo "usage: tools/scenario/reproduce.sh [BUILD_DIR]   (re-runs docs/results.md's scenarios, ~30-40 min)"
+  echo "usage: tools/scenario/reproduce.sh [BUILD_DIR]   (re-runs docs/results.md's scenarios and solves, ~35-45 min)"
   exit 0
 fi
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -39,6 +40,10 @@ for ax in x y; do
   /usr/bin/python3 tools/scenario/push_sweep.py scenarios/variants/walk05_base.json --axis $ax \
     --out out/push05 --t 10 --iters 6 --max-n $([ $ax = x ] && echo 200 || echo 150) --build "$build"
 done
+# Sec. 5.1: the 1 m/s gait and the three Fig. 6 ablations, solved cold (the Fig. 6 rows;
+# the Figs. 3-5 rows read the stored library, offline_opt/results/library).
+COSMOS_BUILD="$build" offline_opt/scripts/paper_figures.sh out/paper_figures
 /usr/bin/python3 tools/scenario/results_md.py --level out/level_walk --slope out/slope_walk \
   --extra ci_level_short=out/ci_level_short "${extra[@]}" "${rt[@]}" \
-  --push out/push05/push_x.json --push out/push05/push_y.json --out docs/results.md
+  --push out/push05/push_x.json --push out/push05/push_y.json \
+  --ablations out/paper_figures/ablations --out docs/results.md
