@@ -47,7 +47,7 @@ def gait_claims(nodes, slope_deg=0.0):
         v_sw = np.array([n[sw + "_v"] for n in ns])
         vt = v_sw[:, 0] * ca + v_sw[:, 2] * sa
         vn = -v_sw[:, 0] * sa + v_sw[:, 2] * ca
-        peak = float(np.max(np.abs(vt)))
+        peak = max(float(np.max(np.abs(vt))), 1e-9)   # a swing sole that never moves: ratios huge
         u = np.array([n["u"] for n in ns])
         u_sw, u_st = (u[:, R_ANKLE_U], u[:, L_ANKLE_U]) if left else (u[:, L_ANKLE_U], u[:, R_ANKLE_U])
         out["steps"].append({

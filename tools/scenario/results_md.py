@@ -18,6 +18,7 @@ import sys
 TOP = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 sys.path.insert(0, os.path.join(TOP, "offline_opt", "scripts"))
 import ablation_numbers  # noqa: E402
+import analyze  # noqa: E402
 import opt_claims  # noqa: E402
 
 
@@ -82,8 +83,9 @@ def rows(lv, sl, ovs):
               verdict(None if slow is None else slow >= 0.9)))
     front = g(lv, "regimes", "fast", "cop_front_edge_fraction")
     r.append(("5.2.1, Fig. 9: at about 1 m/s the CoP rides the front edge of the foot (here: >= 50 % of samples)",
-              f"CoP in the front 15 % of the half-sole in {f3(front)} of >= 0.9 m/s samples"
-              + ("" if fast_ok else " (this robot never reached 1 m/s)"),
+              f"CoP in the front 15 % of the half-sole in {f3(front)} of >= 0.9 m/s samples; its mean "
+              f"is {f3(g(lv, 'regimes', 'fast', 'cop_mean_from_toe_m'), ' m')} behind the toe (the sole's "
+              f"centre is {analyze.SOLE_HALF_LEN_M} m behind it)" + ("" if fast_ok else " (this robot never reached 1 m/s)"),
               verdict(None if front is None else (front >= 0.5 and fast_ok))))
     r += fig9_accel_row(lv)
     r += toe_accel_row(lv)
@@ -106,7 +108,7 @@ def rows(lv, sl, ovs):
 # Where the CoP, CoG or body sit along x: differences smaller than a tenth of the half-sole
 # (4.25 mm) are not visible at the scale Figs. 9-12 are drawn at (the 85 mm sole), and the
 # per-step means scatter by about that much from step to step in steady walking.
-POS_MARGIN_M = 0.1 * 0.0425
+POS_MARGIN_M = 0.1 * analyze.SOLE_HALF_LEN_M
 # Trends over steps: the effect must exceed two standard errors of its estimate.
 N_SE = 2.0
 ACCEL_FROM_MPS = 0.4   # Case 1's ramp above this is the paper's [5, 8] s, below it [3, 5] s
