@@ -156,6 +156,9 @@ TEST(ClosedLoopTest, PlaysTheGaitsHeightAndTorqueAtOneMetrePerSecond) {
   EXPECT_LT(ff.rms_height, 0.015) << "torso height above the stance sole - gait body_z, rms, m";
   EXPECT_LT(ff.rms_cog_z, 0.015) << "CoG z - gait com_z, rms, m";
   EXPECT_LT(std::fabs(ff.step_time_left - ff.step_time_right), 0.005) << "left and right steps alike";
+  // Fig. 14's knee torque: a ringing swing leg (the gait's rates sampled as a staircase,
+  // or the swinging foot's own inertia counted as support) puts it above 9 N m.
+  EXPECT_LT(ff.rms_knee_tau, 8.0) << "knee torque - gait knee torque, rms, N m";
   const rtc_test::GaitCompare noff = case1_plateau(0, &fell_noff);
   EXPECT_TRUE(fell_noff || !noff.ok || noff.rms_knee_tau > ff.rms_knee_tau + 2.0)
       << "without feed-forward: knee torque rms " << noff.rms_knee_tau << " vs " << ff.rms_knee_tau;

@@ -55,6 +55,33 @@ TEST(GaitLookupTest, IsContinuousInPhaseAndSpeed) {
   }
 }
 
+// The rates the IK tracks are the positions' own phase derivative and continuous across
+// the library's samples: a staircase of rates is a train of torque steps through the joint
+// damping, which made the swing leg ring at the sample rate.
+TEST(GaitLookupTest, RatesAreTheContinuousDerivativeOfThePositions) {
+  const double h = 1e-6;
+  // At the library's own speeds: between them, gaits of different step times are mixed,
+  // and the mix of their rates is not the rate of their mix.
+  for (int i = 0; i <= fastest_level(); ++i) {
+    const double v = rtc_gaitlib_gaits[i].target_speed;
+    for (int k = 1; k + 1 < RTC_GAIT_NPHASE; ++k) {
+      const double s0 = (double)k / (RTC_GAIT_NPHASE - 1);
+      rtc_gait_sample lo, hi, a, b;
+      rtc_gait_lookup(rtc_gaitlib_default(), v, 0.0, s0 - h, &lo);
+      rtc_gait_lookup(rtc_gaitlib_default(), v, 0.0, s0 + h, &hi);
+      const double rate = 1.0 / lo.step_time; /* d(phase)/dt */
+      EXPECT_NEAR(lo.swing_vx, hi.swing_vx, 1e-3 * (1 + std::fabs(lo.swing_vx))) << "v " << v << " sample " << k;
+      EXPECT_NEAR(lo.swing_vz, hi.swing_vz, 1e-3 * (1 + std::fabs(lo.swing_vz))) << "v " << v << " sample " << k;
+      EXPECT_NEAR(lo.body_vz, hi.body_vz, 1e-3 * (1 + std::fabs(lo.body_vz))) << "v " << v << " sample " << k;
+      const double sm = s0 + 0.37 / (RTC_GAIT_NPHASE - 1);  // inside an interval
+      rtc_gait_lookup(rtc_gaitlib_default(), v, 0.0, sm - h, &a);
+      rtc_gait_lookup(rtc_gaitlib_default(), v, 0.0, sm + h, &b);
+      EXPECT_NEAR(0.5 * (a.swing_vx + b.swing_vx), (b.swing_x - a.swing_x) / (2 * h) * rate, 1e-4);
+      EXPECT_NEAR(0.5 * (a.body_vx + b.body_vx), (b.body_x - a.body_x) / (2 * h) * rate, 1e-4);
+    }
+  }
+}
+
 TEST(GaitLookupTest, InterpolatesLinearlyBetweenLibrarySpeeds) {
   ASSERT_GE(RTC_GAIT_COUNT, 2);
   const rtc_gait &g0 = rtc_gaitlib_gaits[0], &g1 = rtc_gaitlib_gaits[1];

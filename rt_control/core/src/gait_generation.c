@@ -93,7 +93,19 @@ int rtc_gait_select(const rtc_gait *lib, int n, double v, double slope, rtc_gait
   return status;
 }
 
-static double lerp_series(const double *v, int k, double f) { return v[k] * (1 - f) + v[k + 1] * f; }
+/* Cubic Hermite between samples k and k+1 with central-difference slopes (Catmull-Rom),
+ * so that positions and their rates are continuous in phase. Linear interpolation makes
+ * the rates a staircase: each jump, through the joint PD's damping, is a torque step, and
+ * at 1 m/s the swing leg rang at the sample rate (~70 Hz, +-20 N m at the knee).
+ * Returns the value; *d its derivative per sample. */
+static double hermite_series(const double *v, int k, double f, double *d) {
+  const int n = RTC_GAIT_NPHASE;
+  const double m0 = k > 0 ? 0.5 * (v[k + 1] - v[k - 1]) : v[k + 1] - v[k];
+  const double m1 = k + 2 < n ? 0.5 * (v[k + 2] - v[k]) : v[k + 1] - v[k];
+  const double f2 = f * f, f3 = f2 * f, dv = v[k + 1] - v[k];
+  if (d) *d = (6 * f - 6 * f2) * dv + (1 - 4 * f + 3 * f2) * m0 + (3 * f2 - 2 * f) * m1;
+  return v[k] + dv * (3 * f2 - 2 * f3) + m0 * (f - 2 * f2 + f3) + m1 * (f3 - f2);
+}
 
 static void sample_one(const rtc_gait *g, double s, rtc_gait_sample *o) {
   double x = s * (RTC_GAIT_NPHASE - 1);
@@ -103,18 +115,19 @@ static void sample_one(const rtc_gait *g, double s, rtc_gait_sample *o) {
   if (k > RTC_GAIT_NPHASE - 2) k = RTC_GAIT_NPHASE - 2;
   if (k < 0) k = 0;
   const double f = x - k, rate = (RTC_GAIT_NPHASE - 1) / g->step_time; /* d(sample)/dt */
-  o->body_x = lerp_series(g->body_x, k, f);
-  o->body_z = lerp_series(g->body_z, k, f);
-  o->body_pitch = lerp_series(g->body_pitch, k, f);
-  o->swing_x = lerp_series(g->swing_x, k, f);
-  o->swing_z = lerp_series(g->swing_z, k, f);
-  o->swing_pitch = lerp_series(g->swing_pitch, k, f);
-  o->com_x = lerp_series(g->com_x, k, f);
-  o->com_z = lerp_series(g->com_z, k, f);
-  o->body_vx = (g->body_x[k + 1] - g->body_x[k]) * rate;
-  o->body_vz = (g->body_z[k + 1] - g->body_z[k]) * rate;
-  o->swing_vx = (g->swing_x[k + 1] - g->swing_x[k]) * rate;
-  o->swing_vz = (g->swing_z[k + 1] - g->swing_z[k]) * rate;
+  double d;
+  o->body_x = hermite_series(g->body_x, k, f, &d);
+  o->body_vx = d * rate;
+  o->body_z = hermite_series(g->body_z, k, f, &d);
+  o->body_vz = d * rate;
+  o->swing_x = hermite_series(g->swing_x, k, f, &d);
+  o->swing_vx = d * rate;
+  o->swing_z = hermite_series(g->swing_z, k, f, &d);
+  o->swing_vz = d * rate;
+  o->body_pitch = hermite_series(g->body_pitch, k, f, 0);
+  o->swing_pitch = hermite_series(g->swing_pitch, k, f, 0);
+  o->com_x = hermite_series(g->com_x, k, f, 0);
+  o->com_z = hermite_series(g->com_z, k, f, 0);
   o->step_time = g->step_time;
   for (int j = 0; j < RTC_NJ; ++j) o->tau[j] = g->tau[k][j] * (1 - f) + g->tau[k + 1][j] * f;
 }

@@ -122,7 +122,12 @@ static double feed_forward(const rtc_controller *c, const rtc_gait_sample *g, rt
     t->tau_gait[5 * st + k] = m * g->tau[k];
     t->tau_gait[5 * sw + k] = m * g->tau[5 + k];
   }
-  const double fst = c->meas.fz[st] > 0 ? c->meas.fz[st] : 0, fsw = c->meas.fz[sw] > 0 ? c->meas.fz[sw] : 0;
+  /* Below the touchdown threshold a sole's reading is the swinging foot's own inertia
+   * (+-30 N at 1 m/s), not support: counted as load, it fed the swing leg a share of the
+   * body's weight through tau_G and the leg rang at ~70 Hz. */
+  const double f0 = c->p.fz_touchdown;
+  const double fst = c->meas.fz[st] > f0 ? c->meas.fz[st] - f0 : 0;
+  const double fsw = c->meas.fz[sw] > f0 ? c->meas.fz[sw] - f0 : 0;
   const double share = fst + fsw > 1.0 ? fst / (fst + fsw) : 1.0;
   t->gait_w = c->p.use_gait_tau_ff ? share * c->gait_trust : 0;
   return share;
