@@ -60,7 +60,8 @@ const std::set<std::string> kFormKeys = {
     "friction_mu", "torso_x_range", "torso_y_range", "torso_z_range", "swing_pitch_range",
     "torso_pitch_max", "torso_roll_yaw_max", "foot_separation_min", "start_stance_tol_m", "impact_force_max",
     "stance_force_max", "cop_in_sole", "stance_constraint", "stability_criterion", "objective", "periodicity",
-    "regularizer", "regularizer_weight", "energy_per_time", "energy_weight", "cop_margin_m", "knee_min_rad"};
+    "regularizer", "regularizer_weight", "energy_per_time", "energy_weight", "cop_margin_m", "knee_min_rad",
+    "hip_yaw_max_rad"};
 
 void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "steps", &f->steps, w);
@@ -93,6 +94,7 @@ void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "energy_weight", &f->energy_weight, w);
   get(j, "cop_margin_m", &f->cop_margin_m, w);
   get(j, "knee_min_rad", &f->knee_min_rad, w);
+  get(j, "hip_yaw_max_rad", &f->hip_yaw_max_rad, w);
 }
 
 void check_form(const FormulationOptions& f, const std::string& w) {
@@ -133,6 +135,8 @@ void check_form(const FormulationOptions& f, const std::string& w) {
     throw Bad{w + ".cop_margin_m must be in [0, 0.03) (the sole is 6 cm wide)"};
   if (!(f.knee_min_rad >= 0 && f.knee_min_rad < 1.5))
     throw Bad{w + ".knee_min_rad must be in [0, 1.5)"};
+  if (!(f.hip_yaw_max_rad >= 0 && f.hip_yaw_max_rad < 1.5))
+    throw Bad{w + ".hip_yaw_max_rad must be in [0, 1.5) (0: the model's range)"};
 }
 
 std::string resolve(const std::string& p, const std::string& base) {

@@ -52,6 +52,10 @@ struct FormulationOptions {
   double cop_margin_m = 0.0;
   // Lower bound of both knees, rad (README deviation 8); the model's range starts at 0.
   double knee_min_rad = 0.0;
+  // Bound on |hip yaw| of both legs, rad; 0 = the model's range. The controller holds the
+  // swing toe along the heading and plays the gait through a pitch-plane IK, so a gait
+  // that twists the hips (and the torso, torso_roll_yaw_max) is not the gait it walks.
+  double hip_yaw_max_rad = 0.0;
 };
 
 struct GaitSpec {

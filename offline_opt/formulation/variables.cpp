@@ -39,6 +39,11 @@ void GaitProblem::add_variables() {
   // straight knee the leg's Jacobian is singular (the sole cannot move along the leg), so
   // both lose authority; without the bound the 1 m/s gait reaches q_knee = 0.10 rad.
   for (int i : {int(dyn::kLKnee), int(dyn::kRKnee)}) qlo(i) = std::max(qlo(i), f.knee_min_rad);
+  if (f.hip_yaw_max_rad > 0)  // gait_spec.hpp: the controller holds the heading
+    for (int i : {int(dyn::kLHipYaw), int(dyn::kRHipYaw)}) {
+      qlo(i) = std::max(qlo(i), -f.hip_yaw_max_rad);
+      qhi(i) = std::min(qhi(i), f.hip_yaw_max_rad);
+    }
   for (int j = 0; j < kU; ++j) {
     ulo(j) = std::max(m_.tau_lower[dyn::kLegOffset + j], -ex_.torque_max);
     uhi(j) = std::min(m_.tau_upper[dyn::kLegOffset + j], ex_.torque_max);
