@@ -52,7 +52,7 @@ const char* usage() {
          "  --rate HZ             control rate (default 1000)\n"
          "  --realtime            wall-clock paced (default: lockstep)\n"
          "  --timeout-ms N        lockstep: error out after N ms without a command (2000)\n"
-         "  --cmd-timeout-ms N    real time: damping fallback after N ms without one (50)\n"
+         "  --cmd-timeout-ms N    real time: damping fallback after N ms without one (20)\n"
          "  --latency-ms N        apply each command N ms (rounded to periods) late\n"
          "  --slope DEG           floor tilt about y, + = uphill along +x\n"
          "  --mass-scale S        scale every body's mass and inertia\n"

@@ -27,7 +27,7 @@ struct Options {
   double mass_scale = 1;              // multiplies every body's mass and inertia
   bool realtime = false;              // wall-clock paced instead of lockstep
   int timeout_ms = 2000;              // lockstep: give up waiting for a command
-  int cmd_timeout_ms = 50;            // real time: damping fallback after this silence
+  int cmd_timeout_ms = 20;            // real time: damping fallback after this silence
   double latency_ms = 0;              // commands applied this late (ms) ...
   int latency_periods = 0;            // ... rounded to control periods (set by parse)
   double gyro_noise = 0, accel_noise = 0, enc_noise = 0, encvel_noise = 0; // std devs

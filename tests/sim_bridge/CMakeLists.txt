@@ -10,7 +10,9 @@ add_executable(test_sim_can_motors test_can_motors.cpp)
 target_include_directories(test_sim_can_motors PRIVATE ${COSMOS_SOURCE_DIR}/tests/can)
 target_link_libraries(test_sim_can_motors PRIVATE sim_bridge_core GTest::gtest_main)
 
+find_program(CHRT_EXECUTABLE chrt REQUIRED)  # util-linux: a child under SCHED_FIFO from exec
 set(_exes
+  CHRT_EXE="${CHRT_EXECUTABLE}"
   SIM_BRIDGE_EXE="$<TARGET_FILE:sim_bridge>"
   PD_HOLD_EXE="$<TARGET_FILE:pd_hold>"
   FFPROBE_EXE="${FFPROBE_EXECUTABLE}")

@@ -2,7 +2,11 @@
 // determinism, the slope option and the real-time damping fallback.
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <set>
 
 #include "cosmos_robot_state_t.h"
@@ -209,6 +213,53 @@ TEST(SimBridgeRun, RealtimeFallsBackToDampingWithoutCommands) {
   EXPECT_EQ(json_number(js, "cmd_timeouts"), 300);
   EXPECT_EQ(json_number(js, "damping_fallbacks"), 300);
   EXPECT_GT(json_number(js, "realtime_factor"), 0.0);
+  std::remove(sum.c_str());
+}
+
+// The default command timeout is 20 ms: a commander that answers every state, then for
+// 100 periods sends only garbled CMDs, then answers again. The last good command is held
+// for 20 ms, then the safe command (damping) runs until a good one comes: about 80 counted
+// timeouts (a 50 ms limit would give about 50). The garbage itself is counted, never acted
+// on. Wall-clock counts need both sides on time: the commander (and LCM's receive thread,
+// which inherits it) and sim_bridge run under SCHED_FIFO, as the scenario runner's real-time
+// runs do; on a loaded machine under SCHED_OTHER most answers come a period late.
+TEST(SimBridgeRun, RealtimeHoldsAGoodCommandFor20msThenDamps) {
+  const std::string url = url_for(7716), pre = prefix_for("rt20");
+  const std::string sum = tmp_path("rt20.json");
+  constexpr long long kFrom = 300, kTo = 400;  // the periods with no good command
+  sched_param fifo{};
+  fifo.sched_priority = 21;
+  if (sched_setscheduler(0, SCHED_FIFO, &fifo) != 0)
+    GTEST_SKIP() << "SCHED_FIFO not permitted (" << std::strerror(errno) << "): needs root";
+  Commander cmd(url, pre, [](long long seq, const std::vector<uint8_t>& good) {
+    std::vector<std::vector<uint8_t>> out;
+    if (seq >= kFrom && seq < kTo) out.push_back(std::vector<uint8_t>(good.size() - 3, 0xA5));
+    return out;  // empty: the good answer
+  });
+  sched_param other{};
+  sched_setscheduler(0, SCHED_OTHER, &other);  // only the commander's threads keep it
+  Proc sim({CHRT_EXE, "-f", "20", SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre, "--realtime",
+            "--duration", "0.6", "--summary", sum, "--quiet"});
+  ASSERT_EQ(sim.wait(30), 0);
+  const std::string js = slurp(sum);
+  const double timeouts = json_number(js, "cmd_timeouts");
+  std::printf("[info] cmd_timeouts %.0f, cmds_ok %.0f, late wakeups %.0f, rejected_decode %.0f\n",
+              timeouts, json_number(js, "cmds_ok"), json_number(js, "late_wakeups"),
+              json_number(js, "rejected_decode"));
+  EXPECT_GE(timeouts, 70);   // held no longer than about 20 ms of the 100 silent periods
+  EXPECT_LE(timeouts, 110);  // the silent window and the start-up periods, nothing else
+  EXPECT_EQ(json_number(js, "damping_fallbacks"), timeouts);  // each one ran the safe command
+  EXPECT_GE(json_number(js, "rejected_decode"), 90);
+  EXPECT_GE(json_number(js, "cmds_ok"), 450);
+  // What the joints got (STATE k shows the torque of period k - 1): 10 periods into the
+  // window the held PD command; near its end the safe command, zero stiffness and
+  // kd = --safe-kd (2): the torque is the damping of the joint's own velocity.
+  auto st = cmd.states();
+  ASSERT_TRUE(st.count(kFrom + 10) && st.count(kTo - 5));
+  EXPECT_GT(std::fabs(st[kFrom + 10].tau[3]), 3.0);
+  const cosmos_robot_state_t& d = st[kTo - 5];
+  for (int j = 0; j < 10; ++j)
+    EXPECT_NEAR(d.tau[j], -2.0 * d.qd[j], 0.3 + 0.2 * std::fabs(d.tau[j])) << "joint " << j;
   std::remove(sum.c_str());
 }
 
