@@ -2,7 +2,7 @@
  * the header the controller is compiled with) as JSON on stdout, so the scenario analysis
  * compares the simulation with exactly the gait the controller looks up (Fig. 13-15).
  *
- * usage: gaitlib_dump          Exit: 0 ok, 1 usage, 3 write failure. */
+ * usage: gaitlib_dump          Exit: 0 ok, 2 usage, 3 write failure. */
 #include <stdio.h>
 #include <string.h>
 
@@ -45,8 +45,8 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (argc != 1) {
-    fprintf(stderr, "gaitlib_dump: takes no arguments (prints the compiled-in gait library)\n");
-    return 1;
+    fprintf(stderr, "gaitlib_dump: bad argument '%s': takes none (see --help)\n", argv[1]);
+    return 2;
   }
   printf("{\"generator\": \"%s\", \"created_utc\": \"%s\", \"nphase\": %d, \"gaits\": [\n",
          RTC_GAITLIB_GENERATOR, RTC_GAITLIB_CREATED_UTC, RTC_GAIT_NPHASE);

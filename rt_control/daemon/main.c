@@ -14,6 +14,9 @@ static volatile sig_atomic_t g_reset = 0;
 static void on_signal(int sig) { (void)sig; g_stop = 1; }
 static void on_reset(int sig) { (void)sig; g_reset = 1; }
 
+/* A bad command line and a failed start share code 2: nothing ran. */
+enum { EXIT_RUNTIME = 1, EXIT_USAGE = 2, EXIT_SETUP = 2 };
+
 static const char *USAGE =
     "usage: rt_control [options]\n"
     "  --lockstep              tick once per received STATE (default: real time)\n"
@@ -51,8 +54,9 @@ static const char *USAGE =
     "new REQUEST.\n"
     "exit codes:\n"
     "  0  stopped (signal, --max-ticks) with no latched fault\n"
-    "  1  bad option, or a runtime (LCM) error\n"
-    "  2  real-time setup or init failed (mlockall, SCHED_FIFO, LCM, CAN sockets)\n"
+    "  1  a runtime (LCM) error\n"
+    "  2  bad option or value (one line on stderr), or start-up failed (mlockall,\n"
+    "     SCHED_FIFO, LCM, CAN sockets)\n"
     "  3  lockstep: no STATE for --timeout-ms\n"
     "  4  stopped with a latched fault: controller (faults 0x.. in the summary) or CAN\n"
     "     (CAN motors: faults 0x..); faults clear only by SIGUSR1 (Reset above)\n"
@@ -209,11 +213,11 @@ int main(int argc, char **argv) {
                0, -1, 1, 0, 500, 0, NULL, -1.0, NULL};
   int p = parse(argc, argv, &o);
   if (p > 0) fputs(USAGE, stdout);
-  if (p) return p > 0 ? 0 : 1;
+  if (p) return p > 0 ? 0 : EXIT_USAGE;
   if (o.sensor_loss_ms > 0 && (int64_t)o.sensor_loss_ms * 1000 <= o.c.stale_us) {
     fprintf(stderr, "rt_control: --sensor-loss-exit-ms %d must be longer than --stale-ms %lld "
             "(damp first), or 0\n", o.sensor_loss_ms, (long long)(o.c.stale_us / 1000));
-    return 1;
+    return EXIT_USAGE;
   }
   if (!o.c.lockstep) o.c.sensor_loss_exit_us = (int64_t)o.sensor_loss_ms * 1000;
   if (o.c.velocity_source == RTCD_VEL_ZERO)
@@ -227,32 +231,32 @@ int main(int argc, char **argv) {
   profile.walk_at_s = o.walk_at_s;
   if (o.profile_path && rtcd_profile_load(&profile, o.profile_path, err, sizeof err) != 0) {
     fprintf(stderr, "rt_control: %s\n", err);
-    return 1;
+    return EXIT_USAGE;
   }
   if (o.profile_path || o.walk_at_s >= 0) o.c.profile = &profile;
   static rtc_can_cfg can_cfg;
   if (o.c.motor_backend == RTCD_MOTORS_CAN) {
     if (!o.can_if) {
       fprintf(stderr, "rt_control: --motors can needs --can-if LIST\n");
-      return 1;
+      return EXIT_USAGE;
     }
     if (rtcd_motors_table(o.can_if, 1e9 / (double)o.c.period_ns, &can_cfg, err, sizeof err) != 0) {
       fprintf(stderr, "rt_control: %s\n", err);
-      return 1;
+      return EXIT_USAGE;
     }
     o.c.can = &can_cfg;
   } else if (o.can_if) {
     fprintf(stderr, "rt_control: --can-if needs --motors can\n");
-    return 1;
+    return EXIT_USAGE;
   }
   /* Before init: LCM's receive thread, created in rtcd_init, inherits SCHED_FIFO and the
    * CPU set (set afterwards, only the main thread had them, and STATE reached it up to
    * 95 ms late under load), and init's memory is locked as well. */
-  if (!o.c.lockstep && setup_realtime(&o) != 0) return 2;
+  if (!o.c.lockstep && setup_realtime(&o) != 0) return EXIT_SETUP;
   o.c.local_reset = &g_reset;
   if (rtcd_init(&d, &o.c, err, sizeof err) != 0) {
     fprintf(stderr, "rt_control: %s\n", err);
-    return 2;
+    return EXIT_SETUP;
   }
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
@@ -267,7 +271,7 @@ int main(int argc, char **argv) {
   const uint32_t ctl_faults = d.ctl.faults, can_faults = d.mot.faults;
   const int code = rc == RTCD_RUN_TIMEOUT       ? 3
                    : rc == RTCD_RUN_SENSOR_LOSS ? 5
-                   : rc != 0                    ? 1
+                   : rc != 0                    ? EXIT_RUNTIME
                    : (ctl_faults || can_faults) ? 4
                                                 : 0;
   summary(&d, code);

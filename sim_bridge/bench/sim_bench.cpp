@@ -175,14 +175,14 @@ int main(int argc, char** argv) {
                 "  (MuJoCo step cost, LCM ping-pong and sim_bridge lockstep rate; --pong is internal)");
       return 0;
     }
-    if (!v) { std::fprintf(stderr, "sim_bench: missing value for %s\n", k.c_str()); return 1; }
+    if (!v) { std::fprintf(stderr, "sim_bench: unknown option or missing value: %s\n", k.c_str()); return 2; }
     if (k == "--lcm-url") a.url = v;
     else if (k == "--model") a.model = v;
     else if (k == "--steps") a.steps = std::max(1000, std::atoi(v));
     else if (k == "--pings") a.pings = std::max(100, std::atoi(v));
     else if (k == "--sim-s") a.sim_s = std::max(1.0, std::atof(v));
     else if (k == "--rounds") a.rounds = std::max(1, std::atoi(v));
-    else { std::fprintf(stderr, "sim_bench: unknown option %s\n", k.c_str()); return 1; }
+    else { std::fprintf(stderr, "sim_bench: unknown option %s\n", k.c_str()); return 2; }
     ++i;
   }
   if (a.pong) return pong_main(a);

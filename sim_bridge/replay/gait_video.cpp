@@ -6,7 +6,7 @@
 // The nodes' q are the paper's 16 coordinates (models/cosmos_opt.xml); they are shown on
 // models/cosmos.xml (floor, light, tracking camera) as the same free-joint pose, at
 // fixed time steps, linearly interpolated between the collocation nodes.
-// Exit: 0 ok, 1 usage, 2 bad gait file or set-up, 3 rendering or figures failed.
+// Exit: 0 ok, 2 usage, bad gait file or set-up, 3 rendering or figures failed.
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -74,13 +74,13 @@ int main(int argc, char** argv) {
     else if (a[0] != '-' && gait_path.empty()) gait_path = a;
     else {
       std::fprintf(stderr, "gait_video: bad argument '%s' (see --help)\n", a);
-      return 1;
+      return 2;
     }
   }
   std::string e = gait_path.empty() ? "GAIT.json is missing" : simb::check_video_options(vo);
   if (!e.empty()) {
     std::fprintf(stderr, "gait_video: %s (see --help)\n", e.c_str());
-    return 1;
+    return 2;
   }
   const std::string out = vo.out;
 

@@ -2,7 +2,7 @@
 // (sim_ground_truth_t): each video frame sets the model's pose to the latest ground-truth
 // sample at or before the frame's simulation time and renders it headless (Renderer).
 //   lcmlog_replay LOG --out OUT.mp4 | --view  [--channel CH] [--model F] [--fps F] [--size WxH]
-// Exit: 0 ok, 1 usage, 2 set-up (log, model, renderer), 3 no ground truth in the log.
+// Exit: 0 ok, 2 usage or set-up (log, model, renderer), 3 no ground truth in the log.
 #include <lcm/eventlog.h>
 
 #include <cstdio>
@@ -52,13 +52,13 @@ int main(int argc, char** argv) {
     else if (a[0] != '-' && log.empty()) log = a;
     else {
       std::fprintf(stderr, "lcmlog_replay: bad argument '%s' (see --help)\n", a);
-      return 1;
+      return 2;
     }
   }
   std::string e = log.empty() ? "LOG is missing" : simb::check_video_options(vo);
   if (!e.empty()) {
     std::fprintf(stderr, "lcmlog_replay: %s (see --help)\n", e.c_str());
-    return 1;
+    return 2;
   }
 
   lcm_eventlog_t* el = lcm_eventlog_create(log.c_str(), "r");

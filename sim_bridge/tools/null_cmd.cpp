@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   delete[] rest;
   if (!err.empty()) {
     std::fprintf(stderr, "null_cmd: %s\n", err.c_str());
-    return 1;
+    return 2;
   }
   return simb::run_commander("null_cmd", co, null_fill, &kd);
 }

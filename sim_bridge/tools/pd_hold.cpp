@@ -88,11 +88,12 @@ int main(int argc, char** argv) {
     if (!ok) err = std::string("bad value for ") + a;
     ++i;
   }
+  const int code = err.empty() ? 1 : 2;  // a bad command line is a usage error
   if (err.empty()) err = load_stand(model, slope_deg * M_PI / 180.0, &h);
   delete[] rest;
   if (!err.empty()) {
     std::fprintf(stderr, "pd_hold: %s\n", err.c_str());
-    return 1;
+    return code;
   }
   return simb::run_commander("pd_hold", co, hold_cmd, &h);
 }

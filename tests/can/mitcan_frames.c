@@ -4,7 +4,7 @@
  *   reply CANID HEX6  id p v t           (mitcan_pack_reply, then mitcan_parse_reply)
  * for the MITCAN_COSMOS range table: random values (some out of range, so clamped),
  * the zero-torque command and the all-maxima command (stepped off the special frame).
- * usage: mitcan_frames [N]    Exit: 0 ok, 1 usage or codec error. */
+ * usage: mitcan_frames [N]    Exit: 0 ok, 1 codec error, 2 usage. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,10 +35,12 @@ int main(int argc, char **argv) {
     puts("usage: mitcan_frames [N]   (N random command and reply frames, default 200)");
     return 0;
   }
-  int n = argc > 1 ? atoi(argv[1]) : 200;
-  if (n < 1) {
-    fputs("usage: mitcan_frames [N]\n", stderr);
-    return 1;
+  char *end = NULL;
+  const long n = argc > 1 ? strtol(argv[1], &end, 10) : 200;
+  if (argc > 2 || (end && (*end || end == argv[1])) || n < 1 || n > 100000000) {
+    fprintf(stderr, "mitcan_frames: bad argument '%s' (usage: mitcan_frames [N], N >= 1)\n",
+            argv[argc > 2 ? 2 : 1]);
+    return 2;
   }
   const mitcan_range *r = mitcan_range_get(MITCAN_COSMOS);
   int bad = 0;

@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """`--help` on every program and script outside offline_opt/: exit 0 and "usage" on stdout.
+With --bad-flag: an unknown flag instead, on the PROGRAMs only, which must exit 2 with
+one line on stderr (a usage error), nothing run. (The scripts are left out: some take
+any word as a positional argument and would run.)
 
-usage: /usr/bin/python3 tests/help/check_help.py SOURCE_DIR PROGRAM...
+usage: /usr/bin/python3 tests/help/check_help.py [--bad-flag] SOURCE_DIR PROGRAM...
 PROGRAMs are the built binaries (CMake passes them); the scripts are found here, run by
 their own shebang line: tools/scenario/*.py|*.sh, rt_control/estimator/bench/*.py|*.sh,
 scripts/*.sh, tests/consumer/run.sh. Exit 0 all pass, 1 otherwise.
@@ -15,28 +18,44 @@ SCRIPTS = ("tools/scenario/*.py", "tools/scenario/*.sh", "rt_control/estimator/b
            "rt_control/estimator/bench/*.sh", "scripts/*.sh", "tests/consumer/run.sh")
 
 
+BAD_FLAG = "--no-such-flag-x"
+
+
+def check(p, bad_flag):
+    """(ok, why) for one program."""
+    args = [p, BAD_FLAG] if bad_flag else [p, "--help"]
+    try:
+        r = subprocess.run(args, capture_output=True, text=True, timeout=30,
+                           stdin=subprocess.DEVNULL)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        return False, str(e)
+    if bad_flag:
+        lines = [l for l in r.stderr.splitlines() if l.strip()]
+        ok = r.returncode == 2 and len(lines) == 1
+        return ok, "exit %d, stderr %r" % (r.returncode, r.stderr.strip()[:160])
+    ok = r.returncode == 0 and "usage" in r.stdout.lower()
+    return ok, "exit %d, %s" % (r.returncode, "usage on stdout" if "usage" in r.stdout.lower()
+                                 else "no usage on stdout")
+
+
 def main(argv):
     if len(argv) > 1 and argv[1] in ("-h", "--help"):
         print(__doc__)
         return 0
+    bad_flag = len(argv) > 1 and argv[1] == "--bad-flag"
+    if bad_flag:
+        argv = argv[:1] + argv[2:]
     if len(argv) < 3:
         print(__doc__, file=sys.stderr)
         return 2
     top = argv[1]
     progs = list(argv[2:])
-    for pat in SCRIPTS:
+    for pat in () if bad_flag else SCRIPTS:
         progs += sorted(glob.glob(os.path.join(top, pat)))
     bad = []
     for p in progs:
         name = os.path.relpath(p, top) if p.startswith(top) else os.path.basename(p)
-        try:
-            r = subprocess.run([p, "--help"], capture_output=True, text=True, timeout=30,
-                               stdin=subprocess.DEVNULL)
-            ok = r.returncode == 0 and "usage" in r.stdout.lower()
-            why = "exit %d, %s" % (r.returncode, "usage on stdout" if "usage" in r.stdout.lower()
-                                    else "no usage on stdout")
-        except (OSError, subprocess.TimeoutExpired) as e:
-            ok, why = False, str(e)
+        ok, why = check(p, bad_flag)
         print("%-4s %-50s %s" % ("ok" if ok else "FAIL", name, why))
         if not ok:
             bad.append(name)

@@ -147,7 +147,27 @@ TEST_F(DaemonExitTest, StoppedWithoutAFaultExitsZero) {
 TEST(DaemonExitOptionsTest, SensorLossBoundMustExceedTheStaleLimit) {
   simtest::Proc p({RTC_CONTROL_BIN, "--realtime", "--no-mlock", "--stale-ms", "500",
                    "--sensor-loss-exit-ms", "500"});
-  EXPECT_EQ(p.wait(10.0), 1);
+  EXPECT_EQ(p.wait(10.0), 2);  // a usage error: nothing ran
+}
+
+// A bad command line is a usage error: exit 2 and one line on stderr that names the
+// flag, before anything starts (an unknown flag, a value out of range, one missing).
+TEST(DaemonExitOptionsTest, BadFlagsExit2WithOneLine) {
+  const std::string err = simtest::tmp_path("rtc_badflag.err");
+  const std::vector<std::vector<std::string>> bad = {
+      {"--no-such-flag"}, {"--rate", "0"}, {"--priority", "100"}, {"--stale-ms", "x"},
+      {"--prefix", std::string(33, 'P')}, {"--timeout-ms"}, {"--mode", "run"}};
+  for (const auto& args : bad) {
+    std::vector<std::string> argv = {RTC_CONTROL_BIN, "--lockstep"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    simtest::Proc p(argv, "/dev/null", err);
+    EXPECT_EQ(p.wait(10.0), 2) << args[0];
+    std::string text = simtest::slurp(err);
+    while (!text.empty() && text.back() == '\n') text.pop_back();
+    EXPECT_EQ(text.find('\n'), std::string::npos) << "more than one line: " << text;
+    EXPECT_NE(text.find(args[0]), std::string::npos) << text;
+  }
+  std::remove(err.c_str());
 }
 
 }  // namespace

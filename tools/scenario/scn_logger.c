@@ -6,7 +6,7 @@
  * unlimited and each message is written in the handler.
  *
  * usage: scn_logger --lcm-url URL --channel REGEX FILE   (SIGINT/SIGTERM: flush, exit 0)
- * Exit: 0 ok, 1 usage, 2 set-up (LCM, file), 4 write failure. */
+ * Exit: 0 ok, 2 usage or set-up (LCM, file), 4 write failure. */
 #define _GNU_SOURCE
 #include <lcm/lcm.h>
 #include <signal.h>
@@ -53,12 +53,12 @@ int main(int argc, char **argv) {
     else if (argv[i][0] != '-' && !path) path = argv[i];
     else {
       fprintf(stderr, "scn_logger: bad argument '%s' (usage: --lcm-url URL --channel RE FILE)\n", argv[i]);
-      return 1;
+      return 2;
     }
   }
   if (!path) {
     fprintf(stderr, "scn_logger: no output file given\n");
-    return 1;
+    return 2;
   }
   logger lg = {lcm_eventlog_create(path, "w"), 0, 0};
   if (!lg.log) {

@@ -120,7 +120,12 @@ int main(int argc, char **argv) {
     puts("usage: bench_can [ticks]   (codec and driver cost per tick, 10 motors; default 200000)");
     return 0;
   }
-  long n = argc > 1 ? atol(argv[1]) : 200000;
+  char *end = NULL;
+  long n = argc > 1 ? strtol(argv[1], &end, 10) : 200000;
+  if (argc > 2 || (end && (*end || end == argv[1]))) {
+    fprintf(stderr, "bench_can: bad argument '%s' (see --help)\n", argv[argc > 2 ? 2 : 1]);
+    return 2;
+  }
   if (n < 100) { fprintf(stderr, "bench_can: ticks must be >= 100\n"); return 2; }
   double *s = malloc((size_t)n * sizeof *s);
   if (!s) { fprintf(stderr, "bench_can: out of memory\n"); return 1; }
