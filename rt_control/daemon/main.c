@@ -201,6 +201,9 @@ static void summary(const rtcd *d, int rc) {
               (unsigned long long)d->mot.drv.bus[b].st.rx_reply,
               (unsigned long long)d->mot.drv.bus[b].st.err_frames, d->mot.drv.bus[b].st.kernel_drops);
   }
+  if (!d->cfg.lockstep)
+    fprintf(stderr, "rt_control: tick grid moved %+.3f ms in all to follow STATE's clock\n",
+            d->phase_shift_ns / 1e6);
   if (d->latency.n)
     fprintf(stderr, "rt_control: wake-up latency p50 %lld us p99 %lld us max %.1f us\n",
             (long long)rtcd_hist_percentile(&d->latency, 0.5) / 1000,

@@ -75,6 +75,12 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *u) {
   d->have_state = 1;
   d->new_state = 1;
   d->state_rx_us = rtcd_now_ns() / 1000;
+  /* recv_utime is LCM's receive stamp on the wall clock: its age moves it to ours. */
+  struct timespec wall;
+  clock_gettime(CLOCK_REALTIME, &wall);
+  int64_t age_us = (int64_t)wall.tv_sec * 1000000LL + wall.tv_nsec / 1000 - rb->recv_utime;
+  if (age_us < 0 || age_us > 1000000) age_us = 0; /* a clock step: take the handling time */
+  d->state_arrival_ns = d->state_rx_us * 1000 - age_us * 1000;
 }
 
 static void on_request(const lcm_recv_buf_t *rb, const char *ch, void *u) {
@@ -366,6 +372,20 @@ static void ts_add_ns(struct timespec *t, int64_t ns) {
     t->tv_nsec -= 1000000000L;
     t->tv_sec++;
   }
+  while (t->tv_nsec < 0) {
+    t->tv_nsec += 1000000000L;
+    t->tv_sec--;
+  }
+}
+
+int64_t rtcd_phase_adjust(int fresh, int64_t age_ns, int64_t period_ns) {
+  const int64_t step = period_ns / 20, target = period_ns / 4;
+  /* No new STATE yet: it comes after our tick, so tick a little later. */
+  if (!fresh) return step / 5;
+  int64_t e = age_ns - target; /* > 0: ticking too long after the arrival */
+  if (e > period_ns / 2) e -= period_ns; /* nearer the next STATE's arrival: go later */
+  int64_t adj = -e / 4;
+  return adj > step ? step : adj < -step ? -step : adj;
 }
 
 int rtcd_run_realtime(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks) {
@@ -382,7 +402,14 @@ int rtcd_run_realtime(rtcd *d, volatile sig_atomic_t *stop, int64_t max_ticks) {
       d->latency_samples[d->latency.n] = (int32_t)lat;
     rtcd_hist_add(&d->latency, lat);
     if (rtcd_poll(d, 0) < 0) return -1;
+    const int fresh = d->new_state;
+    const int64_t age = rtcd_now_ns() - d->state_arrival_ns;
     rtcd_tick(d, lat);
+    if (d->have_state) { /* follow the STATE's clock (rtcd_phase_adjust) */
+      const int64_t adj = rtcd_phase_adjust(fresh, age, d->cfg.period_ns);
+      ts_add_ns(&next, adj);
+      d->phase_shift_ns += adj;
+    }
     const int64_t now = rtcd_now_ns();
     if (now > deadline + d->cfg.period_ns) {
       d->deadline_misses++;

@@ -75,6 +75,8 @@ typedef struct {
   cosmos_robot_state_t state;      /* last decoded STATE */
   cosmos_sim_ground_truth_t gt;    /* last decoded GROUND_TRUTH */
   int64_t state_rx_us;             /* monotonic arrival time of the last STATE */
+  int64_t state_arrival_ns;        /* monotonic kernel receive time of the last STATE */
+  int64_t phase_shift_ns;          /* real time: total the tick grid moved to follow STATE */
   int64_t last_seq, ticked_seq;    /* newest STATE seq; the seq last answered */
   int have_state, new_state;
   int resend_cmd;      /* lockstep: a repeated STATE asks for the last CMD again */
@@ -98,6 +100,14 @@ typedef struct {
 
 /* Monotonic clock, ns. */
 int64_t rtcd_now_ns(void);
+
+/* Real time: how far (ns, + = later) to move the next tick so that ticks settle
+ * RTCD_PHASE_TARGET (a quarter period) after each STATE's arrival. The simulator (or the
+ * robot's sensor frame) runs its own clock; a CMD must answer the current STATE, so a
+ * tick just before the STATE arrives, or too late for its answer to make the period,
+ * would answer every STATE one period late. fresh: this tick consumed a new STATE that
+ * arrived age_ns before it. At most a twentieth of a period per tick. */
+int64_t rtcd_phase_adjust(int fresh, int64_t age_ns, int64_t period_ns);
 /* Creates the LCM instance and subscriptions. Returns 0, or -1 with a message in err. */
 int rtcd_init(rtcd *d, const rtcd_config *cfg, char *err, int errlen);
 void rtcd_destroy(rtcd *d);

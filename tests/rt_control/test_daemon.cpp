@@ -243,3 +243,34 @@ TEST(HistogramTest, BinsByLog2OfMicrosecondsAndReportsPercentiles) {
 }
 
 }  // namespace
+
+// Real time: the tick grid follows the STATE's clock (rtcd_phase_adjust). A simulated
+// sender publishes at T_k = k ms, each STATE arriving 80 us later; the controller ticks on
+// its own grid, starting at every phase of the period. Within 100 ticks every phase settles
+// with each tick a quarter period (+- 60 us) after its STATE's arrival, so the answer is
+// computed from the current STATE and has three quarters of a period to come back.
+TEST(PhaseLock, TicksSettleAQuarterPeriodAfterEachState) {
+  const int64_t period = 1000000, delay = 80000;
+  for (int64_t start = 0; start < period; start += 50000) {
+    int64_t tick = start, last_tick_seen = -1;
+    int64_t age = 0;
+    for (int i = 0; i < 100; ++i) {
+      // The newest STATE that has arrived by this tick, and whether it is new to us.
+      const int64_t k = (tick - delay) >= 0 ? (tick - delay) / period : -1;
+      const bool fresh = k >= 0 && k != last_tick_seen;
+      age = tick - (k * period + delay);
+      if (k >= 0) last_tick_seen = k;
+      tick += period + rtcd_phase_adjust(fresh, age, period);
+    }
+    EXPECT_NEAR(age, period / 4, 60000) << "start phase " << start / 1000 << " us";
+  }
+}
+
+TEST(PhaseLock, EachMoveIsBounded) {
+  const int64_t period = 1000000;
+  for (int64_t age = -3 * period; age < 3 * period; age += 12345) {
+    const int64_t adj = rtcd_phase_adjust(1, age, period);
+    EXPECT_LE(std::llabs(adj), period / 20) << age;
+  }
+  EXPECT_GT(rtcd_phase_adjust(0, 0, period), 0);  // no new STATE yet: a little later
+}

@@ -96,11 +96,38 @@ class Bus:
         self.thread.join()
 
 
+# Real time: both daemons under SCHED_FIFO from exec, as the scenario runner starts them
+# (tools/scenario/README.md, "Real time"), so that LCM's receive threads are as well. Under
+# SCHED_OTHER on a loaded machine the controller's answers come a period late (rejected as
+# stale: a real-time CMD must answer the current STATE), and with the 20 ms command
+# timeout the simulator then damps: the robot fell with no attack at all.
+RT_PRIORITY = 80
+
+
+def fifo(priority):
+    """preexec_fn putting the child under SCHED_FIFO at `priority`."""
+    def setup():
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    return setup
+
+
+def need_fifo():
+    """Exit 77 (skipped, loudly) where SCHED_FIFO is not permitted."""
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(1))
+        os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+    except PermissionError as e:
+        print(f"attacks: SKIPPED LOUDLY: real time needs SCHED_FIFO (root): {e}")
+        sys.exit(77)
+
+
 class Run:
     """rt_control (lockstep, stand then walk in place at 1 s, or the given mode) and
     sim_bridge for `duration` s of sim time, on their own port and prefix."""
 
     def __init__(self, port, tag, duration=4.0, walk=True, realtime=False):
+        if realtime:
+            need_fifo()
         self.dir = tempfile.mkdtemp(prefix=f"attack_{tag}_")
         self.prefix = f"ATK{os.getpid()}{tag}_"
         url = f"udpm://{MCAST}:{port}?ttl=0"
@@ -110,14 +137,15 @@ class Run:
         self.sum = os.path.join(self.dir, "sim_summary.json")
         ctl = [os.path.join(BUILD, "rt_control", "daemon", "rt_control"),
                "--realtime" if realtime else "--lockstep",
-               "--mode", "stand", "--lcm-url", url, "--prefix", self.prefix, "--no-mlock",
-               "--telemetry-every", "10"]
+               "--mode", "stand", "--lcm-url", url, "--prefix", self.prefix,
+               "--telemetry-every", "10"] + ([] if realtime else ["--no-mlock"])
         if walk:
             ctl += ["--walk-at", "1.0", "--profile", prof]
         if realtime:  # the runner's real-time stale limit (tools/scenario/README.md)
             ctl += ["--stale-ms", "50"]
         self.ctl_log = os.path.join(self.dir, "rt_control.log")
-        self.ctl = subprocess.Popen(ctl, stdout=open(self.ctl_log, "w"), stderr=subprocess.STDOUT)
+        self.ctl = subprocess.Popen(ctl, stdout=open(self.ctl_log, "w"), stderr=subprocess.STDOUT,
+                                    preexec_fn=fifo(RT_PRIORITY - 1) if realtime else None)
         self.bus = Bus(port, self.prefix)
         time.sleep(0.8)  # rt_control primes its receive pool
         self.sim = subprocess.Popen(
@@ -125,7 +153,8 @@ class Run:
              os.path.join(TOP, "models", "cosmos.xml"), "--lcm-url", url, "--prefix", self.prefix,
              "--duration", str(duration), "--summary", self.sum, "--quiet", "--timeout-ms",
              "20000"] + (["--realtime"] if realtime else []), stdout=subprocess.DEVNULL,
-            stderr=open(os.path.join(self.dir, "sim_bridge.log"), "w"))
+            stderr=open(os.path.join(self.dir, "sim_bridge.log"), "w"),
+            preexec_fn=fifo(RT_PRIORITY) if realtime else None)
 
     def running(self):
         """Asserts the simulator still runs: the attack happened during the run."""
@@ -297,9 +326,11 @@ def huge_torque_race(port):
 
 
 def huge_torque_race_realtime(port):
-    """The same race in real time (both daemons wall-clock paced, standing): every forged
-    command dropped as implausible; the real answers keep the robot up. (rt_control's stale
-    fault after the simulator stops is the absence of data, not asserted.)"""
+    """The same race in real time (both daemons wall-clock paced under SCHED_FIFO, standing):
+    every forged command dropped as implausible; the real answers keep the robot up and
+    nearly every one answers its period's STATE (rt_control's tick grid follows the STATE's
+    clock). (rt_control's stale fault after the simulator stops is the absence of data, not
+    asserted.)"""
     r = Run(port, "hr", duration=3.0, walk=False, realtime=True)
     n = race_huge_torque(r)
     r.finish()
@@ -309,7 +340,8 @@ def huge_torque_race_realtime(port):
     check(n == 300, f"300 forged commands sent ({n})")
     check(c["rejected_implausible"] >= 250, f"rejected_implausible {c['rejected_implausible']} >= 250 "
           "(real time: some are lost to the socket, never applied)")
-    check(c["cmds_ok"] > 300, f"the real answers are accepted ({c['cmds_ok']} of {c['steps']} periods)")
+    check(c["cmds_ok"] >= 0.9 * c["steps"],
+          f"the real answers are accepted: {c['cmds_ok']} of {c['steps']} periods >= 90 %")
 
 
 def nan_and_stale_cmd(port):
