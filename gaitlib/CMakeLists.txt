@@ -28,7 +28,8 @@ add_custom_target(rtc_gaitlib_hash_check ALL DEPENDS ${_stamp})
 add_dependencies(rtc_gaitlib rtc_gaitlib_hash_check)
 
 # C++, host: cosmos::write_gaitlib_header and cosmos::model_hash.
-add_library(cosmos_gaitlib_writer STATIC writer/gaitlib_writer.cpp writer/sha256.cpp)
+add_library(cosmos_gaitlib_writer STATIC writer/gaitlib_writer.cpp writer/sha256.cpp
+  writer/atomic_write.cpp)
 target_include_directories(cosmos_gaitlib_writer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/writer)
 target_link_libraries(cosmos_gaitlib_writer PUBLIC mujoco::mujoco)
 

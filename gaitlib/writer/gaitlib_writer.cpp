@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 
+#include "atomic_write.hpp"
 #include "sha256.hpp"
 
 namespace cosmos {
@@ -254,16 +255,8 @@ std::string write_gaitlib_header(const mjModel_* m, const Provenance& prov,
   std::string err;
   std::string robot = robot_params(m, &err);
   if (!err.empty()) return "write_gaitlib_header: " + err;
-  std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return "write_gaitlib_header: cannot write " + tmp;
-    f << header_text(robot, prov, gaits);
-    if (!f.good()) return "write_gaitlib_header: write failed: " + tmp;
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    return "write_gaitlib_header: cannot rename " + tmp + " to " + path;
-  return "";
+  err = write_file_atomic(path, header_text(robot, prov, gaits));
+  return err.empty() ? "" : "write_gaitlib_header: " + err;
 }
 
 }  // namespace cosmos

@@ -46,7 +46,7 @@ struct Provenance {
   std::string regenerate;     // the command that writes this header again, from the repo root
 };
 
-// Writes the header atomically (temp file + rename). Robot parameters (link
+// Writes the header atomically (write_file_atomic: temp file, fsync, rename). Robot parameters (link
 // geometry, masses, CoMs, joint axes, sites) are read from the model `m`
 // (cosmos.xml). Returns "" on success, else a one-line error message.
 std::string write_gaitlib_header(const mjModel_* m, const Provenance& prov,

@@ -6,24 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 namespace cosmos::opt {
-
-std::string write_file_atomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return "cannot write " + tmp;
-    f << content;
-    f.flush();
-    if (!f) return "write failed: " + tmp;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return "cannot rename " + tmp + " to " + path + ": " + ec.message();
-  return "";
-}
 
 namespace {
 // The multipliers a trajectory JSON stores next to "x" (a file may have none): true and *r

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "atomic_write.hpp"
 #include "config.hpp"
 #include "gait_problem.hpp"
 #include "ipopt_adapter.hpp"
@@ -31,8 +32,8 @@ std::vector<GaitOutcome> run_all(
     const Config& cfg, const dyn::RobotModel& m, const RobotExtras& ex,
     const std::function<void(const std::vector<GaitOutcome>&)>& after_each = {});
 
-// Writes content to path via a temporary file and rename. "" or a one-line error.
-std::string write_file_atomic(const std::string& path, const std::string& content);
+// Writes content to path: temp file in the same folder, fsync, rename, folder fsync.
+using cosmos::write_file_atomic;
 
 // report.json text and one gait's trajectory JSON text.
 std::string report_json(const Config& cfg, const std::vector<GaitOutcome>& out);
