@@ -72,12 +72,23 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "offline_opt: cannot create %s: %s\n", out_dir.c_str(), ec.message().c_str());
     return 2;
   }
-  // Outputs are rewritten after every gait, so an interrupted sweep keeps its results.
+  // Outputs are rewritten after every gait, so an interrupted sweep keeps its results. A
+  // failed solve never replaces a good one: DIR/<gait>.json and DIR/report.json hold only
+  // what converged (report.json describes the stored solutions beside it); a gait that did
+  // not converge goes to <gait>.failed.json, and from then on this run's report to
+  // report.failed.json, for diagnosis. A good result removes the failed copy it supersedes.
+  bool run_failed = false;
   auto write_outputs = [&](const std::vector<GaitOutcome>& so_far) {
     if (!err.empty()) return;
-    err = write_file_atomic(out_dir + "/" + so_far.back().spec.name + ".json",
-                            trajectory_json(so_far.back()));
-    if (err.empty()) err = write_file_atomic(out_dir + "/report.json", report_json(cfg, so_far));
+    const GaitOutcome& g = so_far.back();
+    run_failed = run_failed || !g.converged;
+    const std::string base = out_dir + "/" + g.spec.name;
+    err = write_file_atomic(base + (g.converged ? ".json" : ".failed.json"), trajectory_json(g));
+    if (err.empty() && g.converged) std::remove((base + ".failed.json").c_str());
+    if (err.empty())
+      err = write_file_atomic(out_dir + (run_failed ? "/report.failed.json" : "/report.json"),
+                              report_json(cfg, so_far));
+    if (err.empty() && !run_failed) std::remove((out_dir + "/report.failed.json").c_str());
   };
   const std::vector<GaitOutcome> out = run_all(cfg, model, ex, write_outputs);
   if (!err.empty()) {
@@ -92,8 +103,9 @@ int main(int argc, char** argv) {
                    o.result.worst_set.c_str());
       ++failed;
     }
-  std::fprintf(stderr, "offline_opt: %zu gaits, %d failed; report %s/report.json\n", out.size(),
-               failed, out_dir.c_str());
+  std::fprintf(stderr, "offline_opt: %zu gaits, %d failed; report %s/%s\n", out.size(), failed,
+               out_dir.c_str(), failed ? "report.failed.json (report.json left as it was)"
+                                       : "report.json");
   if (failed) {
     if (!cfg.header_out.empty())
       std::fprintf(stderr, "offline_opt: header %s NOT written (previous one left intact)\n",

@@ -53,6 +53,16 @@ add_test(NAME offline_opt_cli_solves_small_step
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
 set_tests_properties(offline_opt_cli_solves_small_step PROPERTIES TIMEOUT 600)
 
+# A failed solve (max_iter 1) into a folder holding a good result: exit 1, the good
+# report, trajectory and header unchanged, the failure written beside them. ~5 s.
+configure_file(small_step_fail.json.in ${CMAKE_CURRENT_BINARY_DIR}/small_step_fail.json @ONLY)
+add_test(NAME offline_opt_cli_failed_solve_keeps_good_result
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt>
+          -DCFG=${CMAKE_CURRENT_BINARY_DIR}/small_step_fail.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_keeps_good
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failed_keeps_good.cmake)
+set_tests_properties(offline_opt_cli_failed_solve_keeps_good_result PROPERTIES TIMEOUT 300)
+
 # The same step in place with Hermite-Simpson collocation, 9 nodes (4 intervals; the default
 # acceleration-level stance), and the forward-integration accuracy check: an RK4
 # re-integration of the piecewise-quadratic torques must end within 5e-3 (rad or m) /
