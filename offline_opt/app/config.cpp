@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <climits>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -40,8 +42,14 @@ void get(const json& j, const std::string& k, T* v, const std::string& where) {
     if (!j.at(k).is_string()) throw Bad{where + "." + k + " must be a string"};
     *v = j.at(k).get<std::string>();
   } else if constexpr (std::is_same_v<T, int>) {
-    if (!j.at(k).is_number_integer()) throw Bad{where + "." + k + " must be an integer"};
-    *v = j.at(k).get<int>();
+    // Read at full width and range-checked: get<int>() would wrap 4294967305 to 9.
+    const json& x = j.at(k);
+    if (!x.is_number_integer()) throw Bad{where + "." + k + " must be an integer"};
+    const bool fits = x.is_number_unsigned()
+                          ? x.get<std::uint64_t>() <= std::uint64_t(INT_MAX)
+                          : x.get<std::int64_t>() >= INT_MIN && x.get<std::int64_t>() <= INT_MAX;
+    if (!fits) throw Bad{where + "." + k + " is out of range: " + x.dump()};
+    *v = x.get<int>();
   } else if constexpr (std::is_same_v<T, std::array<double, 2>>) {
     const json& a = j.at(k);
     if (!a.is_array() || a.size() != 2 || !a[0].is_number() || !a[1].is_number())
@@ -135,6 +143,14 @@ void check_form(const FormulationOptions& f, const std::string& w) {
     throw Bad{w + ".knee_min_rad must be in [0, 1.5)"};
 }
 
+// fs::exists(p) throws on errors other than "not found" (a name too long, a loop of
+// links); a config naming such a path is bad input, not a crash.
+bool file_exists(const std::string& p) {
+  std::error_code ec;
+  const bool there = fs::exists(p, ec);
+  return there && !ec;
+}
+
 std::string resolve(const std::string& p, const std::string& base) {
   fs::path q(p);
   if (q.is_relative()) q = fs::path(base) / q;
@@ -149,13 +165,13 @@ void parse_all(const json& j, const std::string& base, Config* c) {
   if (!j.contains("model")) throw Bad{"config: missing key 'model'"};
   get(j, "model", &c->model, "config");
   c->model = resolve(c->model, base);
-  if (!fs::exists(c->model)) throw Bad{"model file not found: " + c->model};
+  if (!file_exists(c->model)) throw Bad{"model file not found: " + c->model};
   c->sim_model = (fs::path(c->model).parent_path() / "cosmos.xml").string();
   if (j.contains("sim_model")) {
     get(j, "sim_model", &c->sim_model, "config");
     c->sim_model = resolve(c->sim_model, base);
   }
-  if (!fs::exists(c->sim_model)) throw Bad{"sim_model file not found: " + c->sim_model};
+  if (!file_exists(c->sim_model)) throw Bad{"sim_model file not found: " + c->sim_model};
   get(j, "header_out", &c->header_out, "config");
   if (!c->header_out.empty()) c->header_out = resolve(c->header_out, base);
   get(j, "hessian", &c->hessian, "config");
@@ -183,7 +199,7 @@ void parse_all(const json& j, const std::string& base, Config* c) {
     if (!o.is_object()) throw Bad{"config.ipopt_options must be an object of option: value"};
     for (const auto& [name, v] : o.items()) {
       if (v.is_string()) c->ipopt_options.push_back({name, v.get<std::string>()});
-      else if (v.is_number_integer()) c->ipopt_options.push_back({name, std::to_string(v.get<long>())});
+      else if (v.is_number_integer()) c->ipopt_options.push_back({name, v.dump()});  // exact digits
       else if (v.is_number()) {
         char buf[64];
         std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
@@ -223,12 +239,17 @@ void parse_all(const json& j, const std::string& base, Config* c) {
     get(g, "name", &s.name, w);
     if (s.name.empty() || !names.insert(s.name).second)
       throw Bad{w + ".name '" + s.name + "' is empty or not unique"};
+    // The name is a file name in the output folder (<name>.json): no folders, no dot files.
+    if (s.name.size() > 100 || s.name[0] == '.' ||
+        s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                 "0123456789._-") != std::string::npos)
+      throw Bad{w + ".name must be 1-100 of A-Z a-z 0-9 . _ - and not start with '.'"};
     get(g, "export", &s.export_gait, w);
     get(g, "warm_start", &s.warm_start, w);
     get(g, "warm_start_from", &s.warm_start_from, w);
     if (!s.warm_start_from.empty()) {
       s.warm_start_from = resolve(s.warm_start_from, base);
-      if (!fs::exists(s.warm_start_from))
+      if (!file_exists(s.warm_start_from))
         throw Bad{w + ".warm_start_from: file not found: " + s.warm_start_from};
     }
     if (s.warm_start != "previous" && s.warm_start != "none" &&
@@ -240,6 +261,15 @@ void parse_all(const json& j, const std::string& base, Config* c) {
 
 }  // namespace
 
+namespace {
+// Errors quote the input (key names, paths): control characters would break the one line.
+std::string one_line(std::string m) {
+  for (char& ch : m)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';
+  return m;
+}
+}  // namespace
+
 bool parse_config(const std::string& text, const std::string& base_dir, Config* cfg,
                   std::string* err) {
   *cfg = Config{};
@@ -248,11 +278,11 @@ bool parse_config(const std::string& text, const std::string& base_dir, Config* 
     const json j = json::parse(text);
     parse_all(j, base_dir, cfg);
   } catch (const Bad& b) {
-    *err = b.msg;
+    *err = one_line(b.msg);
     return false;
   } catch (const json::exception& e) {
     std::string m = e.what();
-    *err = "config is not valid JSON: " + m.substr(0, m.find('\n'));
+    *err = one_line("config is not valid JSON: " + m.substr(0, m.find('\n')));
     return false;
   }
   return true;

@@ -69,6 +69,19 @@ if(CLANG14 AND CLANGXX14)
     COMMENT "Building the CMD validation fuzzer with clang++-14")
   add_custom_target(fuzz_cmd_check_bin ALL DEPENDS ${_bin})
   lcm_fuzz(fuzz_cmd_check cmd)
+  # offline_opt's config loader (JSON text in, a Config or one line out); relative paths
+  # in the input resolve against offline_opt/configs, as the committed configs expect.
+  set(_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_opt_config)
+  set(_app ${COSMOS_SOURCE_DIR}/offline_opt/app)
+  add_custom_command(OUTPUT ${_bin}
+    COMMAND ${CLANGXX14} -std=c++17 ${_fz_flags} -I${_app} -I${COSMOS_SOURCE_DIR}/offline_opt/formulation
+            -DFUZZ_CONFIG_DIR=${COSMOS_SOURCE_DIR}/offline_opt/configs
+            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_opt_config.cpp ${_app}/config.cpp -o ${_bin}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_opt_config.cpp ${_app}/config.cpp ${_app}/config.hpp
+            ${COSMOS_SOURCE_DIR}/offline_opt/formulation/gait_spec.hpp
+    COMMENT "Building the offline_opt config fuzzer with clang++-14")
+  add_custom_target(fuzz_opt_config_bin ALL DEPENDS ${_bin})
+  lcm_fuzz(fuzz_opt_config opt_config)
 else()
   add_test(NAME security.fuzz COMMAND sh -c "echo 'security fuzz: clang-14 not found: install clang-14 libfuzzer-14-dev (scripts/setup.sh)'; exit 1")
   set_tests_properties(security.fuzz PROPERTIES LABELS "security;fuzz")
