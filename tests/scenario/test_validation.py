@@ -23,6 +23,9 @@ CASES = [
     ("name not a string", dict(GOOD, name=5), "name"),
     ("criterion not a bool", dict(GOOD, **{"pass": {"no_fall": "yes"}}), "pass.no_fall"),
     ("band not numbers", dict(GOOD, **{"pass": {"com_z_band_m": ["a", 1]}}), "com_z_band_m"),
+    ("seed beyond sim_bridge's range", dict(GOOD, seed=2 ** 64 + 1), "seed"),
+    ("integer beyond a double", dict(GOOD, duration_s=10 ** 400), "duration_s"),
+    ("key with a newline", dict(GOOD, **{"bad\nkey": 1}), "unknown key 'bad?key'"),
 ]
 # Bad command lines with a good scenario: (name, extra arguments, out dir or None, expected text).
 CLI = [

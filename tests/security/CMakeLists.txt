@@ -1,8 +1,9 @@
 # Security tests (issue 15): the attack suite against real processes over real udpm LCM
 # (attacks.py, one test per attack, ports 7960-7979), the network-isolation test across
 # two network namespaces (netns_isolation.sh, root; skipped loudly with its reason if
-# `ip netns` is not permitted), and libFuzzer targets for the validation behind the LCM
-# decoders of every message the daemons read, each run for a bounded time.
+# `ip netns` is not permitted), and fuzz targets, each run for a bounded time: libFuzzer
+# for the validation behind the LCM decoders of every message the daemons read and for
+# offline_opt's config loader, a mutation fuzzer for the scenario loader.
 set(_py /usr/bin/python3)
 set(_attacks garbled_cmd replay_state forged_tilt seq_jump nonfinite_state huge_torque_race
     huge_torque_race_realtime
@@ -19,6 +20,14 @@ add_test(NAME security.netns_isolation
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_isolation.sh ${CMAKE_BINARY_DIR} 7978)
 set_tests_properties(security.netns_isolation PROPERTIES LABELS "security" TIMEOUT 120
                      SKIP_RETURN_CODE 77)
+
+# The scenario loader (tools/scenario/scenario.py, Python): a mutation fuzzer run for a
+# bounded time on the committed scenarios and corpus/scenario (no clang needed).
+add_test(NAME security.fuzz_scenario
+  COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_scenario.py 20 ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scenario_crashes
+          ${CMAKE_CURRENT_SOURCE_DIR}/corpus/scenario ${COSMOS_SOURCE_DIR}/scenarios
+          ${COSMOS_SOURCE_DIR}/scenarios/variants)
+set_tests_properties(security.fuzz_scenario PROPERTIES LABELS "security;fuzz" TIMEOUT 120)
 
 # libFuzzer targets, built with clang-14 (the project compiler is gcc) from the lcm-gen C
 # decoders and the daemons' own validation sources; seed corpus committed in corpus/

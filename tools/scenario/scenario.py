@@ -30,13 +30,29 @@ PASS_KEYS = {
 NOISE_KEYS = ("gyro_std", "accel_std", "encoder_std")
 
 
+# Messages quote the file's keys and the path: control characters would break the line.
+_ONE_LINE = {c: "?" for c in list(range(32)) + [127]}
+
+
 class ScenarioError(Exception):
-    pass
+    def __init__(self, msg):
+        super().__init__(str(msg).translate(_ONE_LINE))
+
+
+def _short(v):
+    r = repr(v)
+    return r if len(r) <= 80 else r[:77] + "..."
 
 
 def _num(name, v, lo=-math.inf, hi=math.inf):
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise ScenarioError(f"{name}: expected a finite number, got {v!r}")
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ScenarioError(f"{name}: expected a finite number, got {_short(v)}")
+    try:
+        finite = math.isfinite(v)  # an int beyond a double's range cannot be converted
+    except OverflowError:
+        finite = False
+    if not finite:
+        raise ScenarioError(f"{name}: expected a finite number, got {_short(v)}")
     if not (lo <= v <= hi):
         raise ScenarioError(f"{name}: {v} is outside [{lo}, {hi}]")
     return float(v)
@@ -62,7 +78,7 @@ def validate(raw, where="scenario"):
     out = []
     for i, p in enumerate(prof):
         if not isinstance(p, list) or len(p) != 2:
-            raise ScenarioError(f"velocity_profile[{i}]: expected [t_s, v_mps], got {p!r}")
+            raise ScenarioError(f"velocity_profile[{i}]: expected [t_s, v_mps], got {_short(p)}")
         t = _num(f"velocity_profile[{i}][0]", p[0], 0, s["duration_s"])
         v = _num(f"velocity_profile[{i}][1]", p[1], -0.5, 1.5)
         if t <= last_t:
@@ -74,8 +90,9 @@ def validate(raw, where="scenario"):
     s["mass_scale"] = _num("mass_scale", s["mass_scale"], 0.5, 2.0)
     s["latency_ms"] = _num("latency_ms", s["latency_ms"], 0, 100)
     s["stand_s"] = _num("stand_s", s["stand_s"], 0, 60)
-    if isinstance(s["seed"], bool) or not isinstance(s["seed"], int) or s["seed"] < 0:
-        raise ScenarioError(f"seed: expected a non-negative integer, got {s['seed']!r}")
+    if (isinstance(s["seed"], bool) or not isinstance(s["seed"], int)
+            or not 0 <= s["seed"] <= 2 ** 31 - 1):  # sim_bridge's --seed range
+        raise ScenarioError(f"seed: expected an integer in [0, 2147483647], got {_short(s['seed'])}")
     noise = s["sensor_noise"]
     if not isinstance(noise, dict):
         raise ScenarioError("sensor_noise: expected an object with gyro_std, accel_std, encoder_std")
@@ -112,7 +129,7 @@ def validate(raw, where="scenario"):
         if PASS_KEYS[k] is float:
             _num(f"pass.{k}", v, 0, 10)
         elif PASS_KEYS[k] is bool and not isinstance(v, bool):
-            raise ScenarioError(f"pass.{k}: expected true or false, got {v!r}")
+            raise ScenarioError(f"pass.{k}: expected true or false, got {_short(v)}")
         elif PASS_KEYS[k] is list:
             if not (isinstance(v, list) and len(v) == 2):
                 raise ScenarioError(f"pass.{k}: expected [low, high] with low < high")
@@ -121,7 +138,7 @@ def validate(raw, where="scenario"):
                 raise ScenarioError(f"pass.{k}: expected [low, high] with low < high")
     for k in ("name", "description"):
         if not isinstance(s[k], str):
-            raise ScenarioError(f"{k}: expected a string, got {s[k]!r}")
+            raise ScenarioError(f"{k}: expected a string, got {_short(s[k])}")
     return s
 
 
@@ -139,6 +156,10 @@ def load(path):
         raise ScenarioError(f"{path}: cannot read: {e.strerror}")
     except json.JSONDecodeError as e:
         raise ScenarioError(f"{path}: not valid JSON: {e.msg} at line {e.lineno} column {e.colno}")
+    except RecursionError:
+        raise ScenarioError(f"{path}: not a scenario: JSON nested too deeply")
+    except ValueError as e:  # e.g. an integer literal longer than Python converts
+        raise ScenarioError(f"{path}: not valid JSON: {e}")
     return validate(raw, where=path)
 
 
