@@ -33,7 +33,8 @@ endforeach()
 # The command line: bad input gives one line on stderr and exit code 2.
 set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs)
 foreach(case unknown_key inverted_bounds speed_out_of_range missing_model negative_step_time even_nodes
-             bad_ipopt_option negative_regularizer_weight)
+             bad_ipopt_option negative_regularizer_weight nodes_per_step_wraps
+             nodes_per_step_negative_wraps max_iter_wraps model_path_too_long)
   add_test(NAME offline_opt_cli_rejects_${case}
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt> -DCFG=${_bad}/${case}.json
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit2.cmake)
@@ -52,6 +53,16 @@ add_test(NAME offline_opt_cli_solves_small_step
           -DHEADER=${CMAKE_CURRENT_BINARY_DIR}/small_gaitlib.h
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
 set_tests_properties(offline_opt_cli_solves_small_step PROPERTIES TIMEOUT 600)
+
+# A failed solve (max_iter 1) into a folder holding a good result: exit 1, the good
+# report, trajectory and header unchanged, the failure written beside them. ~5 s.
+configure_file(small_step_fail.json.in ${CMAKE_CURRENT_BINARY_DIR}/small_step_fail.json @ONLY)
+add_test(NAME offline_opt_cli_failed_solve_keeps_good_result
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt>
+          -DCFG=${CMAKE_CURRENT_BINARY_DIR}/small_step_fail.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_keeps_good
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failed_keeps_good.cmake)
+set_tests_properties(offline_opt_cli_failed_solve_keeps_good_result PROPERTIES TIMEOUT 300)
 
 # The same step in place with Hermite-Simpson collocation, 9 nodes (4 intervals; the default
 # acceleration-level stance), and the forward-integration accuracy check: an RK4
