@@ -33,7 +33,7 @@ endforeach()
 # The command line: bad input gives one line on stderr and exit code 2.
 set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs)
 foreach(case unknown_key inverted_bounds speed_out_of_range missing_model negative_step_time even_nodes
-             bad_ipopt_option negative_regularizer_weight nodes_per_step_wraps
+             bad_ipopt_option negative_regularizer_weight negative_hip_yaw_max nodes_per_step_wraps
              nodes_per_step_negative_wraps max_iter_wraps model_path_too_long)
   add_test(NAME offline_opt_cli_rejects_${case}
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt> -DCFG=${_bad}/${case}.json
