@@ -60,7 +60,7 @@ const std::set<std::string> kFormKeys = {
     "friction_mu", "torso_x_range", "torso_y_range", "torso_z_range", "swing_pitch_range",
     "torso_pitch_max", "torso_roll_yaw_max", "foot_separation_min", "start_stance_tol_m", "impact_force_max",
     "stance_force_max", "cop_in_sole", "stance_constraint", "stability_criterion", "objective", "periodicity",
-    "regularizer", "regularizer_weight", "energy_per_time", "energy_weight", "cop_margin_m", "knee_min_rad"};
+    "regularizer", "regularizer_weight", "energy_form", "energy_per_time", "energy_weight", "cop_margin_m", "knee_min_rad"};
 
 void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "steps", &f->steps, w);
@@ -89,6 +89,7 @@ void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "periodicity", &f->periodicity, w);
   get(j, "regularizer", &f->regularizer, w);
   get(j, "regularizer_weight", &f->regularizer_weight, w);
+  get(j, "energy_form", &f->energy_form, w);
   get(j, "energy_per_time", &f->energy_per_time, w);
   get(j, "energy_weight", &f->energy_weight, w);
   get(j, "cop_margin_m", &f->cop_margin_m, w);
@@ -127,6 +128,8 @@ void check_form(const FormulationOptions& f, const std::string& w) {
     throw Bad{w + ".regularizer must be \"torque\", \"torque_rate\" or \"joint_acceleration\""};
   if (!(f.regularizer_weight >= 0 && f.regularizer_weight <= 1))
     throw Bad{w + ".regularizer_weight must be in [0, 1]"};
+  if (f.energy_form != "deviation" && f.energy_form != "rate" && f.energy_form != "joint_power")
+    throw Bad{w + ".energy_form must be \"deviation\", \"rate\" or \"joint_power\""};
   if (!(f.energy_weight > 0 && f.energy_weight <= 1e3))
     throw Bad{w + ".energy_weight must be in (0, 1000]"};
   if (!(f.cop_margin_m >= 0 && f.cop_margin_m < 0.03))

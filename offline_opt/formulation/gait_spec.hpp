@@ -43,9 +43,13 @@ struct FormulationOptions {
   // "joint_acceleration" (sum w_k q̈_joint^2), times regularizer_weight
   // (docs/benchmarks.md "offline_opt: regulariser").
   std::string regularizer = "torque";
+  // The reading of eq. (27)'s ΔE(t) (costs/energy_objective_eq27.cpp): "deviation"
+  // E(t) - E(0) or "rate" dE/dt (the motor power; README "The energy objective's form").
+  std::string energy_form = "deviation";
   // Divide eq. (27) by the motion's duration sum_s t_s (README "The step time").
   bool energy_per_time = false;
-  double energy_weight = 0.01;  // J^-2 s^-1: eq. (27) times this (the objective's scale)
+  // eq. (27) times this (the objective's scale): J^-2 s^-1 for "deviation", W^-2 s^-1 for "rate"
+  double energy_weight = 0.01;
   double regularizer_weight = 1e-4;
   // Margin of the centre of pressure inside the sole box, m, along and across the foot
   // (stance wrench and impulse; README deviation 1).

@@ -3,9 +3,13 @@
 
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
+#include "config.hpp"
 #include "gait_problem.hpp"
 #include "robot.hpp"
+#include "run.hpp"
 
 namespace cosmos::opt::testutil {
 
@@ -52,6 +56,35 @@ inline GaitSpec tiny_regularized(const std::string& kind) {
   g.f.regularizer = kind;
   g.f.regularizer_weight = 0.1;
   return g;
+}
+
+// tiny(2, energy) with each non-default energy_form (costs/energy_objective_eq27.cpp):
+// "rate" on level ground and on a 5° slope (its CoG-velocity term), and "joint_power".
+inline std::vector<GaitSpec> tiny_energy_forms() {
+  std::vector<GaitSpec> v;
+  for (const auto& [form, slope] : {std::pair<const char*, double>{"rate", 0.0}, {"rate", 5.0}, {"joint_power", 0.0}}) {
+    GaitSpec g = tiny(2, "energy", false, slope);
+    g.f.energy_form = form;
+    g.name = std::string(form) + (slope != 0 ? " on the slope" : "");
+    v.push_back(g);
+  }
+  return v;
+}
+
+// Parses a config's JSON text and solves all its gaits (run_all) with its own model.
+struct ConfigRun {
+  Config cfg;
+  dyn::RobotModel m;
+  RobotExtras ex;
+  std::vector<GaitOutcome> out;
+};
+inline ConfigRun run_config_text(const std::string& text) {
+  ConfigRun r;
+  std::string err;
+  if (!parse_config(text, ".", &r.cfg, &err)) throw std::runtime_error(err);
+  if (!load_robot(r.cfg.model, &r.m, &r.ex, &err)) throw std::runtime_error(err);
+  r.out = run_all(r.cfg, r.m, r.ex);
+  return r;
 }
 
 // The initial guess plus uniform noise of +-amplitude variable scales.

@@ -1,9 +1,14 @@
 // Prints, per gait of CONFIG solved into DIR (DIR/<gait>.json), the value of every cost
 // term at the solution and the energy term's share of the objective, the step times (and
 // whether a Table I bound is active), the smallest knee angle and the largest CoP offset
-// as a fraction of the sole's half size. Not a test: the figures of docs/benchmarks.md
-// "offline_opt: regulariser" and README "Current figures".
+// as a fraction of the sole's half size, and the energy rate check: the motor power
+// sum_j u_j qd_j (plus, on a slope, d/dt of m g (n - up).c, the objective's energy against
+// the true one) against the transcription's derivative (2/t_s) D e of the node energies
+// (largest difference and the power's RMS, W). Not a test: the figures of
+// docs/benchmarks.md "offline_opt: regulariser", "offline_opt: energy objective form" and
+// README "Current figures".
 //   objective_terms CONFIG.json DIR
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -13,7 +18,10 @@
 #include "robot.hpp"
 #include "solution.hpp"
 
+#include <cosmos/dyn/rbd.hpp>
+
 using namespace cosmos::opt;
+using V16 = Eigen::Matrix<double, 16, 1>;
 
 int main(int argc, char** argv) {
   if (argc != 3) {
@@ -26,7 +34,7 @@ int main(int argc, char** argv) {
   cosmos::dyn::RobotModel m;
   RobotExtras ex;
   if (!load_robot(cfg.model, &m, &ex, &err)) return std::fprintf(stderr, "%s\n", err.c_str()), 2;
-  std::printf("gait | regularizer | energy term | regulariser | energy share | step times s | min knee rad | max CoP/half-size (along, across) | t_s bound multiplier : objective's d/dt_s\n");
+  std::printf("gait | energy form | regularizer | energy term | regulariser | energy share | step times s | min knee rad | max CoP/half-size (along, across) | t_s bound multiplier : objective's d/dt_s | max |P - (2/t_s) D e| W, RMS P W\n");
   for (const GaitSpec& g : cfg.gaits) {
     std::ifstream in(std::string(argv[2]) + "/" + g.name + ".json");
     if (!in) continue;
@@ -74,9 +82,27 @@ int main(int argc, char** argv) {
         cw = std::max(cw, std::abs(mo.dot(tt)) / (ex.sole_half_width * fn));
       }
     }
-    std::printf("%s | %s %.0e | %.4g | %.4g | %.1f %% | %s | %.3f | %.3f, %.3f | z_l(ts):dJ/dts %s\n",
-                g.name.c_str(), g.f.regularizer.c_str(), g.f.regularizer_weight, e, r,
-                100 * e / (e + r), ts.c_str(), knee, cl, cw, why.c_str());
+    // The energy rate check (costs/energy_objective_eq27.cpp, form "rate").
+    const Eigen::Vector3d up = -m.gravity.normalized();
+    const Eigen::Vector3d cs = m.total_mass * m.gravity.norm() * (n - up);
+    double dmax = 0, p2 = 0, wsum = 0;
+    const Transcription& tr = gp.transcription();
+    for (int s = 0; s < gp.steps(); ++s) {
+      const StepIndex& si = gp.step(s);
+      Eigen::VectorXd e(gp.nodes()), P(gp.nodes());
+      for (int k = 0; k < gp.nodes(); ++k) {
+        const V16 q = x.segment<16>(si.q + 16 * k), qd = x.segment<16>(si.qd + 16 * k);
+        e(k) = gp.energy(q, qd);
+        P(k) = cs.dot(cosmos::dyn::com_velocity(m, q, qd));
+        for (int j = 0; j < 10; ++j) P(k) += x(si.u + 10 * k + j) * qd(cosmos::dyn::kLegOffset + j);
+      }
+      const Eigen::VectorXd de = (2.0 / x(si.ts)) * (tr.D * e);
+      dmax = std::max(dmax, (de - P).cwiseAbs().maxCoeff());
+      for (int k = 0; k < gp.nodes(); ++k) p2 += x(si.ts) * tr.w(k) * P(k) * P(k), wsum += x(si.ts) * tr.w(k);
+    }
+    std::printf("%s | %s | %s %.0e | %.4g | %.4g | %.1f %% | %s | %.3f | %.3f, %.3f | z_l(ts):dJ/dts %s | %.3g, %.3g\n",
+                g.name.c_str(), g.f.energy_form.c_str(), g.f.regularizer.c_str(), g.f.regularizer_weight, e, r,
+                100 * e / (e + r), ts.c_str(), knee, cl, cw, why.c_str(), dmax, std::sqrt(p2 / wsum));
   }
   return 0;
 }

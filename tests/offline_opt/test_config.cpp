@@ -37,6 +37,7 @@ TEST(ConfigTest, ParsesDefaultsAndGaitOverrides) {
   EXPECT_TRUE(c.gaits[0].f.cop_in_sole);
   EXPECT_DOUBLE_EQ(c.gaits[0].f.step_time_min, 0.3);
   EXPECT_DOUBLE_EQ(c.gaits[0].f.friction_mu, 0.7);
+  EXPECT_EQ(c.gaits[0].f.energy_form, "deviation");
 }
 
 struct BadCase {
@@ -77,6 +78,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"("formulation": {"stance_constraint": "velocity"}, "gaits": [{"speed_mps": 0}])",
                 "stance_constraint must be"},
         BadCase{R"("mu_strategy": "fast", "gaits": [{"speed_mps": 0}])", "mu_strategy"},
+        BadCase{R"("formulation": {"energy_form": "power"}, "gaits": [{"speed_mps": 0}])",
+                "energy_form must be \"deviation\", \"rate\" or \"joint_power\""},
         BadCase{R"("formulation": {"start_stance_tol_m": 0}, "gaits": [{"speed_mps": 0}])",
                 "start_stance_tol_m must be in (0, 1]"},
         BadCase{R"("hessian": "magic", "gaits": [{"speed_mps": 0}])", "hessian"},

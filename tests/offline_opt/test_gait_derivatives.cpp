@@ -203,3 +203,13 @@ TEST(GaitDerivativesTest, EnergyPerTimeGradientMatchesCentralDifferences) {
   GaitProblem gp(robot().m, robot().ex, g);
   expect_jacobian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 43));
 }
+
+// energy_form "rate" (costs/energy_objective_eq27.cpp) on level ground and on a slope (with
+// the CoG-velocity term) and "joint_power": gradients against central differences.
+TEST(GaitDerivativesTest, EnergyFormGradientsMatchCentralDifferences) {
+  for (const GaitSpec& g : testutil::tiny_energy_forms()) {
+    GaitProblem gp(robot().m, robot().ex, g);
+    SCOPED_TRACE(g.name);
+    expect_jacobian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 51));
+  }
+}

@@ -222,3 +222,14 @@ TEST(GaitHessianTest, EnergyPerTimeMatchesCentralDifferences) {
   GaitProblem gp(robot().m, robot().ex, g);
   expect_hessian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 41), 42);
 }
+
+// energy_form "rate": the closed-form power Hessian (level) and the per-leg passes of the
+// CoG-velocity term (slope); "joint_power": its closed form. With every constraint set,
+// against central differences.
+TEST(GaitHessianTest, EnergyFormsMatchCentralDifferences) {
+  for (const GaitSpec& g : testutil::tiny_energy_forms()) {
+    GaitProblem gp(robot().m, robot().ex, g);
+    SCOPED_TRACE(g.name);
+    expect_hessian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 52), 53);
+  }
+}

@@ -231,6 +231,7 @@ TEST(GaitlibRegenTest, HeaderExporterStatesTheLibrarysFormulation) {
     EXPECT_EQ(b.f.regularizer, a.f.regularizer) << a.name;
     EXPECT_EQ(b.f.regularizer_weight, a.f.regularizer_weight) << a.name;
     EXPECT_EQ(b.f.cop_margin_m, a.f.cop_margin_m) << a.name;
+    EXPECT_EQ(b.f.energy_form, a.f.energy_form) << a.name;
     EXPECT_EQ(b.f.energy_per_time, a.f.energy_per_time) << a.name;
     EXPECT_EQ(b.f.energy_weight, a.f.energy_weight) << a.name;
     EXPECT_EQ(b.f.knee_min_rad, a.f.knee_min_rad) << a.name;
