@@ -24,6 +24,13 @@ target_compile_definitions(test_offline_opt_ablation PRIVATE
   COSMOS_OPT_MODEL="${COSMOS_MODEL_DIR}/cosmos_opt.xml" COSMOS_SIM_MODEL="${COSMOS_MODEL_DIR}/cosmos.xml")
 gtest_discover_tests(test_offline_opt_ablation DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# energy_form "rate": a small cold solve converges with the energy term the larger part of
+# the objective (tests/offline_opt/test_energy_form.cpp); own binary for its timeout.
+add_executable(test_offline_opt_energy_form test_energy_form.cpp)
+target_link_libraries(test_offline_opt_energy_form PRIVATE cosmos_opt_app GTest::gtest_main)
+target_compile_definitions(test_offline_opt_energy_form PRIVATE COSMOS_OPT_MODEL="${COSMOS_MODEL_DIR}/cosmos_opt.xml")
+gtest_discover_tests(test_offline_opt_energy_form DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
 # The command line: --help and -h print the usage and exit 0.
 foreach(flag --help -h)
   add_test(NAME offline_opt_cli_help${flag} COMMAND offline_opt ${flag})

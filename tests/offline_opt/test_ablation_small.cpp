@@ -7,9 +7,7 @@
 
 #include <algorithm>
 
-#include "config.hpp"
-#include "robot.hpp"
-#include "run.hpp"
+#include "gait_test_util.hpp"
 
 using namespace cosmos::opt;
 
@@ -37,13 +35,7 @@ TEST(AblationSmallTest, CriterionKeepsTheEnergyChangeRegularAndTheSpeedObjective
        "warm_start": "none"},
       {"name": "b", "speed_mps": 1.0, "stability_criterion": false, "objective": "speed_mse",
        "warm_start": "none"}]})";
-  Config cfg;
-  std::string err;
-  ASSERT_TRUE(parse_config(cfg_text, ".", &cfg, &err)) << err;
-  cosmos::dyn::RobotModel m;
-  RobotExtras ex;
-  ASSERT_TRUE(load_robot(cfg.model, &m, &ex, &err)) << err;
-  const std::vector<GaitOutcome> out = run_all(cfg, m, ex);
+  const std::vector<GaitOutcome> out = testutil::run_config_text(cfg_text).out;
   ASSERT_EQ(out.size(), 2u);
   ASSERT_TRUE(out[0].converged) << out[0].result.status;
   ASSERT_TRUE(out[1].converged) << out[1].result.status;
