@@ -101,8 +101,9 @@ void check_form(const FormulationOptions& f, const std::string& w) {
     throw Bad{w + ".nodes_per_step must be in 3..41"};
   if (f.nodes_per_step % 2 == 0)
     throw Bad{w + ".nodes_per_step must be odd (tau = 0 must be a node for eq. 6)"};
-  if (f.transcription != "lgl" && f.transcription != "hermite-simpson")
-    throw Bad{w + ".transcription must be \"lgl\" or \"hermite-simpson\""};
+  if (f.transcription != "lgl" && f.transcription != "lgl-q" && f.transcription != "lgl-q-qdd" &&
+      f.transcription != "hermite-simpson")
+    throw Bad{w + ".transcription must be \"lgl\", \"lgl-q\", \"lgl-q-qdd\" or \"hermite-simpson\""};
   if (f.stance_constraint != "auto" && f.stance_constraint != "position" &&
       f.stance_constraint != "acceleration")
     throw Bad{w + ".stance_constraint must be \"auto\", \"position\" or \"acceleration\""};

@@ -45,6 +45,48 @@ bool load_multipliers(const nlohmann::json& j, const Problem& p, SolveResult* r)
   r->lambda.resize(0);
   return false;
 }
+// res (solver_nlp()'s layout) in nlp()'s layout, the one every output and stored file uses;
+// its violation re-checked on nlp() (the same rows, plus the defects the substitution
+// solves, which hold to rounding).
+SolveResult to_full_layout(const GaitProblem& gp, SolveResult res) {
+  const ReducedProblem* red = gp.reduction();
+  if (!red || res.x.size() != red->problem().n()) return res;
+  res.x = red->expand(res.x);
+  if (res.lambda.size() == red->problem().m() && res.z_l.size() == red->problem().n()) {
+    Eigen::VectorXd zl, zu, lam;
+    red->expand_duals(res.z_l, res.z_u, res.lambda, &zl, &zu, &lam);
+    res.z_l = zl, res.z_u = zu, res.lambda = lam;
+  }
+  res.max_violation = gp.nlp().max_violation(res.x.data(), &res.worst_set);
+  return res;
+}
+
+SolveResult to_solver_layout(const GaitProblem& gp, const SolveResult& res) {
+  const ReducedProblem* red = gp.reduction();
+  if (!red) return res;
+  SolveResult r = res;
+  r.x = red->reduce(res.x);
+  if (res.z_l.size() == gp.nlp().n() && res.z_u.size() == gp.nlp().n() &&
+      res.lambda.size() == gp.nlp().m())
+    red->reduce_duals(res.z_l, res.z_u, res.lambda, &r.z_l, &r.z_u, &r.lambda);
+  return r;
+}
+
+// Ipopt on solver_nlp() from its start (and warm, nlp()'s layout, if given), polished when
+// the unscaled check fails; the result in nlp()'s layout.
+SolveResult solve_gait(GaitProblem& gp, const SolverOptions& so, const SolveResult* warm,
+                       const char* label) {
+  SolveResult w;
+  if (warm) w = to_solver_layout(gp, *warm);
+  SolveResult res = solve(gp.solver_nlp(), so, warm ? &w : nullptr);
+  if (!(res.success && res.max_violation <= kMaxViolation))  // polish (adapter)
+    res = polish(gp.solver_nlp(), so, std::move(res), kMaxViolation,
+                 [&](int pass, const SolveResult& r) {
+                   std::fprintf(stderr, "%s polish pass %d: %s, violation %.2e\n", label, pass,
+                                r.status.c_str(), r.max_violation);
+                 });
+  return to_full_layout(gp, std::move(res));
+}
 }  // namespace
 
 std::vector<GaitOutcome> run_all(
@@ -56,7 +98,7 @@ std::vector<GaitOutcome> run_all(
     GaitOutcome o;
     o.spec = cfg.gaits[i];
     GaitProblem gp(m, ex, o.spec);
-    gp.nlp().set_threads(cfg.threads);
+    gp.set_threads(cfg.threads);
     SolverOptions so = solver_options(cfg);
     char label[128];
     std::snprintf(label, sizeof label, "[%zu/%zu %s]", i + 1, cfg.gaits.size(), o.spec.name.c_str());
@@ -71,7 +113,7 @@ std::vector<GaitOutcome> run_all(
     const bool same_shape = prev && prev->converged && prev->result.x.size() == gp.nlp().n() &&
                             prev->result.lambda.size() == gp.nlp().m();
     if (o.spec.warm_start != "none" && same_shape) {
-      gp.nlp().set_initial_guess(prev->result.x);
+      gp.set_initial_guess(prev->result.x);
       so.warm_start = true;
       o.warm = true;
     } else if (!o.spec.warm_start_from.empty()) {
@@ -80,7 +122,7 @@ std::vector<GaitOutcome> run_all(
       const nlohmann::json j = nlohmann::json::parse(f, nullptr, false);
       Eigen::VectorXd xs;
       if (!j.is_discarded() && stored_x(j, gp, &xs)) {
-        gp.nlp().set_initial_guess(xs);
+        gp.set_initial_guess(xs);
         o.warm = true;
         so.warm_start = load_multipliers(j, gp.nlp(), &stored);
         recorded.status = j.value("status", std::string());
@@ -91,8 +133,8 @@ std::vector<GaitOutcome> run_all(
                      label, o.spec.warm_start_from.c_str(), gp.nlp().n());
       }
     }
-    std::fprintf(stderr, "%s n=%d m=%d nnz=%d %s start\n", label, gp.nlp().n(), gp.nlp().m(),
-                 gp.nlp().nnz(), o.warm ? "warm" : "cold");
+    std::fprintf(stderr, "%s n=%d m=%d nnz=%d %s start\n", label, gp.solver_nlp().n(),
+                 gp.solver_nlp().m(), gp.solver_nlp().nnz(), o.warm ? "warm" : "cold");
     if (cfg.evaluate_only) {
       // Analysis of a stored solution: no Ipopt, never counted as converged.
       o.result.status = o.warm ? "evaluate_only" : "evaluate_only_without_solution";
@@ -109,17 +151,9 @@ std::vector<GaitOutcome> run_all(
       }
     } else {
       const SolveResult* warm = stored.lambda.size() ? &stored : same_shape ? &prev->result : nullptr;
-      o.result = solve(gp.nlp(), so, (o.warm && so.warm_start) ? warm : nullptr);
+      o.result = solve_gait(gp, so, (o.warm && so.warm_start) ? warm : nullptr, label);
     }
     o.converged = o.result.success && o.result.max_violation <= kMaxViolation;
-    if (!cfg.evaluate_only && !o.converged) {  // unscaled check failed: polish (adapter)
-      o.result = polish(gp.nlp(), so, std::move(o.result), kMaxViolation,
-                        [&](int pass, const SolveResult& r) {
-                          std::fprintf(stderr, "%s polish pass %d: %s, violation %.2e\n", label,
-                                       pass, r.status.c_str(), r.max_violation);
-                        });
-      o.converged = o.result.success && o.result.max_violation <= kMaxViolation;
-    }
     if (o.result.x.size() == gp.nlp().n()) {
       o.solution = analyse(gp, o.result.x);
       if (cfg.accuracy_check) o.accuracy = integrate_check(gp, o.result.x);

@@ -40,6 +40,17 @@ GaitProblem::GaitProblem(const dyn::RobotModel& m, const RobotExtras& ex, const 
   if (f.regularizer_weight > 0) add_regularizer();
   initial_guess();                          // initial_guess.cpp
   p_.finalize();
+  if (tr_.substituted > 0) add_substitution();  // q̇ (and q̈) from D q: solver_nlp()
+}
+
+void GaitProblem::set_initial_guess(const Eigen::VectorXd& x) {
+  p_.set_initial_guess(x);
+  if (reduced_) reduced_->problem().set_initial_guess(reduced_->reduce(x));
+}
+
+void GaitProblem::set_threads(int threads) {
+  p_.set_threads(threads);
+  if (reduced_) reduced_->problem().set_threads(threads);
 }
 
 bool stance_at_acceleration_level(const FormulationOptions& f) {

@@ -13,6 +13,7 @@
 
 #include "gait_spec.hpp"
 #include "nlp.hpp"
+#include "substitution.hpp"
 #include "transcription.hpp"
 
 namespace cosmos::opt {
@@ -67,8 +68,22 @@ struct StepIndex {
 class GaitProblem {
  public:
   GaitProblem(const dyn::RobotModel& m, const RobotExtras& ex, const GaitSpec& g);
+  // The NLP over every variable set, in the layout every solution, export and stored file
+  // uses (q, q̇, q̈ at every node).
   Problem& nlp() { return p_; }
   const Problem& nlp() const { return p_; }
+  // The NLP Ipopt solves: nlp() itself, or with "lgl-q" / "lgl-q-qdd" nlp() over fewer
+  // variables, q̇ (and q̈) substituted by (2/t_s) D q ((2/t_s)^2 D^2 q).
+  Problem& solver_nlp() { return reduced_ ? reduced_->problem() : p_; }
+  const Problem& solver_nlp() const { return reduced_ ? reduced_->problem() : p_; }
+  // The substitution between the two (nullptr when they are the same problem).
+  const ReducedProblem* reduction() const { return reduced_.get(); }
+  // nlp()'s x <-> solver_nlp()'s x.
+  Eigen::VectorXd to_solver(const Eigen::VectorXd& x) const { return reduced_ ? reduced_->reduce(x) : x; }
+  Eigen::VectorXd from_solver(const Eigen::VectorXd& x) const { return reduced_ ? reduced_->expand(x) : x; }
+  // Sets the start of both problems from nlp()'s x, and both problems' thread counts.
+  void set_initial_guess(const Eigen::VectorXd& x);
+  void set_threads(int threads);
   const GaitSpec& spec() const { return g_; }
   // The step's nodes, quadrature weights and interpolation (LGL or Hermite-Simpson).
   const Transcription& transcription() const { return tr_; }
@@ -90,6 +105,7 @@ class GaitProblem {
   void add_variables();                                    // variables.cpp
   void add_defect_set(const std::string& name, int ts, int y, int dy, double scale);
   void add_defects(int s);                                 // defects_eq26.cpp
+  void add_substitution();                                 // defects_eq26.cpp (lgl-q)
   void add_dynamics(int s);                                // dynamics_eq2.cpp
   void add_stance(int s);                                  // stance_eq3_eq4.cpp
   void add_stance_wrench(int s);                           // stance_wrench.cpp
@@ -116,6 +132,7 @@ class GaitProblem {
   int N_ = 0;
   std::vector<StepIndex> st_;
   Problem p_;
+  std::unique_ptr<ReducedProblem> reduced_;  // after p_: it refers to p_'s sets
 };
 
 }  // namespace cosmos::opt

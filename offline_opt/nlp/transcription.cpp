@@ -109,6 +109,11 @@ Eigen::VectorXd Transcription::control_basis(double t) const {
 
 Transcription make_transcription(const std::string& kind, int n) {
   if (kind == "lgl") return lgl_scheme(n);
+  if (kind == "lgl-q" || kind == "lgl-q-qdd") {
+    Transcription t = lgl_scheme(n);
+    t.substituted = kind == "lgl-q" ? 2 : 1;
+    return t;
+  }
   if (kind == "hermite-simpson") return hs_scheme(n);
   throw std::invalid_argument("unknown transcription \"" + kind + "\"");
 }

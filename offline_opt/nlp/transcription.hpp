@@ -25,6 +25,11 @@ struct Transcription {
   // the scheme's defects exactly (the initial guess uses it). LGL: the differentiation
   // matrix. HS: the defect rows plus a one-sided start derivative (exact for cubics, N >= 5).
   Eigen::MatrixXd D;
+  // How many of q̇, q̈ are not variables but (2/t_s) D q and (2/t_s)^2 D^2 q ("lgl-q": 2,
+  // "lgl-q-qdd": 1, else 0). The problem is then solved over fewer variables (the defects
+  // they satisfy identically drop out; GaitProblem::solver_nlp), the layout of solutions
+  // stays the one with q̇, q̈.
+  int substituted = 0;
 
   int nodes() const { return static_cast<int>(tau.size()); }
   // Hermite-Simpson: number of intervals (N-1)/2 and their length in tau, 4 / (N-1).
@@ -39,7 +44,8 @@ struct Transcription {
   Eigen::VectorXd control_basis(double tau) const;
 };
 
-// "lgl" or "hermite-simpson" with n nodes (n >= 2 for LGL; odd n >= 3 for HS).
+// "lgl", "lgl-q", "lgl-q-qdd" or "hermite-simpson" with n nodes (n >= 2 for LGL; odd
+// n >= 3 for HS).
 // Throws std::invalid_argument otherwise.
 Transcription make_transcription(const std::string& kind, int n);
 

@@ -167,10 +167,10 @@ int main(int argc, char** argv) {
   }
   {
     GaitProblem gp(model, ex, spec);
-    gp.nlp().set_threads(threads);
-    Eigen::VectorXd x0(gp.nlp().n());
-    gp.nlp().initial_guess(x0.data());
-    print_eval_costs(gp.nlp(), x0);
+    gp.set_threads(threads);
+    Eigen::VectorXd x0(gp.solver_nlp().n());
+    gp.solver_nlp().initial_guess(x0.data());
+    print_eval_costs(gp.solver_nlp(), x0);
   }
   std::printf("gait %s: %.2f m/s, slope %.1f deg, %d steps x %d nodes, tol %g; %d run(s) per variant\n",
               spec.name.c_str(), spec.speed_mps, spec.slope_deg, spec.f.steps, spec.f.nodes_per_step,
@@ -187,10 +187,10 @@ int main(int argc, char** argv) {
     std::vector<double> wall, e1, eh, it_n;  // wall: here CPU s of the solve
     for (int r = 0; r < repeat; ++r) {
       GaitProblem gp(model, ex, spec);
-      gp.nlp().set_threads(threads);
+      gp.set_threads(threads);
       if (it->warm) {
         if (xwarm.size() != gp.nlp().n()) { std::fprintf(stderr, "bench_hessian: warm x has %ld entries, problem n = %d\n", long(xwarm.size()), gp.nlp().n()); return 2; }
-        gp.nlp().set_initial_guess(xwarm);
+        gp.set_initial_guess(xwarm);
       }
       SolverOptions o = solver_options(cfg);
       o.hessian = SolverOptions().hessian;  // the variant decides (L-BFGS unless it says exact)
@@ -199,15 +199,16 @@ int main(int argc, char** argv) {
       o.timing_statistics = print_level > 0;
       o.ipopt_options = extra;
       it->set(&o);
-      SolveResult res = solve(gp.nlp(), o);
+      // Over solver_nlp() (fewer variables with lgl-q; the same problem otherwise).
+      SolveResult res = solve(gp.solver_nlp(), o);
       // As offline_opt does (run.cpp): a solution over 1e-6 unscaled is polished from itself
       // (ipopt_adapter's polish); its iterations and times count.
-      res = polish(gp.nlp(), o, std::move(res), 1e-6, [&](int pass, const SolveResult& pr) {
+      res = polish(gp.solver_nlp(), o, std::move(res), 1e-6, [&](int pass, const SolveResult& pr) {
         std::printf("%-20s   polish %d: %s, %d iterations, viol %.1e\n", it->name, pass,
                     pr.status.c_str(), pr.iterations, pr.max_violation);
       });
       double speed = 0;
-      if (res.x.size() == gp.nlp().n()) speed = analyse(gp, res.x).achieved_speed_mps;
+      if (res.x.size() == gp.solver_nlp().n()) speed = analyse(gp, gp.from_solver(res.x)).achieved_speed_mps;
       std::printf("%-20s %-26s %6d %9.2f %9.2f %9.2f %9.2f %9.2f %9.1e %9.4f\n", it->name, res.status.c_str(),
                   res.iterations, res.solve_time_s, res.solve_cpu_s, res.first_order_eval_s, res.hessian_eval_s,
                   res.solve_cpu_s - res.first_order_eval_s - res.hessian_eval_s, res.max_violation, speed);

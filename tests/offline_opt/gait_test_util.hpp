@@ -44,6 +44,16 @@ inline GaitSpec tiny_hs(int steps, int nodes, const std::string& objective, bool
   return g;
 }
 
+// The same with q̇ (and q̈) substituted from D q: transcription "lgl-q" or "lgl-q-qdd", at
+// `nodes` nodes per step (the solver's problem is GaitProblem::solver_nlp()).
+inline GaitSpec tiny_lglq(const std::string& kind, int steps, int nodes, const std::string& objective,
+                          bool periodic, double slope) {
+  GaitSpec g = tiny(steps, objective, periodic, slope);
+  g.f.nodes_per_step = nodes;
+  g.f.transcription = kind;
+  return g;
+}
+
 // tiny(2, energy) at 5 nodes with a regulariser of `kind` (costs/regularizer.cpp) weighted
 // to be the larger part of the objective.
 inline GaitSpec tiny_regularized(const std::string& kind) {

@@ -72,7 +72,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"("formulation": {"nodes_per_step": 8}, "gaits": [{"speed_mps": 0}])", "odd"},
         BadCase{R"("formulation": {"objective": "fun"}, "gaits": [{"speed_mps": 0}])", "objective"},
         BadCase{R"("formulation": {"transcription": "trapezoid"}, "gaits": [{"speed_mps": 0}])",
-                "must be \"lgl\" or \"hermite-simpson\""},
+                "must be \"lgl\", \"lgl-q\", \"lgl-q-qdd\" or \"hermite-simpson\""},
         BadCase{R"("gaits": [{"speed_mps": 0, "warm_start_from": "/no/such.json"}])", "file not found"},
         BadCase{R"("formulation": {"stance_constraint": "velocity"}, "gaits": [{"speed_mps": 0}])",
                 "stance_constraint must be"},

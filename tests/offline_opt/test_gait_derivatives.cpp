@@ -3,6 +3,7 @@
 // own derivative checker, on tiny instances at a perturbed initial guess.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include <cosmos/dyn/rbd.hpp>
@@ -83,6 +84,83 @@ TEST(GaitDerivativesTest, IpoptDerivativeCheckerFindsNoErrors) {
   o.derivative_test = "first-order";
   o.derivative_test_tol = 1e-4;
   EXPECT_EQ(solve(gp.nlp(), o).derivative_test_errors, 0);
+}
+
+// lgl-q: the solver's problem (q̇, q̈ substituted) has every set's Jacobian and the gradient
+// exact, with the energy objective and on a slope with the speed objective and the
+// periodicity rows (which read q̇ at step starts); lgl-q-qdd keeps q̈ and its defect.
+TEST(GaitDerivativesTest, LglQJacobianOfEverySetMatchesCentralDifferences) {
+  for (const char* kind : {"lgl-q", "lgl-q-qdd"}) {
+    SCOPED_TRACE(kind);
+    GaitProblem a(robot().m, robot().ex, testutil::tiny_lglq(kind, 2, 5, "energy", false, 0.0));
+    expect_jacobian_matches_fd(a.solver_nlp(), perturbed_guess(a.solver_nlp(), 5));
+    GaitProblem b(robot().m, robot().ex, testutil::tiny_lglq(kind, 3, 3, "speed_mse", true, 5.0));
+    expect_jacobian_matches_fd(b.solver_nlp(), perturbed_guess(b.solver_nlp(), 6));
+  }
+}
+
+TEST(GaitDerivativesTest, LglQIpoptDerivativeCheckerFindsNoErrors) {
+  GaitProblem gp(robot().m, robot().ex, testutil::tiny_lglq("lgl-q", 2, 3, "energy", false, 0.0));
+  Problem& p = gp.solver_nlp();
+  p.set_initial_guess(perturbed_guess(p, 7));
+  SolverOptions o;
+  o.progress = false;
+  o.derivative_test = "first-order";
+  o.derivative_test_tol = 1e-4;
+  EXPECT_EQ(solve(p, o).derivative_test_errors, 0);
+}
+
+// The solver's problem is nlp() at the expanded point: the same rows (the dropped defects
+// hold there to rounding), the same objective; q̇, q̈ are D q, D^2 q; the bound rows hold
+// q̇'s bounds; x and the multipliers survive the round trip through nlp()'s layout.
+TEST(GaitDerivativesTest, LglQSolverProblemIsTheFullProblemAtTheExpandedPoint) {
+  GaitProblem gp(robot().m, robot().ex, testutil::tiny_lglq("lgl-q", 2, 5, "energy", false, 0.0));
+  const Problem& full = gp.nlp();
+  const Problem& red = gp.solver_nlp();
+  ASSERT_NE(gp.reduction(), nullptr);
+  EXPECT_EQ(red.n(), full.n() - 2 * 2 * 5 * 16);  // q̇, q̈ of 2 steps x 5 nodes
+  const Eigen::VectorXd x = perturbed_guess(red, 8), z = gp.from_solver(x);
+  EXPECT_EQ(gp.to_solver(z), x);
+  EXPECT_NEAR(red.cost(x.data()), full.cost(z.data()), 1e-12 * (1 + std::abs(full.cost(z.data()))));
+  const StepIndex& s1 = gp.step(1);
+  const double ts = z(s1.ts);
+  const Eigen::MatrixXd& D = gp.transcription().D;
+  for (int k = 0; k < gp.nodes(); ++k)
+    for (int j = 0; j < 16; ++j) {
+      double dq = 0, ddq = 0;
+      for (int i = 0; i < gp.nodes(); ++i) dq += D(k, i) * z(s1.q + 16 * i + j);
+      for (int i = 0; i < gp.nodes(); ++i) ddq += (D * D)(k, i) * z(s1.q + 16 * i + j);
+      EXPECT_NEAR(z(s1.qd + 16 * k + j), 2 / ts * dq, 1e-12);
+      EXPECT_NEAR(z(s1.qdd + 16 * k + j), 4 / (ts * ts) * ddq, 1e-9);
+    }
+  Eigen::VectorXd gf(full.m()), gr(red.m());
+  full.constraints(z.data(), gf.data());
+  red.constraints(x.data(), gr.data());
+  const auto& rsets = red.constraint_sets();
+  for (size_t i = 0; i < full.constraint_sets().size(); ++i) {
+    const auto& set = *full.constraint_sets()[i];
+    const auto it = std::find_if(rsets.begin(), rsets.end(), [&](const auto& r) { return r->name() == set.name(); });
+    const Eigen::VectorXd a = gf.segment(full.row_offset(i), set.rows());
+    if (it == rsets.end()) {  // dropped: a defect the substitution solves
+      EXPECT_TRUE(set.name().rfind("defect_", 0) == 0) << set.name();
+      EXPECT_LT(a.cwiseAbs().maxCoeff(), 1e-12) << set.name();
+      continue;
+    }
+    const Eigen::VectorXd b = gr.segment(red.row_offset(it - rsets.begin()), set.rows());
+    EXPECT_EQ(a, b) << set.name();
+  }
+  std::string worst;
+  const double vf = full.max_violation(z.data(), &worst);
+  EXPECT_NEAR(red.max_violation(x.data(), &worst), vf, 1e-12);
+  // Multipliers: reduced -> full -> reduced.
+  Eigen::VectorXd lam = Eigen::VectorXd::LinSpaced(red.m(), -1.0, 1.0);
+  Eigen::VectorXd zl = Eigen::VectorXd::LinSpaced(red.n(), 0.0, 1.0), zu = zl.reverse();
+  Eigen::VectorXd fzl, fzu, flam, rzl, rzu, rlam;
+  gp.reduction()->expand_duals(zl, zu, lam, &fzl, &fzu, &flam);
+  gp.reduction()->reduce_duals(fzl, fzu, flam, &rzl, &rzu, &rlam);
+  EXPECT_EQ(rzl, zl);
+  EXPECT_EQ(rzu, zu);
+  EXPECT_EQ(rlam, lam);
 }
 
 TEST(GaitDerivativesTest, HermiteSimpsonJacobianMatchesCentralDifferences) {

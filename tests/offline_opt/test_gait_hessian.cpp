@@ -169,6 +169,34 @@ TEST(GaitHessianTest, HermiteSimpsonMatchesCentralDifferences) {
   expect_hessian_matches_fd(gp.nlp(), perturbed_guess(gp.nlp(), 16), 17);
 }
 
+// lgl-q / lgl-q-qdd: the solver's problem's Hessian (T^T H T plus the substitution's own
+// curvature in t_s) per set and for the objective, also on a slope with the speed
+// objective and the periodicity rows.
+TEST(GaitHessianTest, LglQMatchesCentralDifferences) {
+  for (const char* kind : {"lgl-q", "lgl-q-qdd"}) {
+    SCOPED_TRACE(kind);
+    GaitProblem a(robot().m, robot().ex, testutil::tiny_lglq(kind, 2, 5, "energy", false, 0.0));
+    expect_hessian_matches_fd(a.solver_nlp(), perturbed_guess(a.solver_nlp(), 18), 19);
+    GaitProblem b(robot().m, robot().ex, testutil::tiny_lglq(kind, 3, 3, "speed_mse", true, 5.0));
+    expect_hessian_matches_fd(b.solver_nlp(), perturbed_guess(b.solver_nlp(), 20), 21);
+  }
+}
+
+TEST(GaitHessianTest, LglQThreadedEvaluationsAreBitIdenticalToSerial) {
+  GaitProblem gp(robot().m, robot().ex, testutil::tiny_lglq("lgl-q", 2, 5, "energy", false, 5.0));
+  Problem& p = gp.solver_nlp();
+  const Eigen::VectorXd x = perturbed_guess(p, 22);
+  const Eigen::VectorXd lam = Eigen::VectorXd::LinSpaced(p.m(), -1.0, 1.0);
+  auto values = [&](int threads) {
+    p.set_threads(threads);
+    std::vector<double> h(p.hess_nnz());
+    for (int rep = 0; rep < 2; ++rep) p.hess_values(x.data(), 0.7, lam.data(), h.data());
+    return h;
+  };
+  const std::vector<double> serial = values(1);
+  EXPECT_EQ(serial, values(2));
+}
+
 TEST(GaitHessianTest, IpoptSecondOrderDerivativeCheckerFindsNoErrors) {
   // One step: the checker evaluates the whole Hessian once per constraint row.
   GaitProblem gp(robot().m, robot().ex, tiny(1, "energy", false, 0.0));
