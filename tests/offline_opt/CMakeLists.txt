@@ -66,6 +66,18 @@ add_test(NAME offline_opt_cli_solves_small_step_hermite_simpson
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small_hs -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
 set_tests_properties(offline_opt_cli_solves_small_step_hermite_simpson PROPERTIES TIMEOUT 600)
 
+# The same step in place with the q-only LGL form ("lgl-q": q̇, q̈ substituted from D q), 9
+# nodes: converged, and the forward-integration end error within 1e-3 / 0.3 rad/s. It has
+# lgl's optimum: measured 2026-12-21, lgl-q 3.9e-4 / 0.233 (99 iterations), lgl on the same
+# config 3.9e-4 / 0.233 (116). ~10 s on a quiet machine.
+configure_file(small_step_lglq.json.in ${CMAKE_CURRENT_BINARY_DIR}/small_step_lglq.json @ONLY)
+add_test(NAME offline_opt_cli_solves_small_step_lgl_q
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt>
+          -DCFG=${CMAKE_CURRENT_BINARY_DIR}/small_step_lglq.json -DTRANSCRIPTION=lgl-q
+          -DMAX_Q_ERR=1e-3 -DMAX_QD_ERR=0.3
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small_lglq -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
+set_tests_properties(offline_opt_cli_solves_small_step_lgl_q PROPERTIES TIMEOUT 600)
+
 # Regenerates one library gait from its stored solution and compares the export with the
 # stored solution and the committed header (tests/offline_opt/test_gaitlib_regen.cpp).
 add_executable(test_gaitlib_regen test_gaitlib_regen.cpp)
