@@ -64,8 +64,8 @@ SolveResult to_full_layout(const GaitProblem& gp, SolveResult res) {
 SolveResult to_solver_layout(const GaitProblem& gp, const SolveResult& res) {
   const ReducedProblem* red = gp.reduction();
   if (!red) return res;
-  SolveResult r = res;
-  r.x = red->reduce(res.x);
+  SolveResult r = res;  // a stored file's multipliers come without x (the start is set apart)
+  if (res.x.size() == gp.nlp().n()) r.x = red->reduce(res.x);
   if (res.z_l.size() == gp.nlp().n() && res.z_u.size() == gp.nlp().n() &&
       res.lambda.size() == gp.nlp().m())
     red->reduce_duals(res.z_l, res.z_u, res.lambda, &r.z_l, &r.z_u, &r.lambda);

@@ -77,6 +77,13 @@ add_test(NAME offline_opt_cli_solves_small_step_lgl_q
           -DMAX_Q_ERR=1e-3 -DMAX_QD_ERR=0.3
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small_lglq -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
 set_tests_properties(offline_opt_cli_solves_small_step_lgl_q PROPERTIES TIMEOUT 600)
+# lgl-q warm-started from a stored lgl solution (results/library/level_0.90.json: x and the
+# multipliers in lgl's layout, mapped onto the substituted problem), then 1.0 m/s from it.
+add_test(NAME offline_opt_cli_warm_starts_lgl_q_from_stored_lgl
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt>
+          -DCFG=${CMAKE_SOURCE_DIR}/offline_opt/configs/warm_1mps_from_0.90_lglq.json -DTRANSCRIPTION=lgl-q
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_warm_lglq -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
+set_tests_properties(offline_opt_cli_warm_starts_lgl_q_from_stored_lgl PROPERTIES TIMEOUT 600)
 
 # Regenerates one library gait from its stored solution and compares the export with the
 # stored solution and the committed header (tests/offline_opt/test_gaitlib_regen.cpp).
