@@ -23,6 +23,7 @@
 extern "C" {
 #include "rtc/rtc.h"
 #include "rtc_gaitlib.h"
+#include "rtcd.h"  /* RTCD_BAD_SENSOR_N */
 }
 
 namespace {
@@ -64,6 +65,17 @@ class DaemonExitTest : public ::testing::Test {
     return rc;
   }
   // STATE every 2 ms for `seconds` (fresh: the daemon stamps arrival time).
+  // n messages 2 ms apart, however long a loaded machine makes that take.
+  void PublishN(int n) {
+    unsigned char buf[4096];
+    for (int k = 0; k < n; ++k) {
+      st_.seq = ++seq_;
+      st_.utime = seq_ * 2000;
+      const int len = cosmos_robot_state_t_encode(buf, 0, sizeof buf, &st_);
+      lcm_publish(lcm_, (pre_ + "STATE").c_str(), buf, len);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
   void Publish(double seconds) {
     const auto t0 = Clock::now();
     unsigned char buf[4096];
@@ -128,8 +140,10 @@ TEST_F(DaemonExitTest, SensorLossDampsThenExitsFiveByItselfWithinTheBound) {
 TEST_F(DaemonExitTest, StoppedWithALatchedFaultExitsFour) {
   auto p = Start({"--stale-ms", "1000", "--sensor-loss-exit-ms", "0"});
   Publish(0.3);
-  st_.imu_gyro[0] = std::numeric_limits<double>::quiet_NaN();  // latches NONFINITE
-  Publish(0.05);
+  // A run of RTCD_BAD_SENSOR_N bad samples latches the daemon's bad-sensor fault; sent by
+  // count, since a loaded machine fits fewer than that into a fixed time window.
+  st_.imu_gyro[0] = std::numeric_limits<double>::quiet_NaN();
+  PublishN(2 * RTCD_BAD_SENSOR_N);
   st_.imu_gyro[0] = 0;
   Publish(0.3);  // good data again: the fault stays latched (no RESET)
   std::string log;

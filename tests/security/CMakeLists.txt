@@ -16,6 +16,9 @@ foreach(a ${_attacks})
                        SKIP_RETURN_CODE 77)
   math(EXPR _port "${_port} + 1")
 endforeach()
+# Its daemons run free at 1 kHz and must answer each STATE within the period: a compile or
+# a solve beside it on the 2 cores starves them (2,079 of 3,000 periods answered in CI).
+set_tests_properties(security.attack.huge_torque_race_realtime PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME security.netns_isolation
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_isolation.sh ${CMAKE_BINARY_DIR} 7978)
 set_tests_properties(security.netns_isolation PROPERTIES LABELS "security" TIMEOUT 120

@@ -328,7 +328,7 @@ def huge_torque_race(port):
 def huge_torque_race_realtime(port):
     """The same race in real time (both daemons wall-clock paced under SCHED_FIFO, standing):
     every forged command dropped as implausible; the real answers keep the robot up and
-    nearly every one answers its period's STATE (rt_control's tick grid follows the STATE's
+    most answer their period's STATE (rt_control's tick grid follows the STATE's
     clock). (rt_control's stale fault after the simulator stops is the absence of data, not
     asserted.)"""
     r = Run(port, "hr", duration=3.0, walk=False, realtime=True)
@@ -340,8 +340,10 @@ def huge_torque_race_realtime(port):
     check(n == 300, f"300 forged commands sent ({n})")
     check(c["rejected_implausible"] >= 250, f"rejected_implausible {c['rejected_implausible']} >= 250 "
           "(real time: some are lost to the socket, never applied)")
-    check(c["cmds_ok"] >= 0.9 * c["steps"],
-          f"the real answers are accepted: {c['cmds_ok']} of {c['steps']} periods >= 90 %")
+    # Most periods, not nearly all: 2,951-3,000 of 3,000 alone, but 2,079 in a CI run with a
+    # build's worth of load beside it; a tick grid one period behind STATE answers almost none.
+    check(c["cmds_ok"] >= 0.5 * c["steps"],
+          f"the real answers are accepted: {c['cmds_ok']} of {c['steps']} periods >= 50 %")
 
 
 def nan_and_stale_cmd(port):

@@ -28,7 +28,9 @@ include(GoogleTest)
 gtest_discover_tests(test_sim_cmd_check TEST_PREFIX "sim_bridge.")
 gtest_discover_tests(test_sim_world TEST_PREFIX "sim_bridge.")
 gtest_discover_tests(test_sim_can_motors TEST_PREFIX "sim_bridge.")
-gtest_discover_tests(test_bridge_run TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 300)
+# RUN_SERIAL: the real-time runs need the CPUs at 1 kHz (in CI beside other tests, 198 of
+# 600 commands arrived in time in RealtimeHoldsAGoodCommandFor20msThenDamps).
+gtest_discover_tests(test_bridge_run TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 gtest_discover_tests(test_bridge_bad_input TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 120)
 gtest_discover_tests(test_bridge_video TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 300)
 

@@ -191,7 +191,8 @@ TEST(SimBridgeBadInput, PdHoldRejectsBadOptionsAndModelsWithOneLine) {
     std::vector<std::string> a = {PD_HOLD_EXE};
     a.insert(a.end(), args.begin(), args.end());
     Proc p(a, "/dev/null", err);
-    EXPECT_EQ(p.wait(10), 1) << args[0];
+    // A bad command line exits 2 (usage); a model that does not load, 1.
+    EXPECT_EQ(p.wait(10), args[0] == "--model" ? 1 : 2) << args[0];
     const std::string e = slurp(err);
     EXPECT_EQ(lines(e), 1) << e;
     EXPECT_EQ(e.rfind("pd_hold: ", 0), 0u) << e;
