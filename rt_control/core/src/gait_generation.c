@@ -178,14 +178,25 @@ void rtc_gait_generation_init(rtc_gait_generation *g, const rtc_gaitlib *lib) {
   g->just_switched = 0;
 }
 
+/* The step time of pick's mix, as rtc_gait_sample_pick mixes it (same order and
+ * arithmetic), without sampling the rest of the gaits: the clock needs only this. */
+static double pick_step_time(const rtc_gaitlib *lib, const rtc_gait_pick *pick) {
+  double T = lib->gaits[pick->idx[0]].step_time, acc = pick->w[0];
+  for (int k = 1; k < pick->n; ++k) {
+    acc += pick->w[k];
+    if (!(acc > 0)) continue;
+    const double w = pick->w[k] / acc;
+    T = T * (1 - w) + lib->gaits[pick->idx[k]].step_time * w;
+  }
+  return T;
+}
+
 int rtc_gait_generation_step(rtc_gait_generation *g, const rtc_gaitlib *lib, const rtc_params *p,
                              double v_lookup, double slope, int swing_contact) {
-  rtc_gait_sample smp;
   g->pick_status = rtc_gait_select(lib->gaits, lib->count, v_lookup, slope, &g->pick);
-  rtc_gait_sample_pick(lib, &g->pick, g->phase, &smp);
   g->v_lookup = v_lookup;
   g->slope = slope;
-  g->step_time = smp.step_time;
+  g->step_time = pick_step_time(lib, &g->pick);
   g->phase += p->dt / g->step_time;
   g->just_switched = 0;
   const int touchdown = swing_contact && g->phase >= p->min_phase_touchdown;
