@@ -38,6 +38,6 @@ add_executable(test_openloop test_openloop.cpp)
 target_compile_definitions(test_openloop PRIVATE
   COSMOS_MODEL_DIR="${COSMOS_MODEL_DIR}" COSMOS_SOURCE_DIR="${COSMOS_SOURCE_DIR}"
   OPENLOOP_EXE="$<TARGET_FILE:openloop_replay>")
-target_link_libraries(test_openloop PRIVATE sim_openloop GTest::gtest_main)
+target_link_libraries(test_openloop PRIVATE sim_openloop cosmos_lcm_c cosmos_lcm GTest::gtest_main Threads::Threads)
 add_dependencies(test_openloop openloop_replay)
 gtest_discover_tests(test_openloop TEST_PREFIX "sim_bridge." PROPERTIES TIMEOUT 60)

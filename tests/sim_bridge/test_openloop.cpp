@@ -2,14 +2,14 @@
 // model exactly, the integration alone reproduces the optimiser's step, and the CLI fails
 // cleanly.
 #include "openloop.hpp"
+#include "proc_helpers.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
+#include <vector>
 
 namespace ol = cosmos::openloop;
 
@@ -25,12 +25,15 @@ ol::Options options() {
   return o;
 }
 
-int run(const std::string& args, std::string* err_text) {
+int run(const std::vector<std::string>& args, std::string* err_text) {
   const std::string errf = ::testing::TempDir() + "openloop_err.txt";
-  const int st = std::system((std::string(OPENLOOP_EXE) + " " + args + " >/dev/null 2>" + errf).c_str());
+  std::vector<std::string> argv{OPENLOOP_EXE};
+  argv.insert(argv.end(), args.begin(), args.end());
+  simtest::Proc p(argv, "/dev/null", errf);  // argv, no shell
+  const int rc = p.wait(30);
   std::ifstream in(errf);
   err_text->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return rc;
 }
 
 }  // namespace
@@ -89,16 +92,16 @@ TEST(OpenLoop, Lagrange_InterpolatesThroughTheNodes) {
 
 TEST(OpenLoop, Cli) {
   std::string e;
-  EXPECT_EQ(run("--help", &e), 0);
-  EXPECT_EQ(run("/nonexistent/gait.json", &e), 2);
+  EXPECT_EQ(run({"--help"}, &e), 0);
+  EXPECT_EQ(run({"/nonexistent/gait.json"}, &e), 2);
   EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << e;
   EXPECT_NE(e.find("cannot read"), std::string::npos) << e;
   const std::string notjson = ::testing::TempDir() + "openloop_bad.json";
   std::ofstream(notjson) << "{\"nodes\": 3}";
-  EXPECT_EQ(run(notjson, &e), 2);
+  EXPECT_EQ(run({notjson}, &e), 2);
   EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << e;
-  EXPECT_EQ(run(kGait + " --step 9", &e), 2);
+  EXPECT_EQ(run({kGait, "--step", "9"}, &e), 2);
   EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << e;
-  EXPECT_EQ(run(kGait + " --cone round", &e), 2);
-  EXPECT_EQ(run(kGait + " --summary", &e), 0) << e;
+  EXPECT_EQ(run({kGait, "--cone", "round"}, &e), 2);
+  EXPECT_EQ(run({kGait, "--summary"}, &e), 0) << e;
 }
