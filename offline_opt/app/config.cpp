@@ -69,7 +69,7 @@ const std::set<std::string> kFormKeys = {
     "torso_pitch_max", "torso_roll_yaw_max", "foot_separation_min", "start_stance_tol_m", "impact_force_max",
     "stance_force_max", "cop_in_sole", "stance_constraint", "stability_criterion", "objective", "periodicity",
     "regularizer", "regularizer_weight", "energy_form", "energy_per_time", "energy_weight", "cop_margin_m",
-    "knee_min_rad", "hip_yaw_max_rad"};
+    "knee_min_rad", "hip_yaw_max_rad", "yaw_moment_max_m"};
 
 void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "steps", &f->steps, w);
@@ -104,6 +104,7 @@ void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "cop_margin_m", &f->cop_margin_m, w);
   get(j, "knee_min_rad", &f->knee_min_rad, w);
   get(j, "hip_yaw_max_rad", &f->hip_yaw_max_rad, w);
+  get(j, "yaw_moment_max_m", &f->yaw_moment_max_m, w);
 }
 
 void check_form(const FormulationOptions& f, const std::string& w) {
@@ -149,6 +150,8 @@ void check_form(const FormulationOptions& f, const std::string& w) {
     throw Bad{w + ".knee_min_rad must be in [0, 1.5)"};
   if (!(f.hip_yaw_max_rad >= 0 && f.hip_yaw_max_rad < 1.5))
     throw Bad{w + ".hip_yaw_max_rad must be in [0, 1.5) (0: the model's range)"};
+  if (!(f.yaw_moment_max_m >= 0 && f.yaw_moment_max_m < 0.1))
+    throw Bad{w + ".yaw_moment_max_m must be in [0, 0.1) (0: unbounded; the sole's corners are 5.2 cm out)"};
 }
 
 // fs::exists(p) throws on errors other than "not found" (a name too long, a loop of

@@ -60,6 +60,13 @@ struct FormulationOptions {
   // swing toe along the heading and plays the gait through a pitch-plane IK, so a gait
   // that twists the hips (and the torso, torso_roll_yaw_max) is not the gait it walks.
   double hip_yaw_max_rad = 0.0;
+  // Bound on the stance foot's yaw moment, |m_n| <= yaw_moment_max_m * f_n (and the same
+  // on the impact impulse), m; 0 = unbounded. A sole on the ground resists yaw only by
+  // friction at its contact points (MuJoCo's condim-3 box: at most mu f_n times the
+  // 5.2 cm corner radius, less while it also carries a horizontal force). Unbounded, the
+  // 1 m/s gait asks for up to 0.045 f_n while pushing 0.26 f_n forward, and MuJoCo's
+  // stance foot turns 15 deg in the open-loop replay of its step 1 (docs/benchmarks.md).
+  double yaw_moment_max_m = 0.0;
 };
 
 struct GaitSpec {

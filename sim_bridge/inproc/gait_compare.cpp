@@ -1,5 +1,6 @@
 #include "gait_compare.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rtc_test {
@@ -33,6 +34,56 @@ void record_ticks(Harness* h, std::vector<TickRecord>* rec) {
     rtc_gait_sample_pick(c->lib, &c->gg.pick, c->gg.phase, &g);
     rec->push_back({d->time, o.mode, o.stance, d->sensordata[pos + 2], d->sensordata[vel],
                     d->sensordata[qd], d->sensordata[tau], -c->meas.foot[c->gg.stance][2], g.body_z});
+  };
+}
+
+void trace_ticks(Harness* h, FILE* f) {
+  std::fprintf(f, "t,stance,phase,steps,v_lookup,gait_trust,fz_st,fz_sw,g_body_x,g_body_z,"
+                  "g_body_pitch,g_swing_x,g_swing_z,g_swing_pitch,height,sw_x,sw_z,pitch");
+  const char* jn[5] = {"roll", "yaw", "hip", "knee", "ankle"};
+  const char* side[2] = {"st", "sw"};
+  for (const char* w : {"q", "qdes", "qd", "qddes", "tau", "gtau", "gq"})
+    for (int l = 0; l < 2; ++l)
+      for (int k = 0; k < 5; ++k) std::fprintf(f, ",%s_%s_%s", w, side[l], jn[k]);
+  std::fprintf(f, "\n");
+  auto prev = h->on_tick;
+  h->on_tick = [=](Harness& hh, const rtc_output& o) {
+    if (prev) prev(hh, o);
+    const rtc_controller* c = hh.controller();
+    if (o.mode != RTC_MODE_WALK) return;
+    rtc_gait_sample g;
+    rtc_gait_sample_pick(c->lib, &c->gg.pick, c->gg.phase, &g);
+    const int st = c->gg.stance, sw = 1 - st, leg[2] = {st, sw};
+    const double* fs = c->meas.foot[st];
+    const double* fw = c->meas.foot[sw];
+    std::fprintf(f, "%.4f,%d,%.4f,%d,%.4f,%.3f,%.1f,%.1f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f",
+                 hh.data()->time, st, c->gg.phase, c->gg.steps, c->gg.v_lookup, c->gait_trust,
+                 c->meas.fz[st], c->meas.fz[sw], g.body_x, g.body_z, g.body_pitch, g.swing_x,
+                 g.swing_z, g.swing_pitch, -fs[2], fw[0] - fs[0], fw[2] - fs[2], c->meas.rpy[1]);
+    const mjData* d = hh.data();  // after the tick's physics steps
+    for (int l = 0; l < 2; ++l) for (int k = 0; k < 5; ++k) std::fprintf(f, ",%.5f", d->qpos[7 + 5 * leg[l] + k]);
+    for (int l = 0; l < 2; ++l) for (int k = 0; k < 5; ++k) std::fprintf(f, ",%.5f", o.q_des[5 * leg[l] + k]);
+    for (int l = 0; l < 2; ++l) for (int k = 0; k < 5; ++k) std::fprintf(f, ",%.4f", d->qvel[6 + 5 * leg[l] + k]);
+    for (int l = 0; l < 2; ++l) for (int k = 0; k < 5; ++k) std::fprintf(f, ",%.4f", o.qd_des[5 * leg[l] + k]);
+    for (int l = 0; l < 2; ++l) for (int k = 0; k < 5; ++k) std::fprintf(f, ",%.3f", o.tau_ff[5 * leg[l] + k]);
+    for (int l = 0; l < 2; ++l)
+      for (int k = 0; k < 5; ++k)
+        std::fprintf(f, ",%.3f", (st == RTC_RIGHT && k < 2 ? -1.0 : 1.0) * g.tau[5 * l + k]);
+    // The gait's own joint angles at this phase (linear between samples, the pick's mix),
+    // mirrored for right stance like the targets (roll and yaw change sign).
+    const double x = c->gg.phase * (kN - 1);
+    const int k0 = std::min(kN - 2, std::max(0, (int)x));
+    const double a = std::min(1.0, std::max(0.0, x - k0));
+    for (int j = 0; j < RTC_NJ; ++j) {
+      double v = 0;
+      for (int i = 0; i < c->gg.pick.n; ++i) {
+        const rtc_gait* gi = &c->lib->gaits[c->gg.pick.idx[i]];
+        v += c->gg.pick.w[i] * (gi->q[k0][j] * (1 - a) + gi->q[k0 + 1][j] * a);
+      }
+      const double m = (st == RTC_RIGHT && j % 5 < 2) ? -1.0 : 1.0;
+      std::fprintf(f, ",%.5f", m * v);
+    }
+    std::fprintf(f, "\n");
   };
 }
 

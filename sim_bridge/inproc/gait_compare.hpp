@@ -4,6 +4,7 @@
 // resampled on 51 phase points, against the level gait at the plateau speed mirrored for
 // right stance), plus the step times and the torso height against the gait's body_z.
 #pragma once
+#include <cstdio>
 #include <vector>
 
 #include "mj_harness.hpp"
@@ -33,6 +34,12 @@ struct GaitCompare {
 
 // Records every tick into *rec (attach before Harness::run).
 void record_ticks(Harness* h, std::vector<TickRecord>* rec);
+// Writes every walking tick to f as CSV: the gait sample the controller played (relative to
+// the stance sole), the measured torso height and swing sole relative to the stance sole,
+// and per leg (stance, swing) q, q_des, qd, qd_des, the torque sent, the gait's torque and
+// the gait's own joint angles (both mirrored for right stance, as the controller plays
+// them). Chains any on_tick already attached.
+void trace_ticks(Harness* h, FILE* f);
 // The comparison over the plateau [t0, t1] (sim time, s) at speed v (level gaits).
 GaitCompare compare_to_gait(const std::vector<TickRecord>& rec, double t0, double t1, double v);
 

@@ -69,12 +69,14 @@ void print(const char* what, const rtc_test::Stats& s) {
 
 int main(int argc, char** argv) {
   double stand = 10, step = 10, walk = 0, v = 0.2;
-  std::string csv;
+  std::string csv, trace;
   bool use_est = false, shadow = false, case1 = false, walk05 = false, digest = false;
   double push[3] = {0, 0, 0};  // N for 0.1 s, push_at s into stepping in place
   double push_at = 5.0;
   double mass_scale = 1.0;     // the simulated robot's masses vs the controller's model
   double slope_deg = 0;        // floor tilt about y, + = uphill along +x (as sim_bridge --slope)
+  double solref_tc = 0;        // > 0: every geom's contact time constant, s (damping ratio 1)
+  double timestep = 0;         // > 0: MuJoCo's step, s (a divisor of the 1 ms tick)
   rtc_params p;
   rtc_params_default(&p);
   for (int i = 1; i < argc; ++i) {
@@ -84,12 +86,15 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--walk") && has) walk = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--v") && has) v = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--csv") && has) csv = argv[++i];
+    else if (!std::strcmp(argv[i], "--trace") && has) trace = argv[++i];
     else if (!std::strcmp(argv[i], "--estimator")) use_est = true;
     else if (!std::strcmp(argv[i], "--case1")) case1 = true;
     else if (!std::strcmp(argv[i], "--walk05")) walk05 = true;
     else if (!std::strcmp(argv[i], "--push-x") && has) push[0] = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--mass-scale") && has) mass_scale = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--slope") && has) slope_deg = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--solref") && has) solref_tc = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--timestep") && has) timestep = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--push-y") && has) push[1] = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--push-at") && has) push_at = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--estimator-shadow")) shadow = true;
@@ -98,14 +103,22 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
       std::puts("usage: rtc_sim_loop [--stand S] [--step S] [--walk S] [--v M_S] [--csv FILE] [--estimator]\n"
                 "  [--estimator-shadow] [--case1] [--push-x N] [--push-y N] [--push-at S] [--mass-scale K]\n"
-                "  [--slope DEG] [--set NAME=VALUE] [--digest]   (rtc_core + MuJoCo in one process, lockstep)\n"
-                "  --digest: also print a hash of every tick's command (bit-exact run comparison)");
+                "  [--slope DEG] [--solref TC] [--timestep S] [--set NAME=VALUE] [--digest] [--trace FILE]\n"
+                "  (rtc_core + MuJoCo in one process, lockstep)\n"
+                "  --digest: also print a hash of every tick's command (bit-exact run comparison)\n"
+                "  --trace: every walking tick against the gait sample the controller played (CSV)");
       return 0;
     }
     else {
       std::fprintf(stderr, "rtc_sim_loop: bad argument '%s'\n", argv[i]);
       return 2;
     }
+  }
+  const double subs = timestep > 0 ? p.dt / timestep : 1;
+  if (solref_tc < 0 || timestep < 0 || std::fabs(subs - std::round(subs)) > 1e-9) {
+    std::fprintf(stderr, "rtc_sim_loop: --solref and --timestep must be positive, the step a "
+                         "divisor of the %g s tick\n", p.dt);
+    return 2;
   }
   rtc_test::Harness h;
   std::string e = h.init(COSMOS_MODEL_DIR "/cosmos.xml", p);
@@ -117,6 +130,12 @@ int main(int argc, char** argv) {
     h.model()->body_mass[b] *= mass_scale;
     for (int k = 0; k < 3; ++k) h.model()->body_inertia[3 * b + k] *= mass_scale;
   }
+  if (solref_tc > 0)
+    for (int g = 0; g < h.model()->ngeom; ++g) {
+      h.model()->geom_solref[2 * g] = solref_tc;
+      h.model()->geom_solref[2 * g + 1] = 1;
+    }
+  if (timestep > 0) h.model()->opt.timestep = timestep;
   if (slope_deg != 0 && !rtc_test::tilt_floor(h.model(), h.data(), slope_deg * M_PI / 180)) {
     std::fprintf(stderr, "rtc_sim_loop: cannot tilt the floor\n");
     return 1;
@@ -142,8 +161,18 @@ int main(int argc, char** argv) {
   }
   std::vector<rtc_test::TickRecord> rec;
   if (case1) rtc_test::record_ticks(&h, &rec);
+  FILE* tf = nullptr;
+  if (!trace.empty()) {
+    tf = std::fopen(trace.c_str(), "w");
+    if (!tf) {
+      std::fprintf(stderr, "rtc_sim_loop: cannot write '%s'\n", trace.c_str());
+      return 1;
+    }
+    rtc_test::trace_ticks(&h, tf);
+  }
   std::vector<rtc_test::Stats> st;
   h.run(ph, &st, csv);
+  if (tf) std::fclose(tf);
   const char* names[] = {"stand", case1 ? "case1" : "step", "walk"};
   for (size_t i = 0; i < st.size(); ++i) print(names[i], st[i]);
   if (case1) {  // the 1 m/s plateau: 7..11 s into walking, after the 1 s stand

@@ -40,7 +40,7 @@ endforeach()
 # The command line: bad input gives one line on stderr and exit code 2.
 set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs)
 foreach(case unknown_key inverted_bounds speed_out_of_range missing_model negative_step_time even_nodes
-             bad_ipopt_option negative_regularizer_weight negative_hip_yaw_max nodes_per_step_wraps
+             bad_ipopt_option negative_regularizer_weight negative_hip_yaw_max negative_yaw_moment_max nodes_per_step_wraps
              nodes_per_step_negative_wraps max_iter_wraps model_path_too_long)
   add_test(NAME offline_opt_cli_rejects_${case}
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt> -DCFG=${_bad}/${case}.json
@@ -60,6 +60,13 @@ add_test(NAME offline_opt_cli_solves_small_step
           -DHEADER=${CMAKE_CURRENT_BINARY_DIR}/small_gaitlib.h
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_small -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
 set_tests_properties(offline_opt_cli_solves_small_step PROPERTIES TIMEOUT 600)
+
+# The stance yaw-moment bound (yaw_moment_max_m) holds in a solve of the same step, whose
+# free optimum needs 0.018 f_n (measured 2026-12-21); two solves, ~10 s.
+add_test(NAME offline_opt_cli_yaw_moment_bound_holds
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_yaw_moment.py $<TARGET_FILE:offline_opt>
+          ${CMAKE_CURRENT_BINARY_DIR}/small_step.json ${CMAKE_CURRENT_BINARY_DIR}/cli_yaw_moment 0.002)
+set_tests_properties(offline_opt_cli_yaw_moment_bound_holds PROPERTIES TIMEOUT 600)
 
 # A failed solve (max_iter 1) into a folder holding a good result: exit 1, the good
 # report, trajectory and header unchanged, the failure written beside them. ~5 s.

@@ -236,6 +236,7 @@ TEST(GaitlibRegenTest, HeaderExporterStatesTheLibrarysFormulation) {
     EXPECT_EQ(b.f.energy_weight, a.f.energy_weight) << a.name;
     EXPECT_EQ(b.f.knee_min_rad, a.f.knee_min_rad) << a.name;
     EXPECT_EQ(b.f.hip_yaw_max_rad, a.f.hip_yaw_max_rad) << a.name;
+    EXPECT_EQ(b.f.yaw_moment_max_m, a.f.yaw_moment_max_m) << a.name;
     EXPECT_EQ(b.f.torso_roll_yaw_max, a.f.torso_roll_yaw_max) << a.name;
     EXPECT_EQ(b.f.start_stance_tol_m, a.f.start_stance_tol_m) << a.name;
     EXPECT_EQ(b.f.objective, a.f.objective) << a.name;

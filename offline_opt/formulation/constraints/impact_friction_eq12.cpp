@@ -27,6 +27,7 @@ void GaitProblem::add_impact_friction(int s) {
       row((ex_.sole_half_length - g_.f.cop_margin_m) * g.n, sg * g.l);
       row((ex_.sole_half_width - g_.f.cop_margin_m) * g.n, sg * g.t);
     }
+    if (g_.f.yaw_moment_max_m > 0) row(g_.f.yaw_moment_max_m * g.n, sg * g.n);
   }
   p_.add_constraint(std::move(cone));
 }

@@ -40,6 +40,7 @@ void GaitProblem::add_stance_wrench(int s) {
         row(hl * g.n, sg * g.l);  // |m_l| <= (hl - margin) f_n
         row(hw * g.n, sg * g.t);  // |m_t| <= (hw - margin) f_n
       }
+      if (f.yaw_moment_max_m > 0) row(f.yaw_moment_max_m * g.n, sg * g.n);  // gait_spec.hpp
     }
   }
   p_.add_constraint(std::move(w));
