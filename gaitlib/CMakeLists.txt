@@ -8,10 +8,26 @@ add_library(rtc_gaitlib_types INTERFACE)
 target_include_directories(rtc_gaitlib_types INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                     $<INSTALL_INTERFACE:include/cosmos>)
 
+# COSMOS_GAITLIB_HEADER builds another library (a re-solve, an ablation) into this tree
+# instead of the committed one, so that a second build tree can walk it
+# (tools/scenario/library_closed_loop.py); the file must be named cosmos_gaitlib.h.
+set(COSMOS_GAITLIB_HEADER "" CACHE FILEPATH
+    "gait library header to compile in instead of gaitlib/include/cosmos_gaitlib.h")
 set(RTC_GAITLIB_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/gaitlib.c CACHE INTERNAL "")
 set(RTC_GAITLIB_HEADER ${CMAKE_CURRENT_SOURCE_DIR}/include/cosmos_gaitlib.h CACHE INTERNAL "")
+if(COSMOS_GAITLIB_HEADER)
+  get_filename_component(_hdr_name ${COSMOS_GAITLIB_HEADER} NAME)
+  if(NOT EXISTS ${COSMOS_GAITLIB_HEADER} OR NOT _hdr_name STREQUAL "cosmos_gaitlib.h")
+    message(FATAL_ERROR "COSMOS_GAITLIB_HEADER must name an existing cosmos_gaitlib.h: ${COSMOS_GAITLIB_HEADER}")
+  endif()
+  set(RTC_GAITLIB_HEADER ${COSMOS_GAITLIB_HEADER} CACHE INTERNAL "")
+endif()
 add_library(rtc_gaitlib STATIC ${RTC_GAITLIB_SOURCES})
 target_link_libraries(rtc_gaitlib PUBLIC rtc_gaitlib_types)
+if(COSMOS_GAITLIB_HEADER)
+  get_filename_component(_hdr_dir ${COSMOS_GAITLIB_HEADER} DIRECTORY)
+  target_include_directories(rtc_gaitlib BEFORE PRIVATE ${_hdr_dir})
+endif()
 target_compile_options(rtc_gaitlib PRIVATE -Wall -Wextra)
 set_target_properties(rtc_gaitlib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -37,4 +53,7 @@ target_link_libraries(cosmos_gaitlib_writer PUBLIC mujoco::mujoco)
 # the gait the controller looks up (Figs. 13-15).
 add_executable(gaitlib_dump dump/gaitlib_dump.c)
 target_link_libraries(gaitlib_dump PRIVATE rtc_gaitlib)
+if(COSMOS_GAITLIB_HEADER)
+  target_include_directories(gaitlib_dump BEFORE PRIVATE ${_hdr_dir})
+endif()
 target_compile_options(gaitlib_dump PRIVATE -Wall -Wextra)

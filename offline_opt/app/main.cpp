@@ -72,6 +72,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "offline_opt: cannot create %s: %s\n", out_dir.c_str(), ec.message().c_str());
     return 2;
   }
+  // The header's folder is made before the solves, so that a bad header_out fails at once
+  // rather than after a library's worth of solving.
+  if (!cfg.header_out.empty()) {
+    const std::filesystem::path hdir = std::filesystem::path(cfg.header_out).parent_path();
+    if (!hdir.empty()) std::filesystem::create_directories(hdir, ec);
+    if (ec) {
+      std::fprintf(stderr, "offline_opt: cannot create %s: %s\n", hdir.c_str(), ec.message().c_str());
+      return 2;
+    }
+  }
   // Outputs are rewritten after every gait, so an interrupted sweep keeps its results. A
   // failed solve never replaces a good one: DIR/<gait>.json and DIR/report.json hold only
   // what converged (report.json describes the stored solutions beside it); a gait that did

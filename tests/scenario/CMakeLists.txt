@@ -35,6 +35,11 @@ add_test(NAME scenario.analysis_definitions COMMAND ${_py} ${_t}/test_analyze.py
 add_test(NAME scenario.results_rows COMMAND ${_py} ${_t}/test_results_md.py ${COSMOS_SOURCE_DIR}/tools/scenario)
 add_test(NAME scenario.lcmlog_truncated COMMAND ${_py} ${_t}/test_lcmlog.py
          ${COSMOS_SOURCE_DIR}/tools/scenario ${CMAKE_BINARY_DIR})
+# Libraries walked side by side in process (tools/scenario/library_closed_loop.py), on the
+# committed library; ~30 s.
+add_test(NAME scenario.library_closed_loop COMMAND ${_py} ${_t}/test_library_closed_loop.py
+         ${COSMOS_SOURCE_DIR}/tools/scenario ${CMAKE_BINARY_DIR} ${_out}/library_closed_loop)
+set_tests_properties(scenario.library_closed_loop PROPERTIES TIMEOUT 600)
 add_test(NAME scenario.slope_fit COMMAND ${_py} ${_t}/test_slope_fit.py ${COSMOS_SOURCE_DIR}/tools/scenario)
 # Real time (SCHED_FIFO, needs root as here): completes and reports its timing; 3 s.
 scenario_check(realtime_smoke realtime ci_smoke_video.json 7858 120)

@@ -270,5 +270,26 @@ class RegimesTest(unittest.TestCase):
         self.assertAlmostEqual(reg["in_place"]["body_minus_stance_sole_x_mean_m"], -0.01, places=3)
 
 
+class ClosedLoopSectionTest(unittest.TestCase):
+    def test_section_lists_every_library_and_says_when_not_measured(self):
+        import json
+        import tempfile
+        walk = {"case1": {"fell": False, "compared": True, "plateau_error_mps": 0.01, "plateau_vx_mean_mps": 1.01,
+                          "rms_cog_vx_mps": 0.05, "rms_cog_z_m": 0.008, "rms_knee_qd_radps": 2.2,
+                          "rms_knee_tau_nm": 6.8, "gait_step_time_s": 0.32, "step_time_left_s": 0.30,
+                          "step_time_right_s": 0.30},
+                "slope": {"fell": False, "vx_mean_mps": 0.19},
+                "push_x": {"largest_survived_ns": 20.6, "fractions_survived": True},
+                "push_y": {"largest_survived_ns": 8.9, "fractions_survived": True}}
+        with tempfile.TemporaryDirectory() as d:
+            path = d + "/r.json"
+            with open(path, "w") as f:
+                json.dump({"libraries": {"committed": walk, "ablation_b": walk}}, f)
+            L = results_md.closed_loop_section(path)
+            self.assertEqual(sum(1 for l in L if l.startswith("| committed |") or l.startswith("| ablation_b |")), 2)
+            self.assertTrue(any("20.6 / 8.9" in l for l in L))
+            self.assertIn("not measured", results_md.closed_loop_section(d + "/missing.json")[-1])
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)

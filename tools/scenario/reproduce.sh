@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Re-runs every scenario reported in docs/results.md and regenerates it.
 #   nice -n 10 tools/scenario/reproduce.sh [BUILD_DIR]
-# About 35-45 min on the shared 2 cores (the push sweeps are 26 runs, the optimiser's solves
+# About 50-65 min on the shared 2 cores (the push sweeps are 26 runs, the optimiser's solves
 # 1-5 min); the two paper cases render video. The real-time runs put sim_bridge, rt_control
 # and the logger under SCHED_FIFO (the runner does it; nice does not apply to them) and take
 # their duration in wall time.
 set -uo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
-  echo "usage: tools/scenario/reproduce.sh [BUILD_DIR]   (re-runs docs/results.md's scenarios and solves, ~35-45 min)"
+  echo "usage: tools/scenario/reproduce.sh [BUILD_DIR]   (re-runs docs/results.md's scenarios and solves, ~50-65 min)"
   exit 0
 fi
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -43,7 +43,20 @@ done
 # Sec. 5.1: the 1 m/s gait and the three Fig. 6 ablations, solved cold (the Fig. 6 rows;
 # the Figs. 3-5 rows read the stored library, offline_opt/results/library).
 COSMOS_BUILD="$build" offline_opt/scripts/paper_figures.sh out/paper_figures
+# Does the energy criterion buy stability the robot can measure? Ablations (b) and (c)
+# solved as whole libraries (~5-10 min each), walked beside the committed library (this
+# build's loop) by the same controller, in process.
+libs=(--exe "committed=$build/sim_bridge/inproc/rtc_sim_loop")
+for n in b c; do
+  (cd offline_opt/configs && "$build/offline_opt/app/offline_opt" "library_ablation_$n.json" \
+    --out "$top/out/library_ablation_$n/solutions")
+  h="$top/out/library_ablation_$n/cosmos_gaitlib.h"
+  if [ -f "$h" ]; then libs+=(--lib "ablation_$n=$h"); else echo "reproduce: ablation $n library not solved" >&2; fi
+done
+/usr/bin/python3 tools/scenario/library_closed_loop.py "${libs[@]}" --work out/library_closed_loop/build \
+  --out out/library_closed_loop/result.json
 /usr/bin/python3 tools/scenario/results_md.py --level out/level_walk --slope out/slope_walk \
   --extra ci_level_short=out/ci_level_short "${extra[@]}" "${rt[@]}" \
   --push out/push05/push_x.json --push out/push05/push_y.json \
-  --ablations out/paper_figures/ablations --out docs/results.md
+  --ablations out/paper_figures/ablations --closed-loop out/library_closed_loop/result.json \
+  --out docs/results.md

@@ -2,13 +2,15 @@
 """Writes docs/results.md from the latest scenario runs' summary.json files.
 
 usage: tools/scenario/results_md.py --level DIR --slope DIR [--extra NAME=DIR ...]
-         [--library DIR] [--ablations DIR] --out FILE
+         [--library DIR] [--ablations DIR] [--closed-loop FILE] --out FILE
 One row per claim of the paper's Sec. 5.1-5.3 and conclusion, with the value measured here
 and whether this robot reproduces it. Nothing is typed in by hand: the simulation rows come
 from the runs' summary.json, the Sec. 5.1 rows from the optimiser's stored library
 (--library, default offline_opt/results/library) and from the Fig. 6 ablation solves
 (--ablations: offline_opt's output of configs/ablations.json, e.g. paper_figures.sh's
-OUT/ablations); a missing value says "not measured".
+OUT/ablations); a missing value says "not measured". --closed-loop is
+library_closed_loop.py's JSON: the committed library and the Fig. 6 ablations solved as
+libraries, walked by the same controller.
 """
 import argparse
 import json
@@ -20,6 +22,7 @@ sys.path.insert(0, os.path.join(TOP, "offline_opt", "scripts"))
 import ablation_numbers  # noqa: E402
 import analyze  # noqa: E402
 import opt_claims  # noqa: E402
+import library_closed_loop  # noqa: E402
 
 
 def load(d):
@@ -523,6 +526,20 @@ def realtime_section(rt_runs):
     return L + [""] + facts
 
 
+def closed_loop_section(path):
+    L = ["", "## The energy criterion in closed loop: the Fig. 6 ablations as libraries, one controller", ""]
+    if not os.path.exists(path):
+        return L + [f"({path}: not measured)"]
+    with open(path) as fh:
+        r = json.load(fh)
+    L += ["Each library is solved over the committed library's 16 speeds and slopes (configs "
+          "`library.json`, `library_ablation_b.json`, `library_ablation_c.json`) and walked in "
+          "process by `tools/scenario/library_closed_loop.py` (rtc_core and MuJoCo in lockstep, "
+          "InEKF velocity; definitions in its JSON). The controller's gains were tuned on the "
+          "committed library.", ""]
+    return L + library_closed_loop.table(r["libraries"])
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--level", required=True)
@@ -533,6 +550,7 @@ def main():
     ap.add_argument("--library", default=os.path.join(TOP, "offline_opt", "results", "library"),
                     help="the optimiser's stored library (Sec. 5.1 rows)")
     ap.add_argument("--ablations", help="offline_opt output of configs/ablations.json (Fig. 6 rows)")
+    ap.add_argument("--closed-loop", help="library_closed_loop.py result JSON (issue 14 item 9)")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     lv, sl = load(a.level), load(a.slope)
@@ -588,6 +606,8 @@ def main():
             L.append(f"| {r['axis']} | `{os.path.relpath(r['base'], os.getcwd())}` | {r['t_s']} | {r['duration_s']} | "
                      f"{r['largest_survived_impulse_ns']:.2f} | [{r['bracket_impulse_ns'][0]:.2f}, "
                      f"{r['bracket_impulse_ns'][1]:.2f}] | {r.get('monotonic', 'not checked')} |")
+    if a.closed_loop:
+        L += closed_loop_section(a.closed_loop)
     if rt_runs:
         L += realtime_section(rt_runs)
     L += ["", "Reproduce: `tools/scenario/reproduce.sh` (every run above, then this file). Runs with "

@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""tools/scenario/library_closed_loop.py on the committed library (this build's in-process
+loop): it walks Case 1 within its criterion, the push bisection finds a push survived,
+the JSON and table are written; bad command lines exit 2 with one line; the table marks a
+library that falls.
+
+usage: test_library_closed_loop.py TOOLS_DIR BUILD_DIR OUT_DIR
+"""
+import json
+import os
+import subprocess
+import sys
+
+tools, build, out = sys.argv[1:4]
+tool = os.path.join(tools, "library_closed_loop.py")
+sys.path.insert(0, tools)
+import library_closed_loop  # noqa: E402
+
+failures = []
+
+
+def expect(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+exe = os.path.join(build, "sim_bridge", "inproc", "rtc_sim_loop")
+res = os.path.join(out, "result.json")
+r = subprocess.run(["/usr/bin/python3", tool, "--exe", f"committed={exe}", "--out", res,
+                    "--iters", "2"], capture_output=True, text=True, timeout=600)
+expect(r.returncode == 0, f"runs on the committed library (exit {r.returncode}: {r.stderr.strip()[-200:]})")
+if r.returncode == 0:
+    lib = json.load(open(res))["libraries"]["committed"]
+    c = lib["case1"]
+    expect(c["compared"] and not c["fell"], "Case 1 walks and its plateau is compared")
+    expect(c.get("plateau_error_mps", 1) <= 0.03, f"plateau error {c.get('plateau_error_mps')} <= 0.03 m/s")
+    expect(not lib["slope"]["fell"], "walks up the 5 deg slope")
+    # 2 bisection steps on [0, 30]: 15 N s is survived (measured 20.6 with 6 steps).
+    expect(lib["push_x"]["largest_survived_ns"] >= 15.0, f"forward push {lib['push_x']}")
+    expect(os.path.exists(os.path.splitext(res)[0] + ".md"), "the table is written beside the JSON")
+
+for args, what in ((["--out", res], "no library"), (["--exe", "a=/no/such", "--out", res], "missing exe"),
+                   (["--lib", "a=/no/such/cosmos_gaitlib.h", "--work", out, "--out", res], "missing header"),
+                   (["--lib", f"a={exe}", "--work", out, "--out", res], "header not named cosmos_gaitlib.h"),
+                   (["--no-such-flag-x"], "unknown flag")):
+    r = subprocess.run(["/usr/bin/python3", tool] + args, capture_output=True, text=True, timeout=60)
+    lines = [l for l in r.stderr.splitlines() if l.strip()]
+    expect(r.returncode == 2 and len(lines) == 1, f"{what}: exit 2, one line ({r.returncode}, {lines})")
+
+fake = {"fallen": {"case1": {"fell": True, "compared": False}, "slope": {"fell": True, "vx_mean_mps": None},
+                   "push_x": {"largest_survived_ns": 0.0, "fractions_survived": None},
+                   "push_y": {"largest_survived_ns": 4.0, "fractions_survived": False}}}
+row = library_closed_loop.table(fake)[-1]
+expect("| fallen | falls |" in row and "4.0 (a smaller one falls)" in row, f"table row of a falling library: {row}")
+print(f"test_library_closed_loop: {len(failures)} failed")
+sys.exit(1 if failures else 0)

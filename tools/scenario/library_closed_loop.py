@@ -1,0 +1,220 @@
+#!/usr/bin/env python3
+"""Walks gait libraries with the same controller, in process, and compares them (issue 14
+item 9: does the energy criterion buy stability the robot can measure?).
+
+Each library header is compiled into its own build tree (CMake option
+COSMOS_GAITLIB_HEADER; only the in-process loop rtc_sim_loop is built there), then walked
+by `rtc_sim_loop`, rtc_core and MuJoCo in one process in lockstep, with the InEKF
+velocity:
+  - Case 1's profile (0 -> 1 m/s, 1 m/s plateau, back to 0): plateau speed error, RMS of
+    the simulation minus the gait it looks up (Figs. 13-14), step times;
+  - 17 s up a 5 deg slope at 0.2 m/s (Case 2's ground);
+  - the largest forward and sideways torso push survived while walking at 0.5 m/s
+    (scenarios/variants/walk05_base.json's profile, push 0.1 s long at 10 s of scenario
+    time), by bisection of the impulse.
+
+usage: library_closed_loop.py [--lib NAME=HEADER ...] [--exe NAME=RTC_SIM_LOOP ...]
+                              [--work DIR] --out FILE.json [--iters N] [--max-impulse N_S]
+                              [--jobs N]
+--exe walks a loop already built (e.g. build/sim_bridge/inproc/rtc_sim_loop: the committed
+library); --lib builds one per header under --work.
+Writes FILE.json (and FILE.md, the table) atomically; progress on stderr.
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+TOP = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+PUSH_S = 0.1  # rtc_sim_loop's push duration: --push-x N is N newtons for 0.1 s
+
+
+def fail(msg):
+    print(f"library_closed_loop: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def progress(msg):
+    print(f"library_closed_loop: {msg}", file=sys.stderr, flush=True)
+
+
+def build_tree(name, header, work, jobs):
+    """Configures and builds rtc_sim_loop against header; returns the executable."""
+    b = os.path.join(work, name)
+    cfg = ["cmake", "-S", TOP, "-B", b, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=RelWithDebInfo",
+           f"-DCOSMOS_GAITLIB_HEADER={os.path.abspath(header)}"]
+    if shutil.which("ccache"):
+        cfg += ["-DCMAKE_C_COMPILER_LAUNCHER=ccache", "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"]
+    for cmd in (cfg, ["cmake", "--build", b, "-j", str(jobs), "--target", "rtc_sim_loop"]):
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            tail = (r.stdout + r.stderr).strip().splitlines()[-3:]
+            fail(f"{name}: {' '.join(cmd[:2])} failed: {' / '.join(tail)}")
+    return os.path.join(b, "sim_bridge", "inproc", "rtc_sim_loop")
+
+
+def run(exe, args):
+    r = subprocess.run([exe] + args, capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"{os.path.basename(exe)} {' '.join(args)} exited {r.returncode}: {r.stderr.strip()[:200]}")
+    return r.stdout
+
+
+def num(pattern, text):
+    m = re.search(pattern, text)
+    return float(m.group(1)) if m else None
+
+
+def case1(exe):
+    out = run(exe, ["--case1", "--estimator"])
+    fell = "FELL" in out
+    line = next((l for l in out.splitlines() if l.startswith("plateau vs gait")), "")
+    ok = "(ok," in line and not fell
+    r = {"fell": fell, "compared": ok}
+    if ok:
+        r.update({
+            "plateau_vx_mean_mps": num(r"plateau vx mean ([-0-9.]+)", line),
+            "rms_cog_vx_mps": num(r"CoG vx ([0-9.]+)", line),
+            "rms_cog_z_m": num(r"CoG z ([0-9.]+)", line),
+            "rms_knee_qd_radps": num(r"knee qd ([0-9.]+)", line),
+            "rms_knee_tau_nm": num(r"knee tau ([0-9.]+)", line),
+            "gait_step_time_s": num(r"step time gait ([0-9.]+)", line),
+            "step_time_left_s": num(r"left ([0-9.]+)", line),
+            "step_time_right_s": num(r"right ([0-9.]+)", line),
+        })
+        r["plateau_error_mps"] = abs(r["plateau_vx_mean_mps"] - 1.0)
+    r["estimator_rmse_mps"] = num(r"rms ([0-9.]+) max", out)
+    return r
+
+
+def slope(exe):
+    out = run(exe, ["--stand", "1", "--step", "2", "--walk", "17", "--v", "0.2", "--slope", "5",
+                    "--estimator"])
+    walk = next((l for l in out.splitlines() if l.startswith("walk")), "")
+    return {"fell": "FELL" in walk or not walk, "vx_mean_mps": num(r"vx_mean=([-+0-9.]+)", walk)}
+
+
+def survives(exe, axis, impulse):
+    out = run(exe, ["--walk05", "--estimator", f"--push-{axis}", f"{impulse / PUSH_S:.4f}"])
+    return "FELL" not in out
+
+
+def largest_push(exe, axis, hi, iters):
+    """Bisection on [0, hi] N s: the largest impulse survived, and the bracket."""
+    lo = 0.0
+    if survives(exe, axis, hi):
+        return {"largest_survived_ns": hi, "bracket_ns": [hi, None], "runs": 1}
+    for _ in range(iters):
+        mid = 0.5 * (lo + hi)
+        if survives(exe, axis, mid):
+            lo = mid
+        else:
+            hi = mid
+    # Survival need not be monotonic in the impulse (the push lands at one phase of one
+    # step); push_sweep.py's check: are 25, 50 and 75 % of the result survived too?
+    mono = all(survives(exe, axis, f * lo) for f in (0.25, 0.5, 0.75)) if lo > 0 else None
+    return {"largest_survived_ns": lo, "bracket_ns": [lo, hi], "runs": iters + 4,
+            "fractions_survived": mono}
+
+
+def fmt(v, spec=".3f"):
+    return "—" if v is None else format(v, spec)
+
+
+def table(results):
+    L = ["| library | Case 1 | plateau error (m/s) | rms sim − gait: CoG vx (m/s), CoG z (m), knee q̇ "
+         "(rad/s), knee τ (N·m) | steps L / R vs gait (s) | 5° slope at 0.2 m/s | largest push "
+         "survived at 0.5 m/s, forward / sideways (N·s) |", "|---|---|---|---|---|---|---|"]
+    for name, r in results.items():
+        c, s, px, py = r["case1"], r["slope"], r["push_x"], r["push_y"]
+        if c["compared"]:
+            c1 = "walks"
+            err = fmt(c["plateau_error_mps"])
+            rms = ", ".join([fmt(c["rms_cog_vx_mps"]), fmt(c["rms_cog_z_m"], ".4f"),
+                             fmt(c["rms_knee_qd_radps"], ".2f"), fmt(c["rms_knee_tau_nm"], ".2f")])
+            st = f"{fmt(c['step_time_left_s'])} / {fmt(c['step_time_right_s'])} vs {fmt(c['gait_step_time_s'], '.4f')}"
+        else:
+            c1, err, rms, st = ("falls" if c["fell"] else "no plateau window"), "—", "—", "—"
+        sl = "falls" if s["fell"] else f"walks ({fmt(s['vx_mean_mps'])} m/s mean)"
+        def push(p):
+            flag = "" if p.get("fractions_survived") in (True, None) else " (a smaller one falls)"
+            return f"{p['largest_survived_ns']:.1f}{flag}"
+        pushes = f"{push(px)} / {push(py)}"
+        L.append(f"| {name} | {c1} | {err} | {rms} | {st} | {sl} | {pushes} |")
+    return L
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line and exit 2, as every boundary here
+        fail(f"{message} (see --help)")
+
+
+def main():
+    ap = Parser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--lib", action="append", default=[], help="NAME=HEADER (cosmos_gaitlib.h)")
+    ap.add_argument("--exe", action="append", default=[], help="NAME=RTC_SIM_LOOP, already built")
+    ap.add_argument("--work", help="folder for the build trees (with --lib)")
+    ap.add_argument("--out", required=True, help="result JSON (FILE.md beside it: the table)")
+    ap.add_argument("--iters", type=int, default=6, help="bisection steps per push axis")
+    ap.add_argument("--max-impulse", type=float, default=30.0, help="bisection's upper end, N s")
+    ap.add_argument("--jobs", type=int, default=2)
+    a = ap.parse_args()
+    libs = []  # (name, header or None, exe or None)
+    for e in a.exe + a.lib:
+        is_exe = len(libs) < len(a.exe)
+        name, sep, path = e.partition("=")
+        if not sep or not re.fullmatch(r"[A-Za-z0-9_.-]+", name):
+            fail(f"--{'exe' if is_exe else 'lib'} wants NAME=PATH with NAME of letters, digits, _ . -: '{e}'")
+        if is_exe and not (os.path.isfile(path) and os.access(path, os.X_OK)):
+            fail(f"--exe {name}: '{path}' is not an executable")
+        if not is_exe and (os.path.basename(path) != "cosmos_gaitlib.h" or not os.path.isfile(path)):
+            fail(f"--lib {name}: '{path}' is not an existing cosmos_gaitlib.h")
+        libs.append((name, None if is_exe else path, path if is_exe else None))
+    if not libs:
+        fail("name at least one library (--lib or --exe)")
+    if a.lib and not a.work:
+        fail("--lib needs --work DIR for its build trees")
+    if len({n for n, _, _ in libs}) != len(libs):
+        fail("library names must differ")
+    if not (1 <= a.iters <= 20) or not (a.max_impulse > 0):
+        fail("--iters must be in 1..20 and --max-impulse positive")
+    results = {}
+    for i, (name, hdr, exe) in enumerate(libs):
+        if hdr:
+            progress(f"[{i + 1}/{len(libs)} {name}] building rtc_sim_loop against {hdr}")
+            exe = build_tree(name, hdr, a.work, a.jobs)
+        progress(f"[{i + 1}/{len(libs)} {name}] Case 1, 5 deg slope")
+        r = {"header": os.path.abspath(hdr) if hdr else None, "exe": os.path.abspath(exe),
+             "case1": case1(exe), "slope": slope(exe)}
+        for axis in ("x", "y"):
+            progress(f"[{i + 1}/{len(libs)} {name}] push bisection along {axis}")
+            r[f"push_{axis}"] = largest_push(exe, axis, a.max_impulse, a.iters)
+        results[name] = r
+        progress(f"[{i + 1}/{len(libs)} {name}] done: " + table({name: r})[-1])
+    doc = {"tool": "tools/scenario/library_closed_loop.py",
+           "definitions": {
+               "case1": "rtc_sim_loop --case1 --estimator: plateau_error = |mean CoG vx over the "
+                        "compared plateau steps - 1 m/s|; rms_* over 4 plateau steps against the "
+                        "gait the controller looks up (gait_compare.hpp)",
+               "slope": "rtc_sim_loop --stand 1 --step 2 --walk 17 --v 0.2 --slope 5 --estimator",
+               "push": "rtc_sim_loop --walk05 --estimator --push-x/-y F for 0.1 s at 10 s of "
+                       "scenario time; impulse = 0.1 F; bisection on [0, max_impulse]; "
+                       "fractions_survived: 25, 50 and 75 % of the result survived too"},
+           "iters": a.iters, "max_impulse_ns": a.max_impulse, "libraries": results}
+    for path, text in ((a.out, json.dumps(doc, indent=1) + "\n"),
+                       (os.path.splitext(a.out)[0] + ".md", "\n".join(table(results)) + "\n")):
+        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+        tmp = path + ".tmp"
+        with open(tmp, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    print("\n".join(table(results)))
+
+
+if __name__ == "__main__":
+    main()
