@@ -68,6 +68,15 @@ add_test(NAME offline_opt_cli_yaw_moment_bound_holds
           ${CMAKE_CURRENT_BINARY_DIR}/small_step.json ${CMAKE_CURRENT_BINARY_DIR}/cli_yaw_moment 0.002)
 set_tests_properties(offline_opt_cli_yaw_moment_bound_holds PROPERTIES TIMEOUT 600)
 
+# Ablation (c)'s stride periodicity up a 5 deg slope: the torso's height is periodic above
+# the ground, not in absolute z (which made every uphill gait infeasible); 3 steps x 5 nodes.
+configure_file(small_periodic_slope.json.in ${CMAKE_CURRENT_BINARY_DIR}/small_periodic_slope.json @ONLY)
+add_test(NAME offline_opt_cli_solves_periodic_gait_up_a_slope
+  COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt>
+          -DCFG=${CMAKE_CURRENT_BINARY_DIR}/small_periodic_slope.json
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_periodic_slope -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_solved.cmake)
+set_tests_properties(offline_opt_cli_solves_periodic_gait_up_a_slope PROPERTIES TIMEOUT 600)
+
 # A failed solve (max_iter 1) into a folder holding a good result: exit 1, the good
 # report, trajectory and header unchanged, the failure written beside them. ~5 s.
 configure_file(small_step_fail.json.in ${CMAKE_CURRENT_BINARY_DIR}/small_step_fail.json @ONLY)
