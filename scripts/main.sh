@@ -3,18 +3,33 @@
 # level walking, 0 -> 1 m/s -> 0) through the scenario runner: sim_bridge + rt_control +
 # the LCM logger as separate processes over LCM multicast, lockstep, headless MP4.
 # It prints where the video, figures, summary and LCM log are.
-#   scripts/main.sh [SCENARIO.json] [OUT_DIR]
+#   scripts/main.sh [--] [SCENARIO.json] [OUT_DIR]
 # Exit: 0 when the run completed (the pass/fail verdict of the scenario's criteria is
 # printed loudly either way), non-zero when the run itself broke.
 set -euo pipefail
-if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
-  echo "usage: scripts/main.sh [SCENARIO.json] [OUT_DIR]   (default scenarios/level_walk.json, out/<name>)"
-  exit 0
+# An option other than --help, or a third argument, is a usage error (exit 2) before anything
+# runs; "--" ends the options, for a path that starts with '-'.
+pos=()
+opts=1
+for a in "$@"; do
+  if [ "$opts" -eq 1 ]; then
+    case "$a" in
+      -h|--help) echo "usage: scripts/main.sh [--] [SCENARIO.json] [OUT_DIR]   (default scenarios/level_walk.json, out/<name>)"
+                 exit 0 ;;
+      --) opts=0; continue ;;
+      -*) echo "main: unknown option '$a' (see --help)" >&2; exit 2 ;;
+    esac
+  fi
+  pos+=("$a")
+done
+if [ "${#pos[@]}" -gt 2 ]; then
+  echo "main: unexpected argument '${pos[2]}' (see --help)" >&2
+  exit 2
 fi
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${COSMOS_BUILD:-$top/build}"
-scen="${1:-$top/scenarios/level_walk.json}"
-out="${2:-$top/out/$(basename "$scen" .json)}"
+scen="${pos[0]:-$top/scenarios/level_walk.json}"
+out="${pos[1]:-$top/out/$(basename "$scen" .json)}"
 "$top/scripts/build.sh"
 rc=0
 /usr/bin/python3 "$top/tools/scenario/run_scenario.py" "$scen" --out "$out" --build "$build" || rc=$?

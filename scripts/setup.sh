@@ -2,14 +2,26 @@
 # Installs the Debian packages listed in scripts/debian-packages.txt that are
 # missing, then cantools (PyPI only) for /usr/bin/python3. Idempotent: with
 # everything present it does nothing and says so.
-#   scripts/setup.sh [PACKAGE_LIST]
+#   scripts/setup.sh [--] [PACKAGE_LIST]
+# An option other than --help, a second argument or an unreadable list is a usage error
+# (exit 2) before anything is installed; "--" ends the options.
 set -euo pipefail
-if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
-  echo "usage: scripts/setup.sh [PACKAGE_LIST]   (default scripts/debian-packages.txt)"
-  exit 0
+case "${1:-}" in
+  -h|--help) echo "usage: scripts/setup.sh [--] [PACKAGE_LIST]   (default scripts/debian-packages.txt)"
+             exit 0 ;;
+  --) shift ;;
+  -*) echo "setup: unknown option '$1' (see --help)" >&2; exit 2 ;;
+esac
+if [ "$#" -gt 1 ]; then
+  echo "setup: unexpected argument '$2' (see --help)" >&2
+  exit 2
 fi
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 list="${1:-$here/debian-packages.txt}"
+if [ ! -f "$list" ] || [ ! -r "$list" ]; then
+  echo "setup: cannot read the package list '$list'" >&2
+  exit 2
+fi
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 

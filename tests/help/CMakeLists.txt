@@ -15,3 +15,8 @@ set_tests_properties(help.all PROPERTIES TIMEOUT 120)
 add_test(NAME help.bad_flag COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_help.py
          --bad-flag ${COSMOS_SOURCE_DIR} ${_files})
 set_tests_properties(help.bad_flag PROPERTIES TIMEOUT 120)
+# The scripts' other argument forms: extra or misplaced arguments refused (exit 2), the
+# documented forms accepted (they stop at a stub; nothing is installed or built).
+add_test(NAME help.bad_flag_script_args COMMAND /usr/bin/python3
+         ${CMAKE_CURRENT_SOURCE_DIR}/check_script_args.py ${COSMOS_SOURCE_DIR})
+set_tests_properties(help.bad_flag_script_args PROPERTIES TIMEOUT 120)
