@@ -57,7 +57,7 @@ if(CLANG14)
   set_tests_properties(can_fuzz PROPERTIES LABELS "can;fuzz" TIMEOUT 120)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
 else()
-  add_test(NAME can_fuzz COMMAND sh -c "echo 'can_fuzz: clang-14 not found: install clang-14 libfuzzer-14-dev libclang-rt-14-dev (scripts/setup.sh)'; exit 1")
+  cosmos_unavailable_test(can_fuzz 1 "can_fuzz: clang-14 not found: install clang-14 libfuzzer-14-dev libclang-rt-14-dev (scripts/setup.sh)")
   set_tests_properties(can_fuzz PROPERTIES LABELS "can;fuzz")
 endif()
 

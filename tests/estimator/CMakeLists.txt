@@ -53,7 +53,10 @@ gtest_discover_tests(test_velest TEST_PREFIX "estimator." DISCOVERY_TIMEOUT 30)
 function(estimator_closed_loop name scen port)
   set(_out ${CMAKE_CURRENT_BINARY_DIR}/${name})
   add_test(NAME estimator.${name}
-    COMMAND sh -c "/usr/bin/python3 '${COSMOS_SOURCE_DIR}/tools/scenario/run_scenario.py' '${scen}' --out '${_out}' --build '${CMAKE_BINARY_DIR}' --port ${port} --no-video --no-figures --quiet && /usr/bin/python3 '${COSMOS_SOURCE_DIR}/rt_control/estimator/bench/velocity_accuracy.py' '${scen}' '${_out}' --build '${CMAKE_BINARY_DIR}' --check")
+    COMMAND ${CMAKE_COMMAND} -DRUNNER=${COSMOS_SOURCE_DIR}/tools/scenario/run_scenario.py
+            -DCHECK=${COSMOS_SOURCE_DIR}/rt_control/estimator/bench/velocity_accuracy.py
+            -DSCEN=${scen} -DOUT=${_out} -DBUILD=${CMAKE_BINARY_DIR} -DPORT=${port}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop.cmake)
   set_tests_properties(estimator.${name} PROPERTIES TIMEOUT 240)
 endfunction()
 estimator_closed_loop(closed_loop_beats_baseline

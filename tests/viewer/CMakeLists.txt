@@ -9,8 +9,7 @@ if(MUJOCO_COMPILE)
   add_test(NAME viewer.model_compiles
            COMMAND ${MUJOCO_COMPILE} ${COSMOS_MODEL_DIR}/cosmos.xml ${_o}/cosmos.mjb)
 else()
-  add_test(NAME viewer.model_compiles
-           COMMAND sh -c "echo 'SKIPPED: mujoco-compile missing (libmujoco-samples)'; exit 77")
+  cosmos_unavailable_test(viewer.model_compiles 77 "SKIPPED: mujoco-compile missing (libmujoco-samples)")
 endif()
 add_test(NAME viewer.simulate_opens_model
          COMMAND ${_x} --running 6 ${_o}/simulate -- mujoco-simulate ${COSMOS_MODEL_DIR}/cosmos.xml)
