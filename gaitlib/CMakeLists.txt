@@ -27,11 +27,15 @@ add_custom_command(
 add_custom_target(rtc_gaitlib_hash_check ALL DEPENDS ${_stamp})
 add_dependencies(rtc_gaitlib rtc_gaitlib_hash_check)
 
+# C++, host: cosmos::write_file_atomic and commit_file_atomic, on their own so that writers
+# outside the gait library (sim_bridge) take them without MuJoCo's model hash.
+add_library(cosmos_atomic_write STATIC writer/atomic_write.cpp)
+target_include_directories(cosmos_atomic_write PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/writer)
+
 # C++, host: cosmos::write_gaitlib_header and cosmos::model_hash.
-add_library(cosmos_gaitlib_writer STATIC writer/gaitlib_writer.cpp writer/sha256.cpp
-  writer/atomic_write.cpp)
+add_library(cosmos_gaitlib_writer STATIC writer/gaitlib_writer.cpp writer/sha256.cpp)
 target_include_directories(cosmos_gaitlib_writer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/writer)
-target_link_libraries(cosmos_gaitlib_writer PUBLIC mujoco::mujoco)
+target_link_libraries(cosmos_gaitlib_writer PUBLIC cosmos_atomic_write mujoco::mujoco)
 
 # The compiled-in library as JSON: the scenario tools compare the simulation with exactly
 # the gait the controller looks up (Figs. 13-15).

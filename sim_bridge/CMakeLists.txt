@@ -25,7 +25,7 @@ target_compile_definitions(sim_bridge_core PRIVATE
   COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}")
 target_compile_options(sim_bridge_core PRIVATE -Wall -Wextra)
 target_link_libraries(sim_bridge_core PUBLIC mujoco::mujoco cosmos_lcm_c cosmos_lcm sim_lcm_quiet lcm_local rtc_can
-  OpenGL::EGL OpenGL::OpenGL)
+  OpenGL::EGL OpenGL::OpenGL PRIVATE cosmos_atomic_write)
 
 add_executable(sim_bridge src/main.cpp)
 target_link_libraries(sim_bridge PRIVATE sim_bridge_core)

@@ -26,4 +26,4 @@ add_executable(gait_video gait_video.cpp)
 target_compile_definitions(gait_video PRIVATE
   COSMOS_PLOT_GAITS="${COSMOS_SOURCE_DIR}/offline_opt/scripts/plot_gaits.py")
 target_compile_options(gait_video PRIVATE -Wall -Wextra)
-target_link_libraries(gait_video PRIVATE sim_replay nlohmann_json::nlohmann_json)
+target_link_libraries(gait_video PRIVATE sim_replay cosmos_atomic_write nlohmann_json::nlohmann_json)

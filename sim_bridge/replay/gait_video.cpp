@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "atomic_write.hpp"
 #include "player.hpp"
 
 extern char** environ;
@@ -162,10 +163,15 @@ int main(int argc, char** argv) {
   }
   const int rc = run({"/usr/bin/python3", COSMOS_PLOT_GAITS, scratch.string(), name});
   int moved = 0;
+  // A failed plot replaces no figure. The scratch folder is inside out/, so the rename
+  // stays on one file system.
   for (const char* fig : {"fig3_foot", "fig4_cog", "fig5_joints"}) {
-    fs::rename(scratch / (std::string(fig) + ".png"),
-               fs::path(out) / (name + "_" + fig + ".png"), ec);
-    moved += !ec;
+    if (rc != 0) break;
+    const std::string err = cosmos::commit_file_atomic(
+        (scratch / (std::string(fig) + ".png")).string(),
+        (fs::path(out) / (name + "_" + fig + ".png")).string());
+    if (!err.empty()) std::fprintf(stderr, "gait_video: %s\n", err.c_str());
+    moved += err.empty();
   }
   fs::remove_all(scratch, ec);
   if (rc != 0 || moved != 3) {

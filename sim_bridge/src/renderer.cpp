@@ -1,6 +1,8 @@
 #include "renderer.hpp"
 #include "scene_view.hpp"
 
+#include "atomic_write.hpp"
+
 #include <EGL/egl.h>
 
 #include <fcntl.h>
@@ -29,6 +31,11 @@ int Renderer::wait_ffmpeg() {
 }
 
 Renderer::~Renderer() {
+  // A video never closed (the run broke) is incomplete: it does not replace path_.
+  if (ffmpeg_ && tmp_ != path_) {
+    wait_ffmpeg();
+    ::unlink(tmp_.c_str());
+  }
   wait_ffmpeg();
   if (have_scene_) scene_view_free(&scn_, &con_);
   if (context_) eglDestroyContext(display_, context_);
@@ -150,10 +157,14 @@ std::string Renderer::frame(const mjModel* m, mjData* d) {
 std::string Renderer::close() {
   if (!ffmpeg_) return "";
   const int rc = wait_ffmpeg();
-  if (rc != 0) return "ffmpeg failed writing '" + path_ + "'";
-  if (tmp_ != path_ && std::rename(tmp_.c_str(), path_.c_str()) != 0)
-    return "cannot rename video to '" + path_ + "'";
-  return "";
+  const bool single_file = tmp_ != path_;  // an image sequence is ffmpeg's own files
+  if (rc != 0) {
+    if (single_file) ::unlink(tmp_.c_str());
+    return "ffmpeg failed writing '" + path_ + "'";
+  }
+  if (!single_file) return "";
+  const std::string err = cosmos::commit_file_atomic(tmp_, path_);
+  return err.empty() ? "" : "video: " + err;
 }
 
 }  // namespace simb

@@ -21,7 +21,9 @@ class Renderer {
   std::string open(const mjModel* m, const std::string& path, int w, int h, double fps);
   // Renders the current state from the tracking camera and sends the frame to ffmpeg.
   std::string frame(const mjModel* m, mjData* d);
-  // Ends the stream; on success the output file is renamed into place.
+  // Ends the stream; on success the output file is synced and renamed into place
+  // (cosmos::commit_file_atomic). A failed stream, or one never closed (the destructor),
+  // removes its temporary file and leaves `path` as it was. Returns "" or a one-line error.
   std::string close();
 
  private:

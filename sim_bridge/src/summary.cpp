@@ -1,6 +1,10 @@
 #include "summary.hpp"
 
+#include <cstdarg>
 #include <cstdio>
+#include <vector>
+
+#include "atomic_write.hpp"
 
 namespace simb {
 
@@ -29,12 +33,22 @@ static std::string json_escape(const std::string& in) {
   return out;
 }
 
+// printf into a string of any length (the result text is not bounded); "" if fmt fails.
+__attribute__((format(printf, 1, 2))) static std::string format(const char* fmt, ...) {
+  va_list ap, again;
+  va_start(ap, fmt);
+  va_copy(again, ap);
+  const int n = std::vsnprintf(nullptr, 0, fmt, ap);
+  va_end(ap);
+  std::vector<char> b(n < 0 ? 1 : static_cast<size_t>(n) + 1);
+  if (n >= 0) std::vsnprintf(b.data(), b.size(), fmt, again);
+  va_end(again);
+  return n < 0 ? std::string() : std::string(b.data(), static_cast<size_t>(n));
+}
+
 std::string write_summary_json(const std::string& path, const Summary& s) {
-  const std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) return "cannot write '" + tmp + "'";
   const Counters& c = s.c;
-  std::fprintf(f,
+  const std::string text = format(
                "{\n  \"mode\": \"%s\",\n  \"result\": \"%s\",\n  \"sim_time\": %.6f,\n"
                "  \"wall_s\": %.6f,\n  \"step_s\": %.6f,\n  \"publish_s\": %.6f,\n"
                "  \"wait_s\": %.6f,\n  \"realtime_factor\": %.4f,\n  \"steps\": %lld,\n"
@@ -56,10 +70,8 @@ std::string write_summary_json(const std::string& path, const Summary& s) {
                c.mujoco_warning[4], c.mujoco_warning[5], c.mujoco_warning[6], c.mujoco_warning[7],
                c.damping_fallbacks, c.cmd_timeouts, c.state_resends, c.late_wakeups, c.vel_limit_clips,
                c.video_frames, s.torso_z0, s.min_torso_z, s.max_torso_z, s.final_torso_z);
-  const bool ok = std::fflush(f) == 0 && !std::ferror(f);
-  if (std::fclose(f) != 0 || !ok) return "cannot write '" + tmp + "'";
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) return "cannot rename to '" + path + "'";
-  return "";
+  if (text.empty()) return "cannot format the summary for '" + path + "'";
+  return cosmos::write_file_atomic(path, text);
 }
 
 }  // namespace simb

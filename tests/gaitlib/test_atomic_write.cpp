@@ -1,6 +1,7 @@
-// cosmos::write_file_atomic (gaitlib/writer/atomic_write.hpp), used for the gait-library
-// header and offline_opt's outputs: the file and its folder are fsynced, a failure at any
-// step leaves the old file as it was and no temporary file behind.
+// cosmos::write_file_atomic and commit_file_atomic (gaitlib/writer/atomic_write.hpp), used
+// for the gait-library header, offline_opt's and sim_bridge's outputs: the file and its
+// folder are fsynced, a failure at any step leaves the old file as it was and no temporary
+// file behind.
 #include <gtest/gtest.h>
 
 #include <dirent.h>
@@ -55,6 +56,15 @@ std::vector<std::string> entries(const std::string& dir) {
   return out;
 }
 
+// The folder holds just `name`, with `content` (no temporary file); then both are removed.
+void expect_only_then_remove(const std::string& dir, const std::string& name,
+                             const std::string& content) {
+  EXPECT_EQ(slurp(dir + "/" + name), content);
+  EXPECT_EQ(entries(dir), std::vector<std::string>{name});
+  std::remove((dir + "/" + name).c_str());
+  rmdir(dir.c_str());
+}
+
 TEST(AtomicWrite, WritesAndSyncsTheFileAndItsFolder) {
   const std::string dir = make_dir(), path = dir + "/out.json";
   ASSERT_FALSE(dir.empty());
@@ -62,10 +72,7 @@ TEST(AtomicWrite, WritesAndSyncsTheFileAndItsFolder) {
   ASSERT_EQ(cosmos::write_file_atomic(path, "first\n"), "");
   EXPECT_EQ(g_fsyncs, 2);  // the file before the rename, the folder after it
   ASSERT_EQ(cosmos::write_file_atomic(path, "second\n"), "");
-  EXPECT_EQ(slurp(path), "second\n");
-  EXPECT_EQ(entries(dir), std::vector<std::string>{"out.json"});
-  std::remove(path.c_str());
-  rmdir(dir.c_str());
+  expect_only_then_remove(dir, "out.json", "second\n");
 }
 
 TEST(AtomicWrite, AFailedFsyncLeavesTheOldFileAndNoTemporary) {
@@ -76,10 +83,7 @@ TEST(AtomicWrite, AFailedFsyncLeavesTheOldFileAndNoTemporary) {
   g_fsync_fails = false;
   EXPECT_NE(err.find("cannot fsync"), std::string::npos) << err;
   EXPECT_EQ(err.find('\n'), std::string::npos) << "one line";
-  EXPECT_EQ(slurp(path), "good\n");
-  EXPECT_EQ(entries(dir), std::vector<std::string>{"out.json"});
-  std::remove(path.c_str());
-  rmdir(dir.c_str());
+  expect_only_then_remove(dir, "out.json", "good\n");
 }
 
 TEST(AtomicWrite, AFailedRenameLeavesNoTemporary) {
@@ -93,6 +97,41 @@ TEST(AtomicWrite, AFailedRenameLeavesNoTemporary) {
   std::remove(sub.c_str());
   rmdir(path.c_str());
   rmdir(dir.c_str());
+}
+
+void put(const std::string& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary);
+  f << text;
+}
+
+TEST(AtomicCommit, SyncsAndRenamesAFileAnotherWriterClosed) {
+  const std::string dir = make_dir(), path = dir + "/run.mp4", tmp = dir + "/.tmp.run.mp4";
+  ASSERT_EQ(cosmos::write_file_atomic(path, "old"), "");
+  put(tmp, "new");
+  g_fsyncs = 0;
+  ASSERT_EQ(cosmos::commit_file_atomic(tmp, path), "");
+  EXPECT_EQ(g_fsyncs, 2);  // the file before the rename, the folder after it
+  expect_only_then_remove(dir, "run.mp4", "new");
+}
+
+TEST(AtomicCommit, AFailedFsyncLeavesTheOldFileAndNoTemporary) {
+  const std::string dir = make_dir(), path = dir + "/run.mp4", tmp = dir + "/.tmp.run.mp4";
+  ASSERT_EQ(cosmos::write_file_atomic(path, "good"), "");
+  put(tmp, "never seen");
+  g_fsync_fails = true;
+  const std::string err = cosmos::commit_file_atomic(tmp, path);
+  g_fsync_fails = false;
+  EXPECT_NE(err.find("cannot fsync"), std::string::npos) << err;
+  expect_only_then_remove(dir, "run.mp4", "good");
+}
+
+TEST(AtomicCommit, AMissingTemporaryIsOneLineAndKeepsTheOldFile) {
+  const std::string dir = make_dir(), path = dir + "/run.mp4";
+  ASSERT_EQ(cosmos::write_file_atomic(path, "good"), "");
+  const std::string err = cosmos::commit_file_atomic(dir + "/.tmp.absent.mp4", path);
+  EXPECT_NE(err.find("cannot open"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\n'), std::string::npos);
+  expect_only_then_remove(dir, "run.mp4", "good");
 }
 
 TEST(AtomicWrite, AMissingFolderIsOneLine) {
