@@ -63,6 +63,14 @@ void get(const json& j, const std::string& k, T* v, const std::string& where) {
   }
 }
 
+// The keys a config may hold at its top level, in "formulation" and in a gait (with the
+// formulation's): the one list (cosmos_sweep reads it through --list-config-keys).
+const std::set<std::string> kConfigKeys = {
+    "model", "sim_model", "header_out", "hessian", "max_iter", "tol", "max_cpu_time_s",
+    "timing_statistics", "lbfgs_memory", "mu_strategy", "print_level", "accuracy_check",
+    "evaluate_only", "ipopt_options", "threads", "formulation", "gaits"};
+const std::set<std::string> kGaitOnlyKeys = {"name", "speed_mps", "slope_deg", "export",
+                                             "warm_start", "warm_start_from"};
 const std::set<std::string> kFormKeys = {
     "steps", "nodes_per_step", "transcription", "step_time_range", "clearance_m",
     "friction_mu", "torso_x_range", "torso_y_range", "torso_z_range", "swing_pitch_range",
@@ -166,10 +174,7 @@ std::string resolve(const std::string& p, const std::string& base) {
 }
 
 void parse_all(const json& j, const std::string& base, Config* c) {
-  only_keys(j, {"model", "sim_model", "header_out", "hessian", "max_iter", "tol",
-                "max_cpu_time_s", "timing_statistics", "lbfgs_memory", "mu_strategy", "print_level", "accuracy_check", "evaluate_only", "ipopt_options", "threads",
-                "formulation", "gaits"},
-            "config");
+  only_keys(j, kConfigKeys, "config");
   if (!j.contains("model")) throw Bad{"config: missing key 'model'"};
   get(j, "model", &c->model, "config");
   c->model = resolve(c->model, base);
@@ -229,7 +234,7 @@ void parse_all(const json& j, const std::string& base, Config* c) {
     const json& g = j["gaits"][i];
     const std::string w = "config.gaits[" + std::to_string(i) + "]";
     std::set<std::string> keys = kFormKeys;
-    keys.insert({"name", "speed_mps", "slope_deg", "export", "warm_start", "warm_start_from"});
+    keys.insert(kGaitOnlyKeys.begin(), kGaitOnlyKeys.end());
     only_keys(g, keys, w);
     GaitSpec s;
     s.f = base_f;
@@ -277,6 +282,12 @@ std::string one_line(std::string m) {
   return m;
 }
 }  // namespace
+
+std::string config_keys_json() {
+  std::set<std::string> gait = kFormKeys;
+  gait.insert(kGaitOnlyKeys.begin(), kGaitOnlyKeys.end());
+  return json({{"config", kConfigKeys}, {"formulation", kFormKeys}, {"gait", gait}}).dump();
+}
 
 bool parse_config(const std::string& text, const std::string& base_dir, Config* cfg,
                   std::string* err) {

@@ -33,6 +33,10 @@ struct Config {
   std::vector<GaitSpec> gaits;
 };
 
+// Every key the loader accepts, as one line of JSON: {"config": [top-level keys],
+// "formulation": [keys of "formulation"], "gait": [keys of a gait entry]}, each sorted.
+std::string config_keys_json();
+
 // Parses the file; on failure returns false and sets *err to one line.
 bool load_config(const std::string& path, Config* cfg, std::string* err);
 // Same from a string; relative paths resolve against base_dir.

@@ -14,6 +14,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: offline_opt CONFIG.json --out DIR\n"
+    "       offline_opt --list-config-keys   (every config key, as JSON: config, formulation, gait)\n"
     "Solves the gaits of CONFIG.json (offline_opt/README.md lists every key) and writes\n"
     "DIR/report.json and DIR/<gait>.json; with \"header_out\" in CONFIG also the gait-library\n"
     "header. Exit codes: 0 every gait converged, 1 a gait did not converge, 2 bad input.\n";
@@ -33,6 +34,10 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return 0;
     }
+  }
+  if (argc == 2 && !std::strcmp(argv[1], "--list-config-keys")) {
+    std::printf("%s\n", config_keys_json().c_str());
+    return 0;
   }
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc) {

@@ -1,5 +1,6 @@
 # cosmos_sweep (offline_opt/sweep): unit tests of its pure logic (plan, names, ETA, bad
-# specs, the header -> JSONL conversion against the real gaitlib_dump), and a real one-node
+# specs checked against the real offline_opt's config keys, the header -> JSONL conversion
+# against the real gaitlib_dump), and a real one-node
 # Slurm cluster (Debian's munge/slurmctld/slurmd) running the same small sweep as the local
 # pool (2 chains x 3 gaits of the 1-step, 5-node problem). The Slurm test is skipped
 # (exit 77, the reason printed) only when slurmctld cannot start.
@@ -8,7 +9,7 @@ configure_file(small_sweep.json.in ${CMAKE_CURRENT_BINARY_DIR}/small_sweep.json 
 add_test(NAME offline_opt_sweep_logic
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_logic.py)
 set_tests_properties(offline_opt_sweep_logic PROPERTIES TIMEOUT 120 ENVIRONMENT
-  "COSMOS_SWEEP=${_sweep};GAITLIB_DUMP=$<TARGET_FILE:gaitlib_dump>;COSMOS_MODEL_DIR=${COSMOS_MODEL_DIR};COSMOS_HEADER=${RTC_GAITLIB_HEADER}")
+  "COSMOS_SWEEP=${_sweep};COSMOS_OFFLINE_OPT=$<TARGET_FILE:offline_opt>;GAITLIB_DUMP=$<TARGET_FILE:gaitlib_dump>;COSMOS_MODEL_DIR=${COSMOS_MODEL_DIR};COSMOS_HEADER=${RTC_GAITLIB_HEADER}")
 add_test(NAME offline_opt_sweep_slurm_matches_local
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep_test.py --sweep ${_sweep}
           --spec ${CMAKE_CURRENT_BINARY_DIR}/small_sweep.json --offline-opt $<TARGET_FILE:offline_opt>

@@ -4,8 +4,12 @@ gait names, bad specs (one line, exit 2), --help, the ETA, timing-field strippin
 writes, the resumable log, and the header -> JSON lines conversion, which must give
 gaitlib_dump's fields and values exactly for the committed header.
 
-Environment: COSMOS_SWEEP (the script), GAITLIB_DUMP (the binary), COSMOS_MODEL_DIR,
-COSMOS_HEADER (the committed gaitlib/include/cosmos_gaitlib.h gaitlib_dump is built with).
+The spec's keys are checked against the real offline_opt's (--list-config-keys), so a key
+the optimiser gains or drops needs no edit here or in the sweep.
+
+Environment: COSMOS_SWEEP (the script), COSMOS_OFFLINE_OPT and GAITLIB_DUMP (the binaries),
+COSMOS_MODEL_DIR, COSMOS_HEADER (the committed gaitlib/include/cosmos_gaitlib.h gaitlib_dump
+is built with).
 """
 import importlib.machinery
 import json
@@ -19,6 +23,7 @@ SWEEP = os.environ["COSMOS_SWEEP"]
 MODELS = os.environ["COSMOS_MODEL_DIR"]
 sys.dont_write_bytecode = True  # nothing beside the script in the source tree
 sw = importlib.machinery.SourceFileLoader("cosmos_sweep", SWEEP).load_module()
+KEYS = sw.config_keys(os.environ["COSMOS_OFFLINE_OPT"])
 
 
 def spec(**over):
@@ -29,9 +34,13 @@ def spec(**over):
     return s
 
 
+def plan(s):
+    return sw.make_plan(s, "/", KEYS)
+
+
 class Plan(unittest.TestCase):
     def test_chains_by_non_speed_axes_gaits_by_speed(self):
-        p = sw.make_plan(spec(), "/")
+        p = plan(spec())
         self.assertEqual(len(p["chains"]), 2)
         self.assertEqual(p["gait_count"], 6)
         self.assertEqual([g["name"] for g in p["chains"][0]["gaits"]],
@@ -43,7 +52,7 @@ class Plan(unittest.TestCase):
         s = spec(axes={"speed_mps": [0.3], "slope_deg": [5.0], "clearance_m": [0.05, 0.1],
                        "variants": [{"name": "cosmos"},
                                     {"name": "mu05", "formulation": {"friction_mu": 0.5}}]})
-        p = sw.make_plan(s, "/")
+        p = plan(s)
         names = [g["name"] for c in p["chains"] for g in c["gaits"]]
         self.assertEqual(names, ["v0.30_s5.0_h0.05_cosmos", "v0.30_s5.0_h0.10_cosmos",
                                  "v0.30_s5.0_h0.05_mu05", "v0.30_s5.0_h0.10_mu05"])
@@ -55,11 +64,11 @@ class Plan(unittest.TestCase):
         self.assertEqual(e["clearance_m"], 0.05)
 
     def test_header_subset(self):
-        p = sw.make_plan(spec(header={"select": {"slope_deg": [5.0]}}), "/")
+        p = plan(spec(header={"select": {"slope_deg": [5.0]}}))
         self.assertEqual(p["header"]["gaits"], ["v0.00_s5.0_h0.10_cosmos",
                                                 "v0.10_s5.0_h0.10_cosmos", "v0.20_s5.0_h0.10_cosmos"])
         with self.assertRaisesRegex(sw.SpecError, "more than max_gaits"):
-            sw.make_plan(spec(header={"max_gaits": 2}), "/")
+            plan(spec(header={"max_gaits": 2}))
 
     def test_bad_specs(self):
         cases = [
@@ -75,7 +84,39 @@ class Plan(unittest.TestCase):
         ]
         for s, msg in cases:
             with self.assertRaisesRegex(sw.SpecError, msg):
-                sw.make_plan(s, "/")
+                plan(s)
+
+    def test_every_offline_opt_formulation_key_is_accepted(self):
+        self.assertIn("energy_form", KEYS["formulation"])
+        self.assertIn("hip_yaw_max_rad", KEYS["formulation"])
+        for k in sorted(KEYS["formulation"]):
+            # Only the names are the sweep's to check; offline_opt checks each value per gait.
+            base = {"model": os.path.join(MODELS, "cosmos_opt.xml"), "formulation": {k: 0.1}}
+            variant = {"name": "v", "formulation": {k: 0.1}}
+            plan(spec(base=base))
+            plan(spec(axes={"speed_mps": [0.1], "variants": [variant]}))
+
+    def test_keys_offline_opt_does_not_know_or_the_sweep_sets_are_refused(self):
+        model = os.path.join(MODELS, "cosmos_opt.xml")
+        cases = [
+            (spec(base={"model": model, "formulation": {"torque_regularizer": 1e-4}}),
+             "unknown key 'torque_regularizer' in spec.base.formulation"),
+            (spec(axes={"speed_mps": [0.1], "variants": [
+                {"name": "v", "formulation": {"torque_regularizer": 1e-4}}]}),
+             r"unknown key 'torque_regularizer' in spec.axes.variants\[0\].formulation"),
+            (spec(base={"model": model, "gaits": []}), "unknown key 'gaits' in spec.base"),
+            (spec(base={"model": model, "header_out": "h.h"}), "unknown key 'header_out'"),
+        ]
+        for s, msg in cases:
+            with self.assertRaisesRegex(sw.SpecError, msg):
+                plan(s)
+        plan(spec(base={"model": model, "lbfgs_memory": 6, "accuracy_check": True}))
+
+    def test_config_keys_from_a_program_that_is_not_offline_opt_is_one_line(self):
+        for exe in ("/nonexistent/offline_opt", "/bin/true"):
+            with self.assertRaisesRegex(sw.SpecError, "config keys") as e:
+                sw.config_keys(exe)
+            self.assertNotIn("\n", str(e.exception))
 
     def test_cli_bad_spec_one_line_exit_2(self):
         with tempfile.TemporaryDirectory() as d:
@@ -102,7 +143,7 @@ class Plan(unittest.TestCase):
 
     def test_plan_written_and_other_spec_refused(self):
         with tempfile.TemporaryDirectory() as d:
-            p = sw.make_plan(spec(), "/")
+            p = plan(spec())
             sw.write_plan(p, d, "{}")
             with open(os.path.join(d, "chains", "c000", "chain.json")) as f:
                 cfg = json.load(f)
@@ -110,7 +151,7 @@ class Plan(unittest.TestCase):
             self.assertEqual(cfg["gaits"][0]["warm_start"], "none")
             sw.write_plan(p, d, "{}")  # same plan: resumable
             with self.assertRaisesRegex(sw.SpecError, "another sweep"):
-                sw.write_plan(sw.make_plan(spec(name="other"), "/"), d, "{}")
+                sw.write_plan(plan(spec(name="other")), d, "{}")
 
 
 class Logic(unittest.TestCase):
@@ -162,7 +203,7 @@ class ChainRunner(unittest.TestCase):
             with open(fake, "w") as f:
                 f.write(FAKE_OPT)
             os.chmod(fake, 0o755)
-            p = sw.make_plan(spec(axes={"speed_mps": [0.0, 0.1, 0.2, 0.3]}), "/")
+            p = plan(spec(axes={"speed_mps": [0.0, 0.1, 0.2, 0.3]}))
             out = os.path.join(d, "out")
             sw.write_plan(p, out, "{}")
             os.environ["FAIL_GAIT"] = "v0.10_s0.0_h0.10_cosmos"
