@@ -19,6 +19,13 @@ set(COSMOS_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 include(cmake/CosmosDeps.cmake)
 enable_testing()
 
+# Where `cmake --install` puts things (cmake/Install.cmake). Set before the parts, as
+# sim_bridge finds its installed model relative to its installed executable.
+include(GNUInstallDirs)
+set(COSMOS_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/cosmos)
+set(COSMOS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/cosmos)
+set(COSMOS_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/cosmos)
+
 # Each part is its own folder with its own CMakeLists.txt.
 add_subdirectory(lcm_types)
 add_subdirectory(gaitlib)

@@ -3,12 +3,8 @@
 # (find_package(cosmos): cosmos::rtc_core ...) and a pkg-config file (cosmos.pc).
 # Included at the end of the top-level CMakeLists.txt, so install(TARGETS) can name the
 # targets of every subdirectory (offline_opt included) without editing their folders.
-include(GNUInstallDirs)
+# The COSMOS_INSTALL_*DIR folders are set in the top-level CMakeLists.txt.
 include(CMakePackageConfigHelpers)
-
-set(COSMOS_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/cosmos)
-set(COSMOS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/cosmos)
-set(COSMOS_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/cosmos)
 
 # Static libraries in link order (a library before what it needs): cosmos.pc uses it.
 set(COSMOS_EXPORTED_LIBS rtc_velest rtc_estimator rtc_core rtc_kin rtc_gaitlib

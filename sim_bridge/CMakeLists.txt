@@ -11,7 +11,16 @@ endif()
 find_program(FFMPEG_EXECUTABLE ffmpeg)
 find_program(FFPROBE_EXECUTABLE ffprobe)
 
+# The default model (simb::default_model_path): in the build tree the source tree's; an
+# installed program's is PREFIX/share/cosmos/models/cosmos.xml, compiled in relative to
+# PREFIX/bin so that the install can be moved (absolute if the data folder is).
 set(SIM_BRIDGE_DEFAULT_MODEL "${COSMOS_MODEL_DIR}/cosmos.xml")
+if(IS_ABSOLUTE "${COSMOS_INSTALL_DATADIR}")
+  set(SIM_BRIDGE_INSTALLED_MODEL "${COSMOS_INSTALL_DATADIR}/models/cosmos.xml")
+else()
+  file(RELATIVE_PATH SIM_BRIDGE_INSTALLED_MODEL ${CMAKE_INSTALL_FULL_BINDIR}
+       ${CMAKE_INSTALL_PREFIX}/${COSMOS_INSTALL_DATADIR}/models/cosmos.xml)
+endif()
 
 add_library(sim_lcm_quiet STATIC src/lcm_quiet.cpp)
 target_include_directories(sim_lcm_quiet PUBLIC src)
@@ -22,7 +31,8 @@ add_library(sim_bridge_core STATIC
   src/bridge.cpp src/can_motors.cpp)
 target_include_directories(sim_bridge_core PUBLIC src)
 target_compile_definitions(sim_bridge_core PRIVATE
-  COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}")
+  COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}"
+  COSMOS_INSTALLED_MODEL="${SIM_BRIDGE_INSTALLED_MODEL}")
 target_compile_options(sim_bridge_core PRIVATE -Wall -Wextra)
 target_link_libraries(sim_bridge_core PUBLIC mujoco::mujoco cosmos_lcm_c cosmos_lcm sim_lcm_quiet lcm_local rtc_can
   OpenGL::EGL OpenGL::OpenGL PRIVATE cosmos_atomic_write)
@@ -44,7 +54,6 @@ target_link_libraries(null_cmd PRIVATE sim_commander)
 
 add_executable(sim_bench bench/sim_bench.cpp)
 target_compile_definitions(sim_bench PRIVATE
-  COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}"
   SIM_BRIDGE_EXE="$<TARGET_FILE:sim_bridge>"
   NULL_CMD_EXE="$<TARGET_FILE:null_cmd>")
 target_link_libraries(sim_bench PRIVATE sim_bridge_core)

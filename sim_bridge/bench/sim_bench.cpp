@@ -27,7 +27,7 @@ namespace {
 
 struct Args {
   std::string url = "udpm://239.255.76.67:7990?ttl=0";
-  std::string model = COSMOS_DEFAULT_MODEL;
+  std::string model = simb::default_model_path();
   int steps = 20000;      // bare mj_step count
   int pings = 5000;       // ping-pong round trips
   double sim_s = 10;      // closed-loop sim seconds

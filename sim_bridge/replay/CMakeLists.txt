@@ -14,7 +14,6 @@ endif()
 
 add_library(sim_replay STATIC pose.cpp player.cpp window.cpp)
 target_include_directories(sim_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(sim_replay PRIVATE COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}")
 target_compile_options(sim_replay PRIVATE -Wall -Wextra)
 target_link_libraries(sim_replay PUBLIC sim_bridge_core PRIVATE glfw)
 

@@ -1,5 +1,7 @@
 #include "player.hpp"
 
+#include "options.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -9,7 +11,7 @@ namespace simb {
 
 VideoOptions default_video_options(double fps) {
   VideoOptions o;
-  o.model = COSMOS_DEFAULT_MODEL;
+  o.model = default_model_path();
   o.fps = fps;
   return o;
 }

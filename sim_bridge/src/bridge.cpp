@@ -14,10 +14,6 @@
 #include "lcm_local.h"
 #include "lcm_quiet.hpp"
 
-#ifndef COSMOS_DEFAULT_MODEL
-#define COSMOS_DEFAULT_MODEL "models/cosmos.xml"
-#endif
-
 namespace simb {
 namespace {
 
@@ -32,22 +28,6 @@ cosmos_sim_ground_truth_t g_gt;
 // Lockstep: while no answer comes, the same state is sent again this often, so a
 // commander that starts late, or a lost datagram, does not stall the run.
 constexpr double kResendS = 0.02;
-
-std::string exe_dir() {
-  char buf[PATH_MAX];
-  ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  buf[n] = '\0';
-  std::string p(buf);
-  return p.substr(0, p.rfind('/'));
-}
-
-// models/cosmos.xml next to an installed executable, else the source tree's.
-std::string default_model() {
-  std::string beside = exe_dir() + "/models/cosmos.xml";
-  if (access(beside.c_str(), R_OK) == 0) return beside;
-  return COSMOS_DEFAULT_MODEL;
-}
 
 void sleep_until(double t) {
   timespec ts;
@@ -70,7 +50,7 @@ Bridge::~Bridge() {
 }
 
 std::string Bridge::setup() {
-  if (opt_.model.empty()) opt_.model = default_model();
+  if (opt_.model.empty()) opt_.model = default_model_path();
   WorldConfig wc;
   wc.slope_rad = opt_.slope_deg * M_PI / 180.0;
   wc.mass_scale = opt_.mass_scale;

@@ -7,7 +7,7 @@ int main(int argc, char** argv) {
   simb::Options opt;
   std::string err = simb::parse_options(argc, argv, &opt);
   if (err == "--help") {
-    std::fputs(simb::usage(), stdout);
+    std::fputs(simb::usage().c_str(), stdout);
     return simb::kExitOk;
   }
   if (!err.empty()) {

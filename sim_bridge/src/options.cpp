@@ -1,9 +1,19 @@
 #include "options.hpp"
 
+#include <limits.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+
+#ifndef COSMOS_DEFAULT_MODEL
+#define COSMOS_DEFAULT_MODEL "models/cosmos.xml"
+#endif
+#ifndef COSMOS_INSTALLED_MODEL
+#define COSMOS_INSTALLED_MODEL "../share/cosmos/models/cosmos.xml"
+#endif
 
 namespace simb {
 namespace {
@@ -41,11 +51,32 @@ std::string bad(const char* opt, const char* val) {
   return std::string("bad value for ") + opt + ": '" + val + "'";
 }
 
+// The folder of the running executable ("" if /proc cannot say).
+std::string exe_dir() {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return "";
+  buf[n] = '\0';
+  const std::string p(buf);
+  return p.substr(0, p.rfind('/'));
+}
+
 }  // namespace
 
-const char* usage() {
+std::string default_model_path() {
+  const std::string rel = COSMOS_INSTALLED_MODEL;
+  const std::string dir = exe_dir();
+  if (rel[0] == '/' || !dir.empty()) {
+    char real[PATH_MAX];
+    const std::string installed = rel[0] == '/' ? rel : dir + "/" + rel;
+    if (realpath(installed.c_str(), real) && access(real, R_OK) == 0) return real;
+  }
+  return COSMOS_DEFAULT_MODEL;
+}
+
+std::string usage() {
   return "usage: sim_bridge [options]\n"
-         "  --model FILE          MJCF model (default: models/cosmos.xml)\n"
+         "  --model FILE          MJCF model (default: " + default_model_path() + ")\n"
          "  --lcm-url URL         default udpm://239.255.76.67:7667?ttl=0\n"
          "  --prefix P            channel prefix (default COSMOS_, <= 32 characters)\n"
          "  --duration S          sim seconds to run (default 0 = until SIGINT/SIGTERM)\n"

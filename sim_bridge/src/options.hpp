@@ -46,6 +46,13 @@ struct Options {
 
 // Fills *o from argv. Returns "" on success, "--help" if help was asked, or an error.
 std::string parse_options(int argc, char** argv, Options* o);
-const char* usage();
+// The --help text, naming the default model as default_model_path() resolves it.
+std::string usage();
+
+// The model used without --model: an installed program's PREFIX/share/cosmos/models/
+// cosmos.xml, found relative to the executable (COSMOS_INSTALLED_MODEL, so a moved install
+// still finds its own), else, in the build tree, the source tree's models/cosmos.xml
+// (COSMOS_DEFAULT_MODEL).
+std::string default_model_path();
 
 }  // namespace simb
