@@ -1,7 +1,8 @@
 // gait_video: an optimised gait (offline_opt's solution JSON, offline_opt/results/library/
 // <gait>.json) as a short MP4 of the whole-body motion, with the paper's Figs. 3-5 beside
 // it (drawn by offline_opt/scripts/plot_gaits.py, which this calls).
-//   gait_video GAIT.json --out DIR [--fps F] [--size WxH] [--slope-deg D] [--no-figures]
+//   gait_video GAIT.json (--out DIR | --view) [--model F] [--fps F] [--size WxH]
+//              [--slope-deg D] [--no-figures]    (the replay tools' one form, player.hpp)
 // Writes DIR/<gait>.mp4 and DIR/<gait>_fig3_foot.png, _fig4_cog.png, _fig5_joints.png.
 // The nodes' q are the paper's 16 coordinates (models/cosmos_opt.xml); they are shown on
 // models/cosmos.xml (floor, light, tracking camera) as the same free-joint pose, at
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "atomic_write.hpp"
+#include "options.hpp"
 #include "player.hpp"
 
 extern char** environ;
@@ -29,17 +31,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* kUsage =
-    "usage: gait_video GAIT.json --out DIR | --view [options]\n"
-    "  An offline_opt solution (nodes with t and q, the paper's 16 coordinates) as\n"
-    "  DIR/<gait>.mp4, and Figs. 3-5 (plot_gaits.py) as DIR/<gait>_fig{3_foot,4_cog,5_joints}.png.\n"
-    "  --view           instead, play the gait in a window on the display, in real time\n"
-    "  --fps F          frames per second of gait time (default 50)\n"
-    "  --size WxH       default 640x480\n"
-    "  --slope-deg D    floor tilt (default: the gait's slope_deg in report.json beside it, or 0)\n"
-    "  --model FILE     MJCF with the free-jointed torso (default: models/cosmos.xml)\n"
-    "  --no-figures     the video only\n"
-    "  Prints the frame count: floor((t_last - t_first) * fps) + 1.\n";
+constexpr double kFps = 50;
+
+std::string usage() {
+  return "usage: gait_video GAIT.json (--out DIR | --view) [options]\n"
+         "  An offline_opt solution (nodes with t and q, the paper's 16 coordinates) as\n"
+         "  DIR/<gait>.mp4, and Figs. 3-5 (plot_gaits.py) as DIR/<gait>_fig{3_foot,4_cog,5_joints}.png.\n"
+         "  --out DIR        the folder for the video and the figures\n" +
+         simb::video_options_usage(kFps) +
+         "  --slope-deg D    floor tilt, |D| <= 30 (default: the gait's slope_deg in report.json\n"
+         "                   beside it, or 0)\n"
+         "  --no-figures     the video only\n"
+         "  Prints the frame count: floor((t_last - t_first) * fps) + 1.\n";
+}
 
 struct Node {
   double t, q[16];
@@ -59,26 +63,22 @@ int run(const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  simb::VideoOptions vo = simb::default_video_options(50);
+  simb::VideoOptions vo;
   std::string gait_path;
   double slope_deg = NAN;
   bool figures = true;
-  for (int i = 1; i < argc; ++i) {
-    const char* a = argv[i];
-    if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h")) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (simb::parse_video_option(argc, argv, &i, &vo)) {
-      continue;
-    } else if (!std::strcmp(a, "--slope-deg") && i + 1 < argc) slope_deg = std::atof(argv[++i]);
-    else if (!std::strcmp(a, "--no-figures")) figures = false;
-    else if (a[0] != '-' && gait_path.empty()) gait_path = a;
-    else {
-      std::fprintf(stderr, "gait_video: bad argument '%s' (see --help)\n", a);
-      return 2;
-    }
+  const std::vector<simb::ToolOption> own = {
+      {"--slope-deg", true,
+       [&](const char* v) { return simb::to_double(v, &slope_deg) && std::fabs(slope_deg) <= 30; }},
+      {"--no-figures", false, [&](const char*) {
+         figures = false;
+         return true;
+       }}};
+  std::string e = simb::parse_video_args(argc, argv, kFps, own, "GAIT.json", &gait_path, &vo);
+  if (e == "--help") {
+    std::fputs(usage().c_str(), stdout);
+    return 0;
   }
-  std::string e = gait_path.empty() ? "GAIT.json is missing" : simb::check_video_options(vo);
   if (!e.empty()) {
     std::fprintf(stderr, "gait_video: %s (see --help)\n", e.c_str());
     return 2;

@@ -1,7 +1,8 @@
 // lcmlog_replay: any run.lcmlog (lockstep or real time) as an MP4, from its ground truth
 // (sim_ground_truth_t): each video frame sets the model's pose to the latest ground-truth
 // sample at or before the frame's simulation time and renders it headless (Renderer).
-//   lcmlog_replay LOG --out OUT.mp4 | --view  [--channel CH] [--model F] [--fps F] [--size WxH]
+//   lcmlog_replay LOG (--out OUT.mp4 | --view) [--model F] [--fps F] [--size WxH] [--channel CH]
+// (the replay tools' one argument form, player.hpp)
 // Exit: 0 ok, 2 usage or set-up (log, model, renderer), 3 no ground truth in the log.
 #include <lcm/eventlog.h>
 
@@ -15,17 +16,17 @@
 
 namespace {
 
-const char* kUsage =
-    "usage: lcmlog_replay LOG --out OUT.mp4 | --view [options]\n"
-    "  Renders an LCM log's ground truth (sim_ground_truth_t) as a video, frame by frame\n"
-    "  at fixed simulation-time steps (real-time runs, which render no video live, too).\n"
-    "  --out FILE      .mp4 (or an image pattern like f_%04d.png)\n"
-    "  --view          instead, play it in a window on the display, in real time (Esc: stop)\n"
-    "  --channel CH    ground-truth channel (default: the first channel ending GROUND_TRUTH)\n"
-    "  --model FILE    MJCF with the free-jointed torso (default: models/cosmos.xml)\n"
-    "  --fps F         frames per second of simulation time (default 30)\n"
-    "  --size WxH      default 640x480\n"
-    "  Prints the frame count; frames = floor((t_last - t_first) * fps) + 1.\n";
+constexpr double kFps = 30;
+
+std::string usage() {
+  return "usage: lcmlog_replay LOG (--out OUT.mp4 | --view) [options]\n"
+         "  Renders an LCM log's ground truth (sim_ground_truth_t) as a video, frame by frame\n"
+         "  at fixed simulation-time steps (real-time runs, which render no video live, too).\n"
+         "  --out FILE       the video: .mp4 (or an image pattern like f_%04d.png)\n" +
+         simb::video_options_usage(kFps) +
+         "  --channel CH     ground-truth channel (default: the first channel ending GROUND_TRUTH)\n"
+         "  Prints the frame count; frames = floor((t_last - t_first) * fps) + 1.\n";
+}
 
 struct Sample {
   double t, slope, pos[3], quat[4], q[10];
@@ -39,23 +40,15 @@ bool ends_with(const std::string& s, const char* tail) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  simb::VideoOptions vo = simb::default_video_options(30);
+  simb::VideoOptions vo;
   std::string log, channel;
-  for (int i = 1; i < argc; ++i) {
-    const char* a = argv[i];
-    if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h")) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (simb::parse_video_option(argc, argv, &i, &vo)) {
-      continue;
-    } else if (!std::strcmp(a, "--channel") && i + 1 < argc) channel = argv[++i];
-    else if (a[0] != '-' && log.empty()) log = a;
-    else {
-      std::fprintf(stderr, "lcmlog_replay: bad argument '%s' (see --help)\n", a);
-      return 2;
-    }
+  const std::vector<simb::ToolOption> own = {
+      {"--channel", true, [&](const char* v) { channel = v; return !channel.empty(); }}};
+  std::string e = simb::parse_video_args(argc, argv, kFps, own, "LOG", &log, &vo);
+  if (e == "--help") {
+    std::fputs(usage().c_str(), stdout);
+    return 0;
   }
-  std::string e = log.empty() ? "LOG is missing" : simb::check_video_options(vo);
   if (!e.empty()) {
     std::fprintf(stderr, "lcmlog_replay: %s (see --help)\n", e.c_str());
     return 2;

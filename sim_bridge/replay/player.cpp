@@ -9,38 +9,67 @@
 
 namespace simb {
 
-VideoOptions default_video_options(double fps) {
-  VideoOptions o;
-  o.model = default_model_path();
-  o.fps = fps;
-  return o;
-}
+namespace {
 
-bool parse_video_option(int argc, char** argv, int* i, VideoOptions* o) {
-  const char* a = argv[*i];
-  if (!std::strcmp(a, "--view")) {
-    o->view = true;
-    return true;
-  }
-  if (*i + 1 >= argc) return false;
-  const char* v = argv[*i + 1];
+// A shared option with its value v: true if it was one (*bad set if v does not fit).
+bool shared_option(const char* a, const char* v, VideoOptions* o, bool* bad) {
   if (!std::strcmp(a, "--out")) o->out = v;
   else if (!std::strcmp(a, "--model")) o->model = v;
-  else if (!std::strcmp(a, "--fps")) o->fps = std::atof(v);
-  else if (!std::strcmp(a, "--size")) {
-    if (std::sscanf(v, "%dx%d", &o->w, &o->h) != 2) o->w = 0;
-  } else {
-    return false;
-  }
-  ++*i;
+  else if (!std::strcmp(a, "--fps")) *bad = !(to_double(v, &o->fps) && o->fps > 0 && o->fps <= 1000);
+  else if (!std::strcmp(a, "--size")) *bad = !to_size(v, &o->w, &o->h);
+  else return false;
   return true;
 }
 
-std::string check_video_options(const VideoOptions& o) {
-  if (o.out.empty() == !o.view) return "give one of --out FILE and --view";
-  if (!(o.fps > 0 && o.fps <= 1000)) return "--fps must be in (0, 1000]";
-  if (o.w < 16 || o.h < 16) return "--size must be WxH, at least 16x16";
+}  // namespace
+
+std::string parse_video_args(int argc, char** argv, double default_fps,
+                             const std::vector<ToolOption>& tool, const char* input_name,
+                             std::string* input, VideoOptions* o) {
+  *o = VideoOptions{};
+  o->model = default_model_path();
+  o->fps = default_fps;
+  for (int i = 1; i < argc; ++i) {
+    const char* a = argv[i];
+    if (!std::strcmp(a, "--help") || !std::strcmp(a, "-h")) return "--help";
+  }
+  for (int i = 1; i < argc; ++i) {
+    const char* a = argv[i];
+    if (!std::strcmp(a, "--view")) { o->view = true; continue; }
+    const ToolOption* t = nullptr;
+    for (const ToolOption& c : tool)
+      if (!std::strcmp(a, c.name)) t = &c;
+    if (t && !t->takes_value) {
+      if (!t->set(nullptr)) return std::string("bad use of ") + a;
+      continue;
+    }
+    if (a[0] != '-') {
+      if (!input->empty()) return std::string("more than one ") + input_name + ": '" + a + "'";
+      *input = a;
+      continue;
+    }
+    if (i + 1 >= argc) return std::string("unknown option or missing value: ") + a;
+    const char* v = argv[++i];
+    bool bad = false;
+    if (!t && !shared_option(a, v, o, &bad)) return std::string("unknown option: ") + a;
+    if (t) bad = !t->set(v);
+    if (bad) return std::string("bad value for ") + a + ": '" + v + "'";
+  }
+  if (input->empty()) return std::string(input_name) + " is missing";
+  if (o->out.empty() == !o->view) return "give one of --out and --view";
   return "";
+}
+
+std::string video_options_usage(double default_fps) {
+  char fps[64];
+  std::snprintf(fps, sizeof fps, "%g", default_fps);
+  return std::string(
+             "  --view           instead of --out, play it in a window on the display, in real\n"
+             "                   time (Esc: stop)\n"
+             "  --model FILE     MJCF with the free-jointed torso (default: ") +
+         default_model_path() + ")\n  --fps F          frames per second of the motion's own time (the run's simulation "
+         "time,\n                   the gait's time), in (0, 1000] (default " + fps + ")\n"
+         "  --size WxH       16..4096 pixels each (default 640x480)\n";
 }
 
 long frame_count(double span, double fps) {

@@ -3,7 +3,9 @@
 #pragma once
 #include <mujoco/mujoco.h>
 
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "pose.hpp"
 #include "renderer.hpp"
@@ -13,17 +15,30 @@ namespace simb {
 
 struct VideoOptions {
   std::string out;
-  std::string model;  // default: models/cosmos.xml
+  std::string model;  // default: default_model_path() (options.hpp)
   double fps = 30;
   int w = 640, h = 480;
   bool view = false;  // --view: a window on the display, in real time, instead of a file
 };
-VideoOptions default_video_options(double fps);
-// If argv[*i] is --out, --model, --fps, --size (with a value) or --view, consumes it and
-// returns true; a bad --size makes check_video_options fail.
-bool parse_video_option(int argc, char** argv, int* i, VideoOptions* o);
-// "" or what is wrong with the options.
-std::string check_video_options(const VideoOptions& o);
+
+// The replay tools' one argument form, options in any order:
+//   TOOL INPUT (--out PATH | --view) [--model FILE] [--fps F] [--size WxH] [TOOL OPTIONS]
+// A tool option: its name, whether it takes a value, and what to do with it (the value,
+// nullptr for a flag; false: a bad value).
+struct ToolOption {
+  const char* name;
+  bool takes_value;
+  std::function<bool(const char* value)> set;
+};
+// Fills *input (the one positional argument, named input_name in errors) and *o, from
+// the defaults (fps default_fps, the default model). Returns "" on success, "--help" if
+// help was asked, or a one-line error: an unknown option or missing value, a bad value,
+// no INPUT or no --out/--view.
+std::string parse_video_args(int argc, char** argv, double default_fps,
+                             const std::vector<ToolOption>& tool, const char* input_name,
+                             std::string* input, VideoOptions* o);
+// The --help lines of --view, --model, --fps and --size (the model as resolved).
+std::string video_options_usage(double default_fps);
 // Frames covering [0, span] s at fps: floor(span * fps) + 1.
 long frame_count(double span, double fps);
 

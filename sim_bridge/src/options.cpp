@@ -16,13 +16,20 @@
 #endif
 
 namespace simb {
-namespace {
 
 bool to_double(const char* s, double* v) {
   char* end = nullptr;
   *v = std::strtod(s, &end);
   return end != s && *end == '\0' && std::isfinite(*v);
 }
+
+bool to_size(const char* s, int* w, int* h) {
+  char extra;
+  return std::sscanf(s, "%dx%d%c", w, h, &extra) == 2 && *w >= 16 && *h >= 16 && *w <= 4096 &&
+         *h <= 4096;
+}
+
+namespace {
 
 bool to_int(const char* s, int* v) {
   double d;
@@ -39,12 +46,6 @@ bool to_push(const char* s, Push* p) {
   return n == 5 && p->t_start >= 0 && p->t_start <= 1e6 && p->duration > 0 &&
          p->duration <= 1e3 && std::fabs(p->force[0]) <= 1e4 && std::fabs(p->force[1]) <= 1e4 &&
          std::fabs(p->force[2]) <= 1e4;  // NaN fails every comparison
-}
-
-bool to_size(const char* s, int* w, int* h) {
-  char extra;
-  return std::sscanf(s, "%dx%d%c", w, h, &extra) == 2 && *w >= 16 && *h >= 16 && *w <= 4096 &&
-         *h <= 4096;
 }
 
 std::string bad(const char* opt, const char* val) {

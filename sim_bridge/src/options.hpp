@@ -49,6 +49,11 @@ std::string parse_options(int argc, char** argv, Options* o);
 // The --help text, naming the default model as default_model_path() resolves it.
 std::string usage();
 
+// The whole of s as a finite number; false if it is not one.
+bool to_double(const char* s, double* v);
+// "WxH", each 16..4096 pixels; false otherwise.
+bool to_size(const char* s, int* w, int* h);
+
 // The model used without --model: an installed program's PREFIX/share/cosmos/models/
 // cosmos.xml, found relative to the executable (COSMOS_INSTALLED_MODEL, so a moved install
 // still finds its own), else, in the build tree, the source tree's models/cosmos.xml

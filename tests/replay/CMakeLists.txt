@@ -11,3 +11,8 @@ add_test(NAME replay.gait_video
                  $<TARGET_FILE:gait_video> ${COSMOS_SOURCE_DIR}/offline_opt/results/library/level_0.50.json
                  ${CMAKE_CURRENT_BINARY_DIR}/gait_video)
 set_tests_properties(replay.gait_video PROPERTIES TIMEOUT 120)
+
+# The replay tools' one argument form (parse_video_args).
+add_executable(test_replay_args test_video_args.cpp)
+target_link_libraries(test_replay_args PRIVATE sim_replay GTest::gtest_main)
+gtest_discover_tests(test_replay_args TEST_PREFIX "replay.")
