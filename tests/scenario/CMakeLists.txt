@@ -35,6 +35,8 @@ add_test(NAME scenario.analysis_definitions COMMAND ${_py} ${_t}/test_analyze.py
 add_test(NAME scenario.results_rows COMMAND ${_py} ${_t}/test_results_md.py ${COSMOS_SOURCE_DIR}/tools/scenario)
 add_test(NAME scenario.lcmlog_truncated COMMAND ${_py} ${_t}/test_lcmlog.py
          ${COSMOS_SOURCE_DIR}/tools/scenario ${CMAKE_BINARY_DIR})
+# The tools' one atomic write (atomic_file.py: fsync, rename, folder fsync, no temp left).
+add_test(NAME scenario.atomic_file COMMAND ${_py} ${_t}/test_atomic_file.py ${COSMOS_SOURCE_DIR}/tools/scenario)
 add_test(NAME scenario.slope_fit COMMAND ${_py} ${_t}/test_slope_fit.py ${COSMOS_SOURCE_DIR}/tools/scenario)
 # Real time (SCHED_FIFO, needs root as here): completes and reports its timing; 3 s.
 scenario_check(realtime_smoke realtime ci_smoke_video.json 7858 120)

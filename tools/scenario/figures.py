@@ -8,6 +8,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import analyze  # noqa: E402
+import atomic_file  # noqa: E402
 import scenario as scen  # noqa: E402
 
 
@@ -15,7 +16,7 @@ def _save(fig, out, name):
     tmp = os.path.join(out, f".{name}.tmp.png")
     fig.savefig(tmp, dpi=110)
     plt.close(fig)
-    os.replace(tmp, os.path.join(out, name))
+    atomic_file.commit(tmp, os.path.join(out, name))
     return name
 
 

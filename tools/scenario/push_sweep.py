@@ -16,6 +16,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+import atomic_file  # noqa: E402
 import scenario as scen  # noqa: E402
 
 
@@ -83,9 +84,7 @@ def main():
            "largest_survived_impulse_ns": lo * a.dur,
            "bracket_impulse_ns": [lo * a.dur, hi * a.dur]}
     path = os.path.join(a.out, f"push_{a.axis}.json")
-    with open(path + ".tmp", "w") as fh:
-        json.dump(res, fh, indent=1)
-    os.replace(path + ".tmp", path)
+    atomic_file.write_text(path, json.dumps(res, indent=1))
     print(f"push_sweep: {a.axis}: largest survived impulse {lo * a.dur:.2f} N*s "
           f"(bracket [{lo * a.dur:.2f}, {hi * a.dur:.2f}]); smaller pushes all survived: "
           f"{res['monotonic']} -> {path}")

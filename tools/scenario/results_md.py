@@ -19,6 +19,7 @@ TOP = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "
 sys.path.insert(0, os.path.join(TOP, "offline_opt", "scripts"))
 import ablation_numbers  # noqa: E402
 import analyze  # noqa: E402
+import atomic_file  # noqa: E402
 import opt_claims  # noqa: E402
 
 
@@ -592,10 +593,7 @@ def main():
         L += realtime_section(rt_runs)
     L += ["", "Reproduce: `tools/scenario/reproduce.sh` (every run above, then this file). Runs with "
           "video render in the loop, so their wall time and RTF are lower.", ""]
-    tmp = a.out + ".tmp"
-    with open(tmp, "w") as f:
-        f.write("\n".join(L))
-    os.replace(tmp, a.out)
+    atomic_file.write_text(a.out, "\n".join(L))
     print(f"results_md: wrote {a.out}")
 
 

@@ -22,6 +22,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import analyze  # noqa: E402
+import atomic_file  # noqa: E402
 import lcmlog  # noqa: E402
 import opt_vs_sim  # noqa: E402
 import rt_timing  # noqa: E402
@@ -74,13 +75,6 @@ def pick_port(requested):
         if port_is_free(p):
             return p
     raise RunError(f"no free UDP port in {DEFAULT_PORTS.start}-{DEFAULT_PORTS.stop - 1}")
-
-
-def write_atomic(path, text):
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def sim_args(s, a, url, prefix, out):
@@ -197,7 +191,7 @@ def start_witnesses(procs, out, rt_priority):
 
 def run_processes(s, a, out, url, prefix):
     profile = os.path.join(out, "profile.txt")
-    write_atomic(profile, "# t_s v_mps (from the scenario's velocity_profile)\n" +
+    atomic_file.write_text(profile, "# t_s v_mps (from the scenario's velocity_profile)\n" +
                  "".join(f"{t!r} {v!r}\n" for t, v in s["velocity_profile"]))
     log = os.path.join(out, "run.lcmlog")
     if os.path.exists(log):
@@ -367,7 +361,7 @@ def interrupted(s, a, out, why, wall):
                 t = json.load(f).get("sim_time")
         except (OSError, ValueError):
             pass
-        write_atomic(os.path.join(out, "summary.json"), json.dumps(
+        atomic_file.write_text(os.path.join(out, "summary.json"), json.dumps(
             {"result": "interrupted", "interrupted": why, "sim_time_s": t, "wall_time_s": wall,
              "analysis_error": str(e), "name": s["name"], "passed": False}, indent=1) + "\n")
     die(f"{why}; partial run in {out}/summary.json (\"result\": \"interrupted\")")
@@ -443,7 +437,7 @@ def summarise(s, a, out, prefix, wall, interrupted=None):
         import figures
         summ["_opt_vs_sim_series"] = series
         summ["files"]["figures"] = figures.make_all(s, arr, summ, out)
-    write_atomic(os.path.join(out, "summary.json"), json.dumps(summ, indent=1, sort_keys=True) + "\n")
+    atomic_file.write_text(os.path.join(out, "summary.json"), json.dumps(summ, indent=1, sort_keys=True) + "\n")
     return summ
 
 

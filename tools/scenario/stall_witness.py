@@ -16,6 +16,8 @@ import signal
 import sys
 import time
 
+import atomic_file
+
 
 def main():
     ap = argparse.ArgumentParser()
@@ -48,10 +50,7 @@ def main():
         if late > limit:
             stalls.append((time.time() - late, late))
         prev = now
-    tmp = f"{a.out}.tmp{os.getpid()}"
-    with open(tmp, "w") as f:
-        f.writelines(f"{int(t * 1e6)} {int(d * 1e6)}\n" for t, d in stalls)
-    os.replace(tmp, a.out)
+    atomic_file.write_text(a.out, "".join(f"{int(t * 1e6)} {int(d * 1e6)}\n" for t, d in stalls))
 
 
 if __name__ == "__main__":
