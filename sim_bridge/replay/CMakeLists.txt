@@ -14,7 +14,6 @@ endif()
 
 add_library(sim_replay STATIC pose.cpp player.cpp window.cpp)
 target_include_directories(sim_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(sim_replay PRIVATE COSMOS_DEFAULT_MODEL="${SIM_BRIDGE_DEFAULT_MODEL}")
 target_compile_options(sim_replay PRIVATE -Wall -Wextra)
 target_link_libraries(sim_replay PUBLIC sim_bridge_core PRIVATE glfw)
 
@@ -26,4 +25,4 @@ add_executable(gait_video gait_video.cpp)
 target_compile_definitions(gait_video PRIVATE
   COSMOS_PLOT_GAITS="${COSMOS_SOURCE_DIR}/offline_opt/scripts/plot_gaits.py")
 target_compile_options(gait_video PRIVATE -Wall -Wextra)
-target_link_libraries(gait_video PRIVATE sim_replay nlohmann_json::nlohmann_json)
+target_link_libraries(gait_video PRIVATE sim_replay cosmos_atomic_write nlohmann_json::nlohmann_json)

@@ -40,6 +40,8 @@ add_test(NAME scenario.lcmlog_truncated COMMAND ${_py} ${_t}/test_lcmlog.py
 add_test(NAME scenario.library_closed_loop COMMAND ${_py} ${_t}/test_library_closed_loop.py
          ${COSMOS_SOURCE_DIR}/tools/scenario ${CMAKE_BINARY_DIR} ${_out}/library_closed_loop)
 set_tests_properties(scenario.library_closed_loop PROPERTIES TIMEOUT 600)
+# The tools' one atomic write (atomic_file.py: fsync, rename, folder fsync, no temp left).
+add_test(NAME scenario.atomic_file COMMAND ${_py} ${_t}/test_atomic_file.py ${COSMOS_SOURCE_DIR}/tools/scenario)
 add_test(NAME scenario.slope_fit COMMAND ${_py} ${_t}/test_slope_fit.py ${COSMOS_SOURCE_DIR}/tools/scenario)
 # Real time (SCHED_FIFO, needs root as here): completes and reports its timing; 3 s.
 scenario_check(realtime_smoke realtime ci_smoke_video.json 7858 120)

@@ -28,6 +28,9 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import atomic_file  # noqa: E402
+
 TOP = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 PUSH_S = 0.1  # rtc_sim_loop's push duration: --push-x N is N newtons for 0.1 s
 
@@ -207,12 +210,10 @@ def main():
     for path, text in ((a.out, json.dumps(doc, indent=1) + "\n"),
                        (os.path.splitext(a.out)[0] + ".md", "\n".join(table(results)) + "\n")):
         os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-        tmp = path + ".tmp"
-        with open(tmp, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
+        try:
+            atomic_file.write_text(path, text)
+        except OSError as e:
+            fail(f"cannot write {path}: {e}")
     print("\n".join(table(results)))
 
 
