@@ -20,6 +20,7 @@
 #include "blocks.hpp"
 #include "costs/node_quadrature_cost.hpp"
 #include "costs/per_time_cost.hpp"
+#include "state_energy_hessian.hpp"
 #include "terms.hpp"
 
 namespace cosmos::opt {
@@ -35,41 +36,6 @@ auto energy_fn(const dyn::RobotModel* m, Ground g) {
     y[0] = dyn::kinetic_energy(*m, q, qd) + mg * dot3(g.n, dyn::com_position(*m, q));
   };
 }
-
-// The total energy KE + V(q) (energy_fn) without a Dual2<32> pass: KE = ½ q̇ᵀ D(q) q̇, so
-// d²/dq̇² = D(q) and d²/dq̇ dq = d(D(q) q̇)/dq (first-order duals over q); only d²/dq²
-// needs second order, and there the per-leg passes apply (V is affine in the base
-// position too). The whole objective Hessian: 33.2 -> 9.8 ms with it (bench_hessian).
-template <class F>
-struct EnergyNodeHessian {
-  F f;
-  const dyn::RobotModel* m;
-  HessianPlan<8> plan = HessianPlan<8>(per_leg(0));
-  void operator()(const double* in, double* he) const {
-    constexpr int kH = 2 * kN * (2 * kN + 1) / 2;
-    auto at = [](int i, int j) { return i * (i + 1) / 2 + j; };  // i >= j
-    std::fill_n(he, kH, 0.0);
-    double v[2 * 36];  // two passes of 8 inputs: at most 2 x 36 pairs
-    const double one = 1.0;
-    plan.template values<2 * kN, 1>(f, in, &one, v);
-    for (size_t e = 0; e < plan.pairs().size(); ++e)
-      he[at(plan.pairs()[e].first, plan.pairs()[e].second)] = v[e];
-    using D = dyn::Dual<kN>;
-    dyn::VecN<D> q;
-    for (int i = 0; i < kN; ++i) q(i) = D::variable(in[i], i);
-    dyn::MatN<D> M;
-    dyn::mass_matrix(*m, q, M);
-    const double* qd = in + kN;
-    for (int r = 0; r < kN; ++r) {
-      for (int j = 0; j < kN; ++j) {
-        double s = 0;
-        for (int c = 0; c < kN; ++c) s += M(r, c).d[j] * qd[c];
-        he[at(kN + r, j)] = s;
-      }
-      for (int c = 0; c <= r; ++c) he[at(kN + r, kN + c)] = M(r, c).v;
-    }
-  }
-};
 
 // dE/dt of energy_fn's E at a node, W. In: q, qd, u (42). u_j drives coordinate
 // kLegOffset + j (B of eq. 2).
@@ -201,8 +167,8 @@ void GaitProblem::add_energy_objective() {
     ref->add_eq(cols_of<2 * kN + 1>({{st_[0].q, kN}, {st_[0].qd, kN}, {energy_ref_, 1}}), ref_fn, 1.0);
     p_.add_constraint(std::move(ref));
     using E = decltype(energy_fn(&m_, g));
-    c = std::make_unique<NodeQuadratureCost<E, EnergyNodeHessian<E>>>(
-        "energy_change", energy_fn(&m_, g), EnergyNodeHessian<E>{energy_fn(&m_, g), &m_}, this,
+    c = std::make_unique<NodeQuadratureCost<E, StateEnergyHessian<E>>>(
+        "energy_change", energy_fn(&m_, g), StateEnergyHessian<E>{energy_fn(&m_, g), &m_}, this,
         g_.f.energy_weight, energy_ref_, 0.0);
   }
   // energy_per_time: the integral's time average (README "The step time").
