@@ -3,6 +3,8 @@
 #include "gait_problem.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <vector>
 
 #include "blocks.hpp"
 #include "terms.hpp"
@@ -31,6 +33,33 @@ auto dynamics_fn(const dyn::RobotModel* m, dyn::SiteId st) {
   };
 }
 
+// The parts of eq. (2) at one node with second derivatives, for the Hessian passes (same
+// inputs as dynamics_fn): ID(q, qd, qdd) over (q, qd) (B u is linear), and the contact
+// term -J(q)^T lam over q. J of the stance sole reads only the torso's orientation and the
+// stance leg's joints, so its second derivatives take one Dual2<8> pass over those
+// (orient_and_leg) instead of riding in both legs' Dual2<16> passes with the rest.
+auto inverse_dynamics_fn(const dyn::RobotModel* m) {
+  return [m](const auto* x, auto* y) {
+    using S = std::decay_t<decltype(*x)>;
+    dyn::VecN<S> tau;
+    dyn::inverse_dynamics(*m, load16(x), load16(x + kN), load16(x + 2 * kN), tau);
+    for (int i = 0; i < kN; ++i) y[i] = tau(i);
+  };
+}
+auto contact_fn(const dyn::RobotModel* m, dyn::SiteId st) {
+  return [m, st](const auto* x, auto* y) {
+    using S = std::decay_t<decltype(*x)>;
+    dyn::Mat6N<S> J;
+    dyn::site_jacobian6(*m, load16(x), st, J);
+    const S* lam = x + 3 * kN + kU;
+    for (int i = 0; i < kN; ++i) {
+      S r = S(0.0);
+      for (int c = 0; c < 6; ++c) r -= J(c, i) * lam[c];
+      y[i] = r;
+    }
+  };
+}
+
 // The dynamics blocks with a cheaper exact Jacobian: eq. (2) is linear in qdd, u and
 // lam (columns: D(q), -B, -J^T), so dual numbers are needed only along q and qd.
 // (Also affine in the tail [32, 64) for the generic Hessian; the override is faster.)
@@ -39,7 +68,14 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
  public:
   DynamicsSet(std::string name, const dyn::RobotModel* m, dyn::SiteId st)
       : BlockSet<64, 16, F, 32, 32>(std::move(name)), m_(m), st_(st),
-        plan_({state_pass<16>(0, true, 3), state_pass<16>(0, false, 3)}) {}
+        plan_({state_pass<16>(0, true, 3), state_pass<16>(0, false, 3)}),
+        jplan_({orient_and_leg(0, st == dyn::kLSole)}) {
+    for (const auto& e : jplan_.pairs()) {  // each contact pair is one of plan_'s
+      const auto it = std::find(plan_.pairs().begin(), plan_.pairs().end(), e);
+      if (it == plan_.pairs().end()) throw std::logic_error("dynamics: a contact pair outside the passes");
+      jslot_.push_back(static_cast<int>(it - plan_.pairs().begin()));
+    }
+  }
   void jacobian(const double* x, double* vals) const override {
     double in[64], out[16], Jqv[16 * 32];
     for (const auto& b : this->blocks_) {
@@ -62,9 +98,10 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
       vals += 64 * 16;
     }
   }
-  // Second derivatives over (q, qd): one Dual2<16> pass per leg (state_pass): the base
-  // position and, by Galilean invariance, the base's linear velocity do not enter
-  // eq. (2) at all, and the legs meet only through the torso. q̈ and λ meet q only
+  // Second derivatives over (q, qd): of ID one Dual2<16> pass per leg (state_pass): the
+  // base position and, by Galilean invariance, the base's linear velocity do not enter
+  // eq. (2) at all, and the legs meet only through the torso; of -J^T λ one Dual2<8> pass
+  // (contact_fn), added into the same entries. q̈ and λ meet q only
   // through D(q) q̈ and J(q)^T λ: mixed terms d/dq (D λ_dyn) and d/dq (J λ_dyn); u is
   // linear.
   bool hessian_structure(std::vector<Nz>* nz) const override {
@@ -85,7 +122,11 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
         continue;
       }
       for (int i = 0; i < 64; ++i) in[i] = x[b.cols[i]];
-      vals = plan_.template values<64, 16>(b.f, in, lambda, vals);
+      double* pairs = vals;
+      vals = plan_.template values<64, 16>(id_, in, lambda, vals);
+      double jv[36];  // one pass of 8 inputs
+      jplan_.template values<64, 16>(contact_, in, lambda, jv);
+      for (size_t e = 0; e < jslot_.size(); ++e) pairs[jslot_[e]] += jv[e];
       using D = dyn::Dual<kN>;
       dyn::VecN<D> q;
       for (int i = 0; i < kN; ++i) q(i) = D::variable(in[i], i);
@@ -130,6 +171,10 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
   const dyn::RobotModel* m_;
   dyn::SiteId st_;
   HessianPlan<16> plan_;
+  HessianPlan<8> jplan_;
+  std::vector<int> jslot_;  // jplan_ pair -> its index in plan_'s pairs
+  decltype(inverse_dynamics_fn(nullptr)) id_ = inverse_dynamics_fn(m_);
+  decltype(contact_fn(nullptr, dyn::kLSole)) contact_ = contact_fn(m_, st_);
 };
 
 }  // namespace
