@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "blocks.hpp"
+#include "mass_contact_derivatives.hpp"
 #include "terms.hpp"
 
 namespace cosmos::opt {
@@ -127,25 +128,10 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
       double jv[36];  // one pass of 8 inputs
       jplan_.template values<64, 16>(contact_, in, lambda, jv);
       for (size_t e = 0; e < jslot_.size(); ++e) pairs[jslot_[e]] += jv[e];
-      using D = dyn::Dual<kN>;
-      dyn::VecN<D> q;
-      for (int i = 0; i < kN; ++i) q(i) = D::variable(in[i], i);
-      dyn::MatN<D> M;
-      dyn::mass_matrix(*m_, q, M);
-      dyn::Mat6N<D> J;
-      dyn::site_jacobian6(*m_, q, st_, J);
-      for (int c = 0; c < kN; ++c, vals += kN)  // d/dq_i sum_r lam_r D_rc
-        for (int i = 0; i < kN; ++i) {
-          double s = 0;
-          for (int r = 0; r < kN; ++r) s += lambda[r] * M(r, c).d[i];
-          vals[i] = s;
-        }
-      for (int c = 0; c < 6; ++c, vals += kN)  // d/dq_i of -sum_r lam_r J_cr
-        for (int i = 0; i < kN; ++i) {
-          double s = 0;
-          for (int r = 0; r < kN; ++r) s -= lambda[r] * J(c, r).d[i];
-          vals[i] = s;
-        }
+      double wD[kN * kN], wJ[6 * kN];  // d/dq of lam_dyn . D and lam_dyn . J^T
+      mass_contact_derivatives(*m_, in, st_, lambda, nullptr, wD, wJ, nullptr);
+      vals = std::copy_n(wD, kN * kN, vals);
+      for (int e = 0; e < 6 * kN; ++e) *vals++ = -wJ[e];
       lambda += 16;
     }
   }

@@ -3,7 +3,10 @@
 // q̇+ is the next step's q̇ at node 0.
 #include "gait_problem.hpp"
 
+#include <algorithm>
+
 #include "blocks.hpp"
+#include "mass_contact_derivatives.hpp"
 #include "terms.hpp"
 
 namespace cosmos::opt {
@@ -36,6 +39,41 @@ auto impact_fn(const dyn::RobotModel* m, dyn::SiteId land) {
   };
 }
 
+// BlockSet's Hessian with the tail (q̇-, q̇+, δF: f is affine in them) crossed with q from
+// one Dual<16> evaluation of D(q) and J(q) instead of BlockSet::tail_cross's 39 Dual<16>
+// passes of the whole map: with weights w (the 16 momentum rows) and w' (the 6 J q̇+
+// rows), d²L/dq̇-_j dq = -sum_i w_i dD_ij/dq, d²L/dq̇+_j dq = sum_i w_i dD_ij/dq +
+// sum_c w'_c dJ_cj/dq, d²L/dδF_c dq = -sum_i w_i dJ_ci/dq. Same pattern and order.
+template <class F>
+class ImpactSet : public BlockSet<54, 22, F, 8, 16> {
+ public:
+  ImpactSet(std::string name, const dyn::RobotModel* m, dyn::SiteId land)
+      : BlockSet<54, 22, F, 8, 16>(std::move(name)), m_(m), land_(land) {}
+  void hessian(const double* x, const double* lambda, double* vals) const override {
+    double in[54];
+    const int per_block = static_cast<int>(this->plan_.pairs().size()) + 38 * kN;
+    for (const auto& b : this->blocks_) {
+      if (std::all_of(lambda, lambda + 22, [](double v) { return v == 0; })) {
+        vals = std::fill_n(vals, per_block, 0.0);  // no weight: skip
+        lambda += 22;
+        continue;
+      }
+      for (int i = 0; i < 54; ++i) in[i] = x[b.cols[i]];
+      vals = this->plan_.template values<54, 22>(b.f, in, lambda, vals);
+      double wD[kN * kN], wJ[6 * kN], wcJ[kN * kN];
+      mass_contact_derivatives(*m_, in, land_, lambda, lambda + kN, wD, wJ, wcJ);
+      for (int e = 0; e < kN * kN; ++e) *vals++ = -wD[e];  // q̇-
+      for (int e = 0; e < kN * kN; ++e) *vals++ = wD[e] + wcJ[e];  // q̇+
+      for (int e = 0; e < 6 * kN; ++e) *vals++ = -wJ[e];  // δF
+      lambda += 22;
+    }
+  }
+
+ private:
+  const dyn::RobotModel* m_;
+  dyn::SiteId land_;
+};
+
 }  // namespace
 
 void GaitProblem::add_impact_map(int s) {
@@ -43,7 +81,8 @@ void GaitProblem::add_impact_map(int s) {
   const std::string p = "/step" + std::to_string(s);
   const dyn::SiteId land = sole(!si.left_stance);
   const int qe = si.q + kN * (N_ - 1), qde = si.qd + kN * (N_ - 1);
-  auto imp = make_block_set<54, 22, 8, 16>(names::kImpact + p, impact_fn(&m_, land));
+  using ImpF = decltype(impact_fn(&m_, land));
+  auto imp = std::make_unique<ImpactSet<ImpF>>(names::kImpact + p, &m_, land);
   imp->set_passes(per_leg(0));
   imp->add_eq(cols_of<54>({{qe, kN}, {qde, kN}, {si.qd_plus, kN}, {si.imp, 6}}),
               impact_fn(&m_, land), 1.0);
