@@ -82,6 +82,36 @@ TEST_F(RbdVsMujoco, InverseDynamicsEqualsMjInverse) {
   }
 }
 
+// inverse_dynamics_power: over all links lam^T tau of mj_inverse; the torso's and the two
+// legs' parts (disjoint link sets) add up to it, and a leg's part does not move with the
+// other leg's coordinates (what the per-leg Hessian passes of eq. 2 rely on).
+TEST_F(RbdVsMujoco, InverseDynamicsPowerIsLamTransposeMjInverseAndSplitsByLeg) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  const unsigned left = 0x1Fu << kLHipRoll, right = 0x1Fu << kRHipRoll;
+  const unsigned torso = kAllLinks & ~(left | right);
+  for (int s = 0; s < kStates; ++s) {
+    VecN<double> q, qd, qdd, lam;
+    random_state(s, q, qd);
+    for (int i = 0; i < kNv; ++i) qdd[i] = u(rng), lam[i] = u(rng);
+    mj_set(q, qd);
+    for (int i = 0; i < kNv; ++i) md_->qacc[i] = qdd[i];
+    mj_inverse(mm_, md_);
+    const double ref = lam.dot(Eigen::Map<const VecN<double>>(md_->qfrc_inverse));
+    const double all = inverse_dynamics_power(model_, q, qd, qdd, lam, kAllLinks);
+    const double parts = inverse_dynamics_power(model_, q, qd, qdd, lam, torso) +
+                         inverse_dynamics_power(model_, q, qd, qdd, lam, left) +
+                         inverse_dynamics_power(model_, q, qd, qdd, lam, right);
+    const double scale = 1.0 + std::abs(ref);
+    EXPECT_NEAR(all, ref, 1e-9 * scale) << "state " << s;
+    EXPECT_NEAR(parts, ref, 1e-9 * scale) << "state " << s;
+    VecN<double> q2 = q, qd2 = qd, qdd2 = qdd;
+    for (int j = kRHipRoll; j < kRHipRoll + 5; ++j) q2[j] += 0.3, qd2[j] -= 1.0, qdd2[j] += 2.0;
+    EXPECT_EQ(inverse_dynamics_power(model_, q2, qd2, qdd2, lam, torso | left),
+              inverse_dynamics_power(model_, q, qd, qdd, lam, torso | left)) << "state " << s;
+  }
+}
+
 TEST_F(RbdVsMujoco, SitePositionsAndRotationsEqualSiteXposXmat) {
   for_each_state_and_site([&](const VecN<double>& q, SiteId st, int id) {
     const Vec3<double> p = site_position(model_, q, st);

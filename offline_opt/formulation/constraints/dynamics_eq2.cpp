@@ -35,18 +35,10 @@ auto dynamics_fn(const dyn::RobotModel* m, dyn::SiteId st) {
 }
 
 // The parts of eq. (2) at one node with second derivatives, for the Hessian passes (same
-// inputs as dynamics_fn): ID(q, qd, qdd) over (q, qd) (B u is linear), and the contact
-// term -J(q)^T lam over q. J of the stance sole reads only the torso's orientation and the
-// stance leg's joints, so its second derivatives take one Dual2<8> pass over those
-// (orient_and_leg) instead of riding in both legs' Dual2<16> passes with the rest.
-auto inverse_dynamics_fn(const dyn::RobotModel* m) {
-  return [m](const auto* x, auto* y) {
-    using S = std::decay_t<decltype(*x)>;
-    dyn::VecN<S> tau;
-    dyn::inverse_dynamics(*m, load16(x), load16(x + kN), load16(x + 2 * kN), tau);
-    for (int i = 0; i < kN; ++i) y[i] = tau(i);
-  };
-}
+// inputs as dynamics_fn; B u is linear): lam . ID(q, qd, qdd) over (q, qd) as a sum of
+// one part per leg (DynamicsSet::leg_power), and the contact term -J(q)^T lam over q. J of
+// the stance sole reads only the torso's orientation and the stance leg's joints, so its
+// second derivatives take one Dual2<8> pass over those (orient_and_leg).
 auto contact_fn(const dyn::RobotModel* m, dyn::SiteId st) {
   return [m, st](const auto* x, auto* y) {
     using S = std::decay_t<decltype(*x)>;
@@ -70,12 +62,10 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
   DynamicsSet(std::string name, const dyn::RobotModel* m, dyn::SiteId st)
       : BlockSet<64, 16, F, 32, 32>(std::move(name)), m_(m), st_(st),
         plan_({state_pass<16>(0, true, 3), state_pass<16>(0, false, 3)}),
+        leg_plan_{HessianPlan<16>({state_pass<16>(0, true, 3)}), HessianPlan<16>({state_pass<16>(0, false, 3)})},
         jplan_({orient_and_leg(0, st == dyn::kLSole)}) {
-    for (const auto& e : jplan_.pairs()) {  // each contact pair is one of plan_'s
-      const auto it = std::find(plan_.pairs().begin(), plan_.pairs().end(), e);
-      if (it == plan_.pairs().end()) throw std::logic_error("dynamics: a contact pair outside the passes");
-      jslot_.push_back(static_cast<int>(it - plan_.pairs().begin()));
-    }
+    slots(jplan_, &jslot_);
+    for (int l = 0; l < 2; ++l) slots(leg_plan_[l], &leg_slot_[l]);
   }
   void jacobian(const double* x, double* vals) const override {
     double in[64], out[16], Jqv[16 * 32];
@@ -99,10 +89,12 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
       vals += 64 * 16;
     }
   }
-  // Second derivatives over (q, qd): of ID one Dual2<16> pass per leg (state_pass): the
-  // base position and, by Galilean invariance, the base's linear velocity do not enter
-  // eq. (2) at all, and the legs meet only through the torso; of -J^T λ one Dual2<8> pass
-  // (contact_fn), added into the same entries. q̈ and λ meet q only
+  // Second derivatives over (q, qd): of λ_dyn . ID one Dual2<16> pass per leg (state_pass)
+  // over that leg's part alone (dyn::inverse_dynamics_power; the torso's part rides in the
+  // left pass), the two added where they share the torso's entries: the base position
+  // and, by Galilean invariance, the base's linear velocity do not enter eq. (2) at all,
+  // and the legs meet only through the torso. Each pass used to evaluate the whole ID. Of
+  // -J^T λ one Dual2<8> pass (contact_fn), added into the same entries. q̈ and λ meet q only
   // through D(q) q̈ and J(q)^T λ: mixed terms d/dq (D λ_dyn) and d/dq (J λ_dyn); u is
   // linear.
   bool hessian_structure(std::vector<Nz>* nz) const override {
@@ -124,7 +116,19 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
       }
       for (int i = 0; i < 64; ++i) in[i] = x[b.cols[i]];
       double* pairs = vals;
-      vals = plan_.template values<64, 16>(id_, in, lambda, vals);
+      vals = std::fill_n(vals, plan_.pairs().size(), 0.0);
+      dyn::VecN<double> lam;
+      for (int i = 0; i < kN; ++i) lam(i) = lambda[i];
+      const double one = 1.0;
+      for (int l = 0; l < 2; ++l) {  // left: torso and left leg; right: the right leg
+        double hv[16 * 17 / 2];
+        const unsigned links = leg_links(l == 0) | (l == 0 ? torso_links() : 0u);
+        auto part = [&](const auto* xs, auto* y) {
+          y[0] = dyn::inverse_dynamics_power(*m_, load16(xs), load16(xs + kN), load16(xs + 2 * kN), lam, links);
+        };
+        leg_plan_[l].template values<64, 1>(part, in, &one, hv);
+        for (size_t e = 0; e < leg_slot_[l].size(); ++e) pairs[leg_slot_[l][e]] += hv[e];
+      }
       double jv[36];  // one pass of 8 inputs
       jplan_.template values<64, 16>(contact_, in, lambda, jv);
       for (size_t e = 0; e < jslot_.size(); ++e) pairs[jslot_[e]] += jv[e];
@@ -157,9 +161,23 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
   const dyn::RobotModel* m_;
   dyn::SiteId st_;
   HessianPlan<16> plan_;
+  // Each pass's pair -> its index in plan_'s pairs (plan_: the pattern and its order).
+  template <int P>
+  void slots(const HessianPlan<P>& plan, std::vector<int>* slot) const {
+    for (const auto& e : plan.pairs()) {
+      const auto it = std::find(plan_.pairs().begin(), plan_.pairs().end(), e);
+      if (it == plan_.pairs().end()) throw std::logic_error("dynamics: a pass pair outside the pattern");
+      slot->push_back(static_cast<int>(it - plan_.pairs().begin()));
+    }
+  }
+  // The links of one leg, and of the torso (the rest): lam . ID is the sum of the three
+  // parts, each reading its links' and their ancestors' coordinates only.
+  static unsigned leg_links(bool left) { return 0x1Fu << kLegFirst[left ? 0 : 1]; }
+  static unsigned torso_links() { return dyn::kAllLinks & ~(leg_links(true) | leg_links(false)); }
+  HessianPlan<16> leg_plan_[2];  // one pass each: the left part, the right part
+  std::vector<int> leg_slot_[2];
   HessianPlan<8> jplan_;
-  std::vector<int> jslot_;  // jplan_ pair -> its index in plan_'s pairs
-  decltype(inverse_dynamics_fn(nullptr)) id_ = inverse_dynamics_fn(m_);
+  std::vector<int> jslot_;
   decltype(contact_fn(nullptr, dyn::kLSole)) contact_ = contact_fn(m_, st_);
 };
 

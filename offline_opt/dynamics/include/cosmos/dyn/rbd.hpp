@@ -47,13 +47,22 @@ struct Kinematics {
   bool has_velocity = false;
 };
 
+/// A set of links as a bit mask (bit i = link i); the default of the functions that take one.
+constexpr unsigned kAllLinks = (1u << kNv) - 1;
+/// The set with every ancestor of its links added (what their kinematics needs).
+inline unsigned with_ancestors(const RobotModel& m, unsigned links);
+
 // --- kinematics -------------------------------------------------------------------------
-/// q: 16 coordinates (m, rad). Fills R, p, axis; clears has_velocity.
+/// q: 16 coordinates (m, rad). Fills R, p, axis; clears has_velocity. With links, only those
+/// links' entries (the set must hold every ancestor of its links: with_ancestors).
 template <class S>
-void forward_kinematics(const RobotModel& m, const VecN<S>& q, Kinematics<S>& k);
-/// qd: 16 velocities (m/s, rad/s). Needs forward_kinematics first. Fills w, v.
-template <class S>
-void forward_velocity(const RobotModel& m, const VecN<S>& qd, Kinematics<S>& k);
+void forward_kinematics(const RobotModel& m, const VecN<S>& q, Kinematics<S>& k,
+                        unsigned links = kAllLinks);
+/// qd: 16 velocities (m/s, rad/s). Needs forward_kinematics first. Fills w, v (links as
+/// forward_kinematics). qd may be plain doubles for a dual-number k (a virtual velocity).
+template <class S, class T = S>
+void forward_velocity(const RobotModel& m, const VecN<T>& qd, Kinematics<S>& k,
+                      unsigned links = kAllLinks);
 
 /// World position of a site, m (MuJoCo site_xpos).
 template <class S>
@@ -110,6 +119,15 @@ void inverse_dynamics(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd,
 template <class S>
 void inverse_dynamics_k(const RobotModel& m, const Kinematics<S>& k, const VecN<S>& qd,
                         const VecN<S>& qdd, VecN<S>& tau);
+/// lam^T inverse_dynamics(q, qd, qdd) as a sum over links (virtual power: every link's
+/// Newton-Euler force and moment at its CoG times its CoG velocity and angular velocity
+/// when the joints move at lam, plus lam_i armature_i qdd_i), restricted to the links in
+/// `links`. Over all links it is lam^T inverse_dynamics; over disjoint sets it adds up, and
+/// each part reads only the coordinates of its links and their ancestors: e.g. one part
+/// per leg for per-leg Hessian passes.
+template <class S>
+S inverse_dynamics_power(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd,
+                         const VecN<S>& qdd, const VecN<double>& lam, unsigned links);
 
 // --- centre of gravity, energy -----------------------------------------------------------
 /// The lumped-body quantities of the paper's eq. (18).

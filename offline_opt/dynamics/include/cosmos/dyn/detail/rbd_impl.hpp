@@ -56,9 +56,11 @@ inline Mat3<S> world_inertia(const Link& L, const Mat3<S>& R) {
 template <class S>
 void acceleration_pass(const RobotModel& m, const Kinematics<S>& k, const VecN<S>& qd,
                        const VecN<S>* qdd, const Vec3<S>& a_root,
-                       std::array<Vec3<S>, kNv>& alpha, std::array<Vec3<S>, kNv>& acc) {
+                       std::array<Vec3<S>, kNv>& alpha, std::array<Vec3<S>, kNv>& acc,
+                       unsigned links = kAllLinks) {
   const Vec3<S> zero = Vec3<S>::Zero();
   for (int i = 0; i < kNv; ++i) {
+    if (!(links >> i & 1u)) continue;
     const Link& L = m.links[i];
     const int P = L.parent;
     const Vec3<S>& wP = P < 0 ? zero : k.w[P];
@@ -97,11 +99,18 @@ inline void rotate_about_coordinate_axis(const Mat3<S>& Rf, int a, const S& c, c
 }  // namespace detail
 
 // --- kinematics -------------------------------------------------------------------------
+inline unsigned with_ancestors(const RobotModel& m, unsigned links) {
+  for (int i = kNv - 1; i >= 0; --i)  // parents come first: one sweep down
+    if ((links >> i & 1u) && m.links[i].parent >= 0) links |= 1u << m.links[i].parent;
+  return links;
+}
+
 template <class S>
-void forward_kinematics(const RobotModel& m, const VecN<S>& q, Kinematics<S>& k) {
+void forward_kinematics(const RobotModel& m, const VecN<S>& q, Kinematics<S>& k, unsigned links) {
   using std::cos;
   using std::sin;
   for (int i = 0; i < kNv; ++i) {
+    if (!(links >> i & 1u)) continue;
     const Link& L = m.links[i];
     // Fixed part: parent frame composed with (rot_in_parent, pos_in_parent).
     Mat3<S> Rf;
@@ -131,9 +140,10 @@ void forward_kinematics(const RobotModel& m, const VecN<S>& q, Kinematics<S>& k)
   k.has_velocity = false;
 }
 
-template <class S>
-void forward_velocity(const RobotModel& m, const VecN<S>& qd, Kinematics<S>& k) {
+template <class S, class T>
+void forward_velocity(const RobotModel& m, const VecN<T>& qd, Kinematics<S>& k, unsigned links) {
   for (int i = 0; i < kNv; ++i) {
+    if (!(links >> i & 1u)) continue;
     const Link& L = m.links[i];
     const int P = L.parent;
     if (P < 0) {
@@ -354,6 +364,41 @@ void inverse_dynamics(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd,
   forward_kinematics(m, q, k);
   forward_velocity(m, qd, k);
   inverse_dynamics_k(m, k, qd, qdd, tau);
+}
+template <class S>
+S inverse_dynamics_power(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd,
+                         const VecN<S>& qdd, const VecN<double>& lam, unsigned links) {
+  using detail::cross;
+  using detail::dot;
+  const unsigned need = with_ancestors(m, links);
+  Kinematics<S> k;
+  forward_kinematics(m, q, k, need);
+  forward_velocity(m, qd, k, need);
+  std::array<Vec3<S>, kNv> alpha, acc, F, nl, c;
+  const Vec3<S> a_root = (-m.gravity).template cast<S>();
+  detail::acceleration_pass(m, k, qd, &qdd, a_root, alpha, acc, need);
+  S power = S(0.0);
+  for (int i = 0; i < kNv; ++i) {
+    const Link& L = m.links[i];
+    if (!(links >> i & 1u)) continue;
+    power += qdd[i] * (L.armature * lam[i]);
+    if (!(L.mass > 0)) continue;
+    // As inverse_dynamics_k: F at the CoG (world), the moment about it in the link frame.
+    const Mat3<S>& R = k.R[i];
+    c[i] = detail::mulc(R, L.com);
+    const Vec3<S>& w = k.w[i];
+    F[i] = (acc[i] + cross(alpha[i], c[i]) + cross(w, cross(w, c[i]))) * L.mass;
+    const Vec3<S> wl = detail::mulT(R, w);
+    nl[i] = detail::cmul(L.inertia_com, detail::mulT(R, alpha[i])) +
+            cross(wl, Vec3<S>(detail::cmul(L.inertia_com, wl)));
+  }
+  forward_velocity(m, lam, k, need);  // k.w, k.v now at the joint rates lam
+  for (int i = 0; i < kNv; ++i) {
+    if (!(links >> i & 1u) || !(m.links[i].mass > 0)) continue;
+    const Vec3<S> vc = k.v[i] + cross(k.w[i], c[i]);
+    power += dot(F[i], vc) + dot(nl[i], Vec3<S>(detail::mulT(k.R[i], k.w[i])));
+  }
+  return power;
 }
 template <class S>
 void bias_forces(const RobotModel& m, const VecN<S>& q, const VecN<S>& qd, VecN<S>& h) {
