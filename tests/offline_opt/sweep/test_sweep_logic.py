@@ -2,7 +2,8 @@
 """Unit tests of cosmos_sweep's pure logic (no solver, no Slurm): the spec -> chains plan,
 gait names, bad specs (one line, exit 2), --help, the ETA, timing-field stripping, atomic
 writes, the resumable log, and the header -> JSON lines conversion, which must give
-gaitlib_dump's fields and values exactly for the committed header.
+gaitlib_dump's fields and values exactly for the committed header (and gaitlib_dump
+--data must read them back to the same gaits).
 
 Environment: COSMOS_SWEEP (the script), GAITLIB_DUMP (the binary), COSMOS_MODEL_DIR,
 COSMOS_HEADER (the committed gaitlib/include/cosmos_gaitlib.h gaitlib_dump is built with).
@@ -213,6 +214,42 @@ class HeaderToJsonl(unittest.TestCase):
             self.assertEqual(a["mixed"], b["mixed"])
             for k in ("com_x", "q", "tau", "step_time"):
                 self.assertTrue((a[k] == b[k]).all(), k)
+
+    def test_gaitlib_dump_reads_the_data_file(self):
+        """gaitlib_dump --data gaits.jsonl (lines as the sweep writes them, with the sweep's
+        extra fields) prints the same gaits as gaitlib_dump on the compiled-in header."""
+        dump = json.loads(subprocess.run([os.environ["GAITLIB_DUMP"]], capture_output=True,
+                                         text=True, check=True).stdout)
+        with open(os.environ["COSMOS_HEADER"]) as f:
+            recs = sw.header_to_records(f.read())
+        for r in recs:
+            r.update(axes={"speed_mps": r["target_speed"], "variant": "cosmos"}, chain="c000",
+                     warm_start_from=None)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "gaits.jsonl")
+            with open(path, "w") as f:
+                f.write("".join(json.dumps(r, sort_keys=True) + "\n" for r in recs))
+            out = subprocess.run([os.environ["GAITLIB_DUMP"], "--data", path],
+                                 capture_output=True, text=True, check=True).stdout
+            data = json.loads(out)
+            self.assertEqual(data["nphase"], dump["nphase"])
+            self.assertEqual(data["data_file"], path)
+            self.assertEqual(data["gaits"], dump["gaits"])
+            # a line cut short, a missing field: exit 4, one stderr line naming the line
+            bad = json.dumps(recs[0], sort_keys=True)
+            short = dict(recs[0])
+            del short["tau"]
+            for second in (bad[:-40], json.dumps(short)):
+                with open(path, "w") as f:
+                    f.write(bad + "\n" + second + "\n")
+                r = subprocess.run([os.environ["GAITLIB_DUMP"], "--data", path],
+                                   capture_output=True, text=True)
+                self.assertEqual(r.returncode, 4)
+                self.assertEqual(len(r.stderr.strip().splitlines()), 1)
+                self.assertIn("gaits.jsonl:2:", r.stderr)
+            r = subprocess.run([os.environ["GAITLIB_DUMP"], "--data", os.path.join(d, "none")],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 4)
 
 
 if __name__ == "__main__":
