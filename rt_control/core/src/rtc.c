@@ -119,7 +119,7 @@ static uint32_t state_faults(rtc_controller *c, const rtc_sensors *s) {
   return f;
 }
 
-static void set_mode(rtc_controller *c, int m) {
+static void set_mode(rtc_controller *c, rtc_mode m) {
   if (m == c->mode) return;
   c->mode = m;
   c->mode_time = 0;

@@ -14,13 +14,15 @@
 extern "C" {
 #endif
 
-/* Modes: the values of control_request_t.MODE_*. */
-enum { RTC_MODE_IDLE = 0, RTC_MODE_STAND = 1, RTC_MODE_WALK = 2, RTC_MODE_ESTOP = 3,
-       RTC_MODE_RESET = 4 };
+/* Modes: the values of control_request_t.MODE_*. RESET is a request only (it clears the
+ * latched faults, then idles); the controller runs one of the other four. */
+typedef enum { RTC_MODE_IDLE = 0, RTC_MODE_STAND = 1, RTC_MODE_WALK = 2, RTC_MODE_ESTOP = 3,
+               RTC_MODE_RESET = 4 } rtc_mode;
 
 /* Tasks input (Fig. 2 "Tasks"). */
 typedef struct {
-  int mode;        /* requested RTC_MODE_*; RESET clears latched faults, then idle */
+  int mode;        /* requested rtc_mode; an int, as it comes off the wire: a value outside
+                    * the enum is a bad request (latched fault), not undefined behaviour */
   double v_target; /* forward speed target, m/s */
   double y_target; /* lateral target position, m (relative to where walking started) */
 } rtc_request;
@@ -48,7 +50,7 @@ typedef struct {
 typedef struct {
   double tau_ff[RTC_NJ];  /* total torque sent to the motor, N m */
   double q_des[RTC_NJ], qd_des[RTC_NJ], kp[RTC_NJ], kd[RTC_NJ];
-  int mode;        /* RTC_MODE_* actually running */
+  rtc_mode mode;   /* actually running */
   uint32_t faults; /* latched RTC_FAULT_* bits */
   int stance;      /* RTC_LEFT / RTC_RIGHT */
   double phase;    /* 0..1 in the current step */
@@ -166,7 +168,7 @@ typedef struct {
 
   /* State carried from tick to tick. */
   rtc_gait_generation gg;
-  int mode;
+  rtc_mode mode;
   uint32_t faults;
   int64_t ticks;
   int torque_sat_count;
