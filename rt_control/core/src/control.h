@@ -14,6 +14,8 @@ typedef struct {
   double pitch_ref;       /* posture control torso pitch target, rad */
   double gain_scale[2];   /* joint PD gain scale per leg */
   double posture_w[2];    /* share of the posture torque per leg (stance legs) */
+  int clamped;            /* walking: a joint target was clamped to the range this tick */
+  int slope_rejected;     /* walking uphill while the library's uphill family is unusable */
 } rtc_targets;
 
 /* Sagittal IK of one leg for the sole at p (heading frame, relative to the torso origin)
@@ -28,11 +30,13 @@ void rtc_pitch_matrix(double pitch, double R[9]);
 /* Standing (and the weight shift before walking): both soles under the hips, the torso
  * moved lateral_shift (m) toward the left foot. */
 void rtc_stand_targets(const rtc_controller *c, double lateral_shift, rtc_targets *t);
-/* Walking: the gait at c->gg's phase with the feedback terms. step_start = 1 on the first
- * walking tick of a step: the feet's offsets from the gait's start are taken into
- * c->start_off, to fade over the step. Updates the walking state (start_off, gait_trust,
- * the counters). */
-void rtc_walk_targets(rtc_controller *c, const rtc_request *req, int step_start, rtc_targets *t);
+/* Walking state, before the targets: step_start = 1 on the first walking tick of a step,
+ * when the feet's offsets from the gait's start are taken into c->start_off (to fade over
+ * the step); gait_trust every tick. */
+void rtc_walk_update(rtc_controller *c, const rtc_request *req, int step_start);
+/* Walking: the gait at c->gg's phase with the feedback terms. Reads the controller only;
+ * t->clamped and t->slope_rejected are for the caller's counters. */
+void rtc_walk_targets(const rtc_controller *c, const rtc_request *req, rtc_targets *t);
 /* Joint Control (28) + Posture Control (29) + gravity compensation + clamp. Returns the
  * number of joints whose torque hit the limit. */
 int rtc_torques(const rtc_controller *c, const rtc_sensors *s, const rtc_targets *t,

@@ -94,4 +94,6 @@ void rtc_stand_targets(const rtc_controller *c, double shift, rtc_targets *t) {
   t->posture_w[0] = t->posture_w[1] = 0.5;
   t->gait_w = 0;
   t->pitch_ref = 0;
+  t->clamped = 0;
+  t->slope_rejected = 0;
 }

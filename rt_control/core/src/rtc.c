@@ -192,8 +192,11 @@ static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
       return;
     }
   }
-  rtc_walk_targets(c, r, c->start_pending, t);
+  rtc_walk_update(c, r, c->start_pending);
   c->start_pending = 0;
+  rtc_walk_targets(c, r, t);
+  if (t->clamped) c->targets_clamped++;
+  if (t->slope_rejected) c->gait_slope_rejected++;
 }
 
 static void fill_status(const rtc_controller *c, rtc_output *o) {

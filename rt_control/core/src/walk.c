@@ -133,14 +133,17 @@ static double feed_forward(const rtc_controller *c, const rtc_gait_sample *g, rt
   return share;
 }
 
-void rtc_walk_targets(rtc_controller *c, const rtc_request *req, int step_start, rtc_targets *t) {
-  const int st = c->gg.stance, sw = 1 - st;
+void rtc_walk_update(rtc_controller *c, const rtc_request *req, int step_start) {
   if (step_start) start_offsets(c, req, c->start_off);
   update_trust(c);
+}
+
+void rtc_walk_targets(const rtc_controller *c, const rtc_request *req, rtc_targets *t) {
+  const int st = c->gg.stance, sw = 1 - st;
   rtc_gait_sample g;
   rtc_gait_sample_pick(c->lib, &c->gg.pick, c->gg.phase, &g);
-  if (c->gg.pick_status == RTC_GAIT_SLOPE_REJECTED && c->gg.slope > 0)
-    c->gait_slope_rejected++; /* walking uphill on the level family and the shear */
+  /* walking uphill on the level family and the shear */
+  t->slope_rejected = c->gg.pick_status == RTC_GAIT_SLOPE_REJECTED && c->gg.slope > 0;
   double pst[3], psw[3];
   nominal(c, req, &g, pst, psw);
   const double fade = 1 - smooth01(c->gg.phase / c->p.blend_time);
@@ -169,7 +172,7 @@ void rtc_walk_targets(rtc_controller *c, const rtc_request *req, int step_start,
   for (int i = 0; i < 9; ++i) Rsw[i] = c->meas.tree.R[0][i];
   rtc_leg_ik_at(c, sw, Rsw, psw, vsw, fp0 + sole - c->meas.rpy[1], q5, qd5);
   clamped += rtc_clamp_targets(c, sw, q5, qd5);
-  if (clamped) c->targets_clamped++;
+  t->clamped = clamped > 0;
   double yaw_err = atan2(sin(c->meas.rpy[2] - c->yaw_ref), cos(c->meas.rpy[2] - c->yaw_ref));
   q5[1] = clampd(-yaw_err, -0.3, 0.3); /* swing toe along the held heading */
   for (int k = 0; k < 5; ++k) t->q[5 * sw + k] = q5[k], t->qd[5 * sw + k] = qd5[k];
