@@ -30,6 +30,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import atomic_file  # noqa: E402
+import push_sweep  # noqa: E402
 
 TOP = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 PUSH_S = 0.1  # rtc_sim_loop's push duration: --push-x N is N newtons for 0.1 s
@@ -107,19 +108,13 @@ def survives(exe, axis, impulse):
 
 def largest_push(exe, axis, hi, iters):
     """Bisection on [0, hi] N s: the largest impulse survived, and the bracket."""
-    lo = 0.0
     if survives(exe, axis, hi):
         return {"largest_survived_ns": hi, "bracket_ns": [hi, None], "runs": 1}
-    for _ in range(iters):
-        mid = 0.5 * (lo + hi)
-        if survives(exe, axis, mid):
-            lo = mid
-        else:
-            hi = mid
     # Survival need not be monotonic in the impulse (the push lands at one phase of one
-    # step); push_sweep.py's check: are 25, 50 and 75 % of the result survived too?
-    mono = all(survives(exe, axis, f * lo) for f in (0.25, 0.5, 0.75)) if lo > 0 else None
-    return {"largest_survived_ns": lo, "bracket_ns": [lo, hi], "runs": iters + 4,
+    # step): push_sweep's bisection also re-checks 25, 50 and 75 % of the result.
+    lo, hi, trials, check = push_sweep.bisect_largest(lambda x, _tag: survives(exe, axis, x), hi, iters)
+    mono = all(ok for _, ok in check) if lo > 0 else None
+    return {"largest_survived_ns": lo, "bracket_ns": [lo, hi], "runs": 1 + len(trials) + len(check),
             "fractions_survived": mono}
 
 

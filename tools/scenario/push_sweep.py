@@ -45,6 +45,23 @@ def trial(base, axis, force, a, tag):
     return not summ["fell"]
 
 
+def bisect_largest(survives, hi, iters):
+    """The largest x in [0, hi] that survives(x, tag) accepts, by bisection (which assumes
+    survival is monotonic), then 25, 50 and 75 % of the result not tried yet, to check
+    that. tag names the trial: "0", "1", ... and "check0", "check1", "check2".
+    Returns (lo, hi, trials, check), trials and check lists of (x, survived)."""
+    lo, trials = 0.0, []
+    for i in range(iters):
+        mid = 0.5 * (lo + hi)
+        ok = survives(mid, f"{i}")
+        trials.append((mid, ok))
+        lo, hi = (mid, hi) if ok else (lo, mid)
+    tried = {x for x, _ in trials}
+    check = [(x, survives(x, f"check{k}"))
+             for k, x in enumerate(lo * f for f in (0.25, 0.5, 0.75)) if x > 0 and x not in tried]
+    return lo, hi, trials, check
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.error = lambda m: sys.exit(f"push_sweep: {m} (see --help)")
@@ -64,20 +81,11 @@ def main():
     with open(a.base) as fh:
         base = json.load(fh)
     os.makedirs(a.out, exist_ok=True)
-    trials = []
     if not trial(base, a.axis, 0.0, a, "none"):
         raise SystemExit("push_sweep: the base scenario falls without a push")
-    lo, hi = 0.0, a.max_n
-    for i in range(a.iters):
-        mid = 0.5 * (lo + hi)
-        ok = trial(base, a.axis, mid, a, f"{i}")
-        trials.append({"force_n": mid, "impulse_ns": mid * a.dur, "survived": ok})
-        lo, hi = (mid, hi) if ok else (lo, mid)
-    # Bisection assumes that a robot surviving a push survives any smaller one. Check it.
-    tried = {t["force_n"] for t in trials}
-    check = [{"force_n": f, "impulse_ns": f * a.dur,
-              "survived": trial(base, a.axis, f, a, f"check{k}")}
-             for k, f in enumerate(lo * x for x in (0.25, 0.5, 0.75)) if f > 0 and f not in tried]
+    lo, hi, tr, ck = bisect_largest(lambda f, tag: trial(base, a.axis, f, a, tag), a.max_n, a.iters)
+    trials, check = ([{"force_n": f, "impulse_ns": f * a.dur, "survived": ok} for f, ok in x]
+                     for x in (tr, ck))
     res = {"base": os.path.abspath(a.base), "axis": a.axis, "t_s": a.t, "duration_s": a.dur,
            "trials": trials, "monotonic_check": check,
            "monotonic": all(c["survived"] for c in check), "largest_survived_force_n": lo,
