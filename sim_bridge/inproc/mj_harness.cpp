@@ -167,7 +167,9 @@ void Harness::run(const std::vector<Phase>& phases, std::vector<Stats>* out,
       st.z_min = std::fmin(st.z_min, z), st.z_max = std::fmax(st.z_max, z);
       st.roll_min = std::fmin(st.roll_min, rl), st.roll_max = std::fmax(st.roll_max, rl);
       st.pitch_min = std::fmin(st.pitch_min, pt), st.pitch_max = std::fmax(st.pitch_max, pt);
-      if (z < 0.35) st.fell = true;
+      // Down: the torso low, or tipped over. An e-stopped robot damps down and can come
+      // to rest sitting on its folded legs, torso origin above 0.35 m but rolled over.
+      if (z < 0.35 || std::fabs(rl) > 1.0 || std::fabs(pt) > 1.0) st.fell = true;
       vx_sum += d_->qvel[0];
       x_sum += d_->qpos[0];
       z_sum += z;

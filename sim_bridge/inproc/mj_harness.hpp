@@ -39,7 +39,7 @@ struct Stats {
   int touchdowns = 0;   // switches triggered by the F/T detector (phase < 1)
   uint32_t faults = 0;
   int final_mode = 0;
-  bool fell = false;    // torso origin below 0.35 m
+  bool fell = false;    // torso origin below 0.35 m, or roll or pitch beyond 1 rad
   double sim_time = 0;
 };
 
