@@ -77,7 +77,7 @@ const std::set<std::string> kFormKeys = {
     "torso_pitch_max", "torso_roll_yaw_max", "foot_separation_min", "start_stance_tol_m", "impact_force_max",
     "stance_force_max", "cop_in_sole", "stance_constraint", "stability_criterion", "objective", "periodicity",
     "regularizer", "regularizer_weight", "energy_form", "energy_per_time", "energy_weight", "cop_margin_m",
-    "knee_min_rad", "hip_yaw_max_rad", "yaw_moment_max_m"};
+    "knee_min_rad", "hip_yaw_max_rad", "yaw_moment_max_m", "mirror_steps"};
 
 void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "steps", &f->steps, w);
@@ -113,6 +113,7 @@ void parse_form(const json& j, FormulationOptions* f, const std::string& w) {
   get(j, "knee_min_rad", &f->knee_min_rad, w);
   get(j, "hip_yaw_max_rad", &f->hip_yaw_max_rad, w);
   get(j, "yaw_moment_max_m", &f->yaw_moment_max_m, w);
+  get(j, "mirror_steps", &f->mirror_steps, w);
 }
 
 void check_form(const FormulationOptions& f, const std::string& w) {
@@ -143,6 +144,7 @@ void check_form(const FormulationOptions& f, const std::string& w) {
   if (f.objective != "energy" && f.objective != "speed_mse")
     throw Bad{w + ".objective must be \"energy\" or \"speed_mse\""};
   if (f.periodicity && f.steps < 3) throw Bad{w + ".periodicity needs at least 3 steps"};
+  if (f.mirror_steps && f.steps < 3) throw Bad{w + ".mirror_steps needs at least 3 steps"};
   if (f.regularizer != "torque" && f.regularizer != "torque_rate" &&
       f.regularizer != "joint_acceleration")
     throw Bad{w + ".regularizer must be \"torque\", \"torque_rate\" or \"joint_acceleration\""};

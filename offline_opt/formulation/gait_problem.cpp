@@ -33,6 +33,7 @@ GaitProblem::GaitProblem(const dyn::RobotModel& m, const RobotExtras& ex, const 
   }
   add_mean_speed();                         // eq. (10)
   if (f.periodicity) add_periodicity();     // ablation (c)
+  if (f.mirror_steps) add_mirror_steps();
   if (f.objective == "energy")
     add_energy_objective();                 // eq. (27)
   else

@@ -50,6 +50,7 @@ inline const char* const kImpactCone = "impact_friction";  // eq. (12)
 inline const char* const kSpeed = "mean_speed";            // eq. (10)
 inline const char* const kCriterion = "stability_criterion";  // eq. (19)
 inline const char* const kPeriodic = "periodicity";        // ablation (c)
+inline const char* const kMirror = "mirror_steps";         // step s+1 = mirror of step s
 inline const char* const kEnergyRef = "energy_reference";  // E = energy at the first node
 }  // namespace names
 
@@ -119,6 +120,7 @@ class GaitProblem {
   void add_stability_criterion(int s);                     // stability_criterion_eq19.cpp
   void add_mean_speed();                                   // mean_speed_eq10.cpp
   void add_periodicity();                                  // periodicity.cpp
+  void add_mirror_steps();                                 // periodicity.cpp
   void add_energy_objective();                             // costs/energy_objective_eq27.cpp
   void add_speed_objective();                              // costs/speed_objective.cpp
   void add_regularizer();                                  // costs/regularizer.cpp

@@ -38,6 +38,7 @@ struct FormulationOptions {
   bool stability_criterion = true;   // eq. (19)
   std::string objective = "energy";  // "energy" (eq. 20/27) or "speed_mse" (ablation b)
   bool periodicity = false;          // ablation c: stride-to-stride periodicity
+  bool mirror_steps = false;         // steps 1.. each the mirror image of the one before
   // The regulariser added to the objective (README deviation 9: the energy objective alone
   // leaves a null space free): "torque" (sum w_k u^2), "torque_rate" (sum w_k (D u)^2) or
   // "joint_acceleration" (sum w_k q̈_joint^2), times regularizer_weight

@@ -40,7 +40,7 @@ endforeach()
 # The command line: bad input gives one line on stderr and exit code 2.
 set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad_configs)
 foreach(case unknown_key inverted_bounds speed_out_of_range missing_model negative_step_time even_nodes
-             bad_ipopt_option negative_regularizer_weight negative_hip_yaw_max negative_yaw_moment_max nodes_per_step_wraps
+             bad_ipopt_option negative_regularizer_weight negative_hip_yaw_max negative_yaw_moment_max mirror_steps_two_steps nodes_per_step_wraps
              nodes_per_step_negative_wraps max_iter_wraps model_path_too_long)
   add_test(NAME offline_opt_cli_rejects_${case}
     COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:offline_opt> -DCFG=${_bad}/${case}.json
@@ -67,6 +67,14 @@ add_test(NAME offline_opt_cli_yaw_moment_bound_holds
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_yaw_moment.py $<TARGET_FILE:offline_opt>
           ${CMAKE_CURRENT_BINARY_DIR}/small_step.json ${CMAKE_CURRENT_BINARY_DIR}/cli_yaw_moment 0.002)
 set_tests_properties(offline_opt_cli_yaw_moment_bound_holds PROPERTIES TIMEOUT 600)
+
+# mirror_steps: the exported step is the mirror image of the one before, which the free
+# optimum of this 4-step 0.7 m/s walk with the torso below 0.56 m is not (8 cm); ~10 s.
+configure_file(small_mirror.json.in ${CMAKE_CURRENT_BINARY_DIR}/small_mirror.json @ONLY)
+add_test(NAME offline_opt_cli_mirror_steps_mirror_the_exported_step
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mirror.py $<TARGET_FILE:offline_opt>
+          ${CMAKE_CURRENT_BINARY_DIR}/small_mirror.json ${CMAKE_CURRENT_BINARY_DIR}/cli_mirror 1e-3)
+set_tests_properties(offline_opt_cli_mirror_steps_mirror_the_exported_step PROPERTIES TIMEOUT 600)
 
 # Ablation (c)'s stride periodicity up a 5 deg slope: the torso's height is periodic above
 # the ground, not in absolute z (which made every uphill gait infeasible); 3 steps x 5 nodes.

@@ -8,20 +8,15 @@ usage: check_yaw_moment.py OFFLINE_OPT CONFIG OUT_DIR BOUND
 """
 import json
 import os
-import subprocess
 import sys
+
+import small_solve
 
 
 def solve(exe, cfg, out, bound):
-    os.makedirs(out, exist_ok=True)
-    path = os.path.join(out, "config.json")
     if bound > 0:
         cfg["formulation"]["yaw_moment_max_m"] = bound
-    with open(path, "w") as f:
-        json.dump(cfg, f)
-    r = subprocess.run([exe, path, "--out", out], capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"offline_opt exited {r.returncode}: {r.stderr.strip()}")
+    small_solve.solve(exe, cfg, out)
     gait = cfg["gaits"][0]["name"]
     with open(os.path.join(out, gait + ".json")) as f:
         nodes = json.load(f)["nodes"]
@@ -33,10 +28,7 @@ def main():
     if len(sys.argv) != 5:
         sys.exit(__doc__.strip().splitlines()[-1])
     exe, cfg_path, out, bound = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
-    with open(cfg_path) as f:
-        cfg = json.load(f)
-    cfg.pop("header_out", None)
-    cfg["accuracy_check"] = False
+    cfg = small_solve.load(cfg_path)
     free = solve(exe, json.loads(json.dumps(cfg)), os.path.join(out, "free"), 0)
     held = solve(exe, cfg, os.path.join(out, "bounded"), bound)
     print(f"max |m_n| / f_n: free {free:.5f} m, bounded {held:.5f} m (bound {bound} m)")
