@@ -18,6 +18,7 @@ void rtc_params_default(rtc_params *p) {
   for (int k = 0; k < 5; ++k) p->kp[k] = kp[k], p->kd[k] = kd[k];
   p->kp_swing_scale = 1.0;
   p->k_sole_level = 1.0;
+  p->k_swing_ground = 0.0;
   p->kp_att[0] = 150; p->kp_att[1] = 600; p->kp_att[2] = 50;
   p->kd_att[0] = 10; p->kd_att[1] = 20; p->kd_att[2] = 5;
   p->stand_height = 0.575; /* the gaits walk at 0.575-0.585 m */

@@ -95,6 +95,15 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
   psw[2] = g->swing_z - bz;
   rtc_slope_shear_rest(c, g->slope_tan, pst);
   rtc_slope_shear_rest(c, g->slope_tan, psw);
+  /* The gait's swing-sole height is above its ground: k_swing_ground 1 sets it above the
+   * ground the stance sole stands on (measured), where 0 sets it below the torso's target
+   * height, so that the torso's height error carries into the sole; at 1 m/s the torso
+   * rides 5-6 mm low, the heel met the ground at phase 0.93 and every step was ~20 ms
+   * short of the gait's (README "The swing sole's height"). */
+  const double *fst = c->meas.foot[st];
+  const double above = g->swing_z - g->swing_x * g->slope_tan;
+  const double zg = fst[2] + (psw[0] - fst[0]) * c->slope.tan + above;
+  psw[2] += c->p.k_swing_ground * c->gait_trust * (zg - psw[2]);
 }
 
 /* At the start of a step: how far each foot is from the gait's start (off, per leg), the

@@ -68,6 +68,8 @@ typedef struct {
   double kp_att[3], kd_att[3];  /* eq. (29) roll, pitch, yaw: N m / rad, N m s / rad */
   double k_sole_level;          /* walking stance sole pitch set in the world (1) or against
                                  * the torso (0) */
+  double k_swing_ground;        /* swing sole height above the measured ground (1) or below
+                                 * the torso's target height (0) */
   double stand_height;          /* torso origin above the soles when standing, m */
   double stand_com_x;           /* CoM ahead of the sole centre when standing, m */
   double walk_height_max;       /* torso height above the stance sole held far from the gait
