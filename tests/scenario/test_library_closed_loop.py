@@ -40,7 +40,21 @@ if r.returncode == 0:
     expect(lib["push_x"]["largest_survived_ns"] >= 15.0, f"forward push {lib['push_x']}")
     expect(os.path.exists(os.path.splitext(res)[0] + ".md"), "the table is written beside the JSON")
 
-for args, what in ((["--out", res], "no library"), (["--exe", "a=/no/such", "--out", res], "missing exe"),
+# --set reaches every run of its library only: an e-stop at 0.01 rad of tilt fells "strict".
+res2 = os.path.join(out, "result_set.json")
+r = subprocess.run(["/usr/bin/python3", tool, "--exe", f"plain={exe}", "--exe", f"strict={exe}",
+                    "--set", "strict:tilt_estop=0.01", "--out", res2, "--iters", "1"],
+                   capture_output=True, text=True, timeout=600)
+expect(r.returncode == 0, f"--set run (exit {r.returncode}: {r.stderr.strip()[-200:]})")
+if r.returncode == 0:
+    libs = json.load(open(res2))["libraries"]
+    expect(not libs["plain"]["case1"]["fell"] and libs["strict"]["case1"]["fell"],
+           "the --set library falls in Case 1, the other walks")
+    expect(libs["strict"]["set"] == ["tilt_estop=0.01"], f"the setting is recorded: {libs['strict']['set']}")
+
+for args, what in ((["--out", res], "no library"),
+                   (["--exe", f"a={exe}", "--set", "b:k_swing_ground=1", "--out", res], "--set of an unknown library"),
+                   (["--exe", f"a={exe}", "--set", "a:k_swing_ground", "--out", res], "--set without a value"), (["--exe", "a=/no/such", "--out", res], "missing exe"),
                    (["--lib", "a=/no/such/cosmos_gaitlib.h", "--work", out, "--out", res], "missing header"),
                    (["--lib", f"a={exe}", "--work", out, "--out", res], "header not named cosmos_gaitlib.h"),
                    (["--no-such-flag-x"], "unknown flag")):

@@ -14,10 +14,11 @@ velocity:
     time), by bisection of the impulse.
 
 usage: library_closed_loop.py [--lib NAME=HEADER ...] [--exe NAME=RTC_SIM_LOOP ...]
-                              [--work DIR] --out FILE.json [--iters N] [--max-impulse N_S]
-                              [--jobs N]
+                              [--set NAME:PARAM=VALUE ...] [--work DIR] --out FILE.json
+                              [--iters N] [--max-impulse N_S] [--jobs N]
 --exe walks a loop already built (e.g. build/sim_bridge/inproc/rtc_sim_loop: the committed
-library); --lib builds one per header under --work.
+library); --lib builds one per header under --work (names sharing a header share the
+build). --set gives library NAME's runs a controller parameter (rtc_sim_loop --set).
 Writes FILE.json (and FILE.md, the table) atomically; progress on stderr.
 """
 import argparse
@@ -60,10 +61,11 @@ def build_tree(name, header, work, jobs):
     return os.path.join(b, "sim_bridge", "inproc", "rtc_sim_loop")
 
 
-def run(exe, args):
-    r = subprocess.run([exe] + args, capture_output=True, text=True)
+def run(cmd, args):
+    """cmd: rtc_sim_loop and the library's --set arguments."""
+    r = subprocess.run(cmd + args, capture_output=True, text=True)
     if r.returncode != 0:
-        fail(f"{os.path.basename(exe)} {' '.join(args)} exited {r.returncode}: {r.stderr.strip()[:200]}")
+        fail(f"{' '.join(cmd)} {' '.join(args)} exited {r.returncode}: {r.stderr.strip()[:200]}")
     return r.stdout
 
 
@@ -72,8 +74,8 @@ def num(pattern, text):
     return float(m.group(1)) if m else None
 
 
-def case1(exe):
-    out = run(exe, ["--case1", "--estimator"])
+def case1(cmd):
+    out = run(cmd, ["--case1", "--estimator"])
     fell = "FELL" in out
     line = next((l for l in out.splitlines() if l.startswith("plateau vs gait")), "")
     ok = "(ok," in line and not fell
@@ -94,25 +96,25 @@ def case1(exe):
     return r
 
 
-def slope(exe):
-    out = run(exe, ["--stand", "1", "--step", "2", "--walk", "17", "--v", "0.2", "--slope", "5",
+def slope(cmd):
+    out = run(cmd, ["--stand", "1", "--step", "2", "--walk", "17", "--v", "0.2", "--slope", "5",
                     "--estimator"])
     walk = next((l for l in out.splitlines() if l.startswith("walk")), "")
     return {"fell": "FELL" in walk or not walk, "vx_mean_mps": num(r"vx_mean=([-+0-9.]+)", walk)}
 
 
-def survives(exe, axis, impulse):
-    out = run(exe, ["--walk05", "--estimator", f"--push-{axis}", f"{impulse / PUSH_S:.4f}"])
+def survives(cmd, axis, impulse):
+    out = run(cmd, ["--walk05", "--estimator", f"--push-{axis}", f"{impulse / PUSH_S:.4f}"])
     return "FELL" not in out
 
 
-def largest_push(exe, axis, hi, iters):
+def largest_push(cmd, axis, hi, iters):
     """Bisection on [0, hi] N s: the largest impulse survived, and the bracket."""
-    if survives(exe, axis, hi):
+    if survives(cmd, axis, hi):
         return {"largest_survived_ns": hi, "bracket_ns": [hi, None], "runs": 1}
     # Survival need not be monotonic in the impulse (the push lands at one phase of one
     # step): push_sweep's bisection also re-checks 25, 50 and 75 % of the result.
-    lo, hi, trials, check = push_sweep.bisect_largest(lambda x, _tag: survives(exe, axis, x), hi, iters)
+    lo, hi, trials, check = push_sweep.bisect_largest(lambda x, _tag: survives(cmd, axis, x), hi, iters)
     mono = all(ok for _, ok in check) if lo > 0 else None
     return {"largest_survived_ns": lo, "bracket_ns": [lo, hi], "runs": 1 + len(trials) + len(check),
             "fractions_survived": mono}
@@ -141,7 +143,8 @@ def table(results):
             flag = "" if p.get("fractions_survived") in (True, None) else " (a smaller one falls)"
             return f"{p['largest_survived_ns']:.1f}{flag}"
         pushes = f"{push(px)} / {push(py)}"
-        L.append(f"| {name} | {c1} | {err} | {rms} | {st} | {sl} | {pushes} |")
+        label = name + (f" ({', '.join(r['set'])})" if r.get("set") else "")
+        L.append(f"| {label} | {c1} | {err} | {rms} | {st} | {sl} | {pushes} |")
     return L
 
 
@@ -154,6 +157,8 @@ def main():
     ap = Parser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--lib", action="append", default=[], help="NAME=HEADER (cosmos_gaitlib.h)")
     ap.add_argument("--exe", action="append", default=[], help="NAME=RTC_SIM_LOOP, already built")
+    ap.add_argument("--set", action="append", default=[], dest="sets",
+                    help="NAME:PARAM=VALUE, a controller parameter for library NAME's runs")
     ap.add_argument("--work", help="folder for the build trees (with --lib)")
     ap.add_argument("--out", required=True, help="result JSON (FILE.md beside it: the table)")
     ap.add_argument("--iters", type=int, default=6, help="bisection steps per push axis")
@@ -179,17 +184,27 @@ def main():
         fail("library names must differ")
     if not (1 <= a.iters <= 20) or not (a.max_impulse > 0):
         fail("--iters must be in 1..20 and --max-impulse positive")
-    results = {}
+    sets = {n: [] for n, _, _ in libs}
+    for e in a.sets:
+        name, sep, kv = e.partition(":")
+        if not sep or name not in sets or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*=[-+0-9.eE]+", kv):
+            fail(f"--set wants NAME:PARAM=NUMBER with NAME a library named by --lib or --exe: '{e}'")
+        sets[name] += ["--set", kv]
+    results, built = {}, {}
     for i, (name, hdr, exe) in enumerate(libs):
-        if hdr:
+        if hdr and os.path.abspath(hdr) in built:
+            exe = built[os.path.abspath(hdr)]
+        elif hdr:
             progress(f"[{i + 1}/{len(libs)} {name}] building rtc_sim_loop against {hdr}")
-            exe = build_tree(name, hdr, a.work, a.jobs)
+            exe = built[os.path.abspath(hdr)] = build_tree(name, hdr, a.work, a.jobs)
         progress(f"[{i + 1}/{len(libs)} {name}] Case 1, 5 deg slope")
+        cmd = [exe] + sets[name]
         r = {"header": os.path.abspath(hdr) if hdr else None, "exe": os.path.abspath(exe),
-             "case1": case1(exe), "slope": slope(exe)}
+             "set": [kv for kv in sets[name] if kv != "--set"],
+             "case1": case1(cmd), "slope": slope(cmd)}
         for axis in ("x", "y"):
             progress(f"[{i + 1}/{len(libs)} {name}] push bisection along {axis}")
-            r[f"push_{axis}"] = largest_push(exe, axis, a.max_impulse, a.iters)
+            r[f"push_{axis}"] = largest_push(cmd, axis, a.max_impulse, a.iters)
         results[name] = r
         progress(f"[{i + 1}/{len(libs)} {name}] done: " + table({name: r})[-1])
     doc = {"tool": "tools/scenario/library_closed_loop.py",
