@@ -29,16 +29,19 @@ int rtc_clamp_targets(const rtc_controller *c, int leg, double q[5], double qd[5
 void rtc_pitch_matrix(double pitch, double R[9]);
 /* Standing (and the weight shift before walking): both soles under the hips, the torso
  * moved lateral_shift (m) toward the left foot. */
-void rtc_stand_targets(const rtc_controller *c, double lateral_shift, rtc_targets *t);
+void rtc_stand_targets(const rtc_controller *c, const rtc_measurement *m, double lateral_shift,
+                       rtc_targets *t);
 /* Walking state, before the targets: step_start = 1 on the first walking tick of a step,
  * when the feet's offsets from the gait's start are taken into c->start_off (to fade over
  * the step); gait_trust every tick. */
-void rtc_walk_update(rtc_controller *c, const rtc_request *req, int step_start);
+void rtc_walk_update(rtc_controller *c, const rtc_measurement *m, const rtc_request *req,
+                     int step_start);
 /* Walking: the gait at c->gg's phase with the feedback terms. Reads the controller only;
  * t->clamped and t->slope_rejected are for the caller's counters. */
-void rtc_walk_targets(const rtc_controller *c, const rtc_request *req, rtc_targets *t);
+void rtc_walk_targets(const rtc_controller *c, const rtc_measurement *m, const rtc_request *req,
+                      rtc_targets *t);
 /* Joint Control (28) + Posture Control (29) + gravity compensation + clamp. Returns the
  * number of joints whose torque hit the limit. */
-int rtc_torques(const rtc_controller *c, const rtc_sensors *s, const rtc_targets *t,
-                rtc_output *o);
+int rtc_torques(const rtc_controller *c, const rtc_measurement *m, const rtc_sensors *s,
+                const rtc_targets *t, rtc_output *o);
 #endif

@@ -47,19 +47,20 @@ void rtc_pitch_matrix(double pitch, double R[9]) {
   for (int i = 0; i < 9; ++i) R[i] = m[i];
 }
 
-void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const double v[3],
+void rtc_leg_targets(const rtc_controller *c, const rtc_measurement *m, int leg,
+                     const double p[3], const double v[3],
                      rtc_leg_frame frame, double q[5], double qd[5]) {
   double R[9], fp = rtc_slope_foot_pitch(c); /* soles parallel to the ground */
   if (frame == RTC_LEG_WORLD_PLACED) {
-    for (int i = 0; i < 9; ++i) R[i] = c->meas.tree.R[0][i];
-    fp -= c->meas.rpy[1]; /* sole pitch set in the world, not the torso */
+    for (int i = 0; i < 9; ++i) R[i] = m->tree.R[0][i];
+    fp -= m->rpy[1]; /* sole pitch set in the world, not the torso */
   } else {
     rtc_pitch_matrix(0, R);
     /* Walking stance: the sole pitch target in the world, not the torso, as for the swing
      * foot, scaled by k_sole_level: the torso pitches 0.1 rad at 1 m/s, and a sole set
      * against the torso rides on its toe or heel edge. Only the ankle turns: the
      * hip and knee still hold the torso upright. */
-    if (frame == RTC_LEG_TORSO_UPRIGHT_SOLE_LEVEL) fp -= c->p.k_sole_level * c->meas.rpy[1];
+    if (frame == RTC_LEG_TORSO_UPRIGHT_SOLE_LEVEL) fp -= c->p.k_sole_level * m->rpy[1];
   }
   rtc_leg_ik_at(c, leg, R, p, v, fp, q, qd);
   rtc_clamp_targets(c, leg, q, qd);
@@ -72,7 +73,8 @@ static void copy_leg(int leg, const double q5[5], const double qd5[5], rtc_targe
   }
 }
 
-void rtc_stand_targets(const rtc_controller *c, double shift, rtc_targets *t) {
+void rtc_stand_targets(const rtc_controller *c, const rtc_measurement *m, double shift,
+                       rtc_targets *t) {
   const double zero[3] = {0, 0, 0};
   for (int l = 0; l < 2; ++l) {
     /* CoM over the sole centres (offset measured at the upright stand pose). */
@@ -80,14 +82,14 @@ void rtc_stand_targets(const rtc_controller *c, double shift, rtc_targets *t) {
                    -c->p.stand_height};
     rtc_slope_shear(c, p);
     double q5[5], qd5[5];
-    rtc_leg_targets(c, l, p, zero, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
+    rtc_leg_targets(c, m, l, p, zero, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
     copy_leg(l, q5, qd5, t);
     for (int k = 0; k < 5; ++k) t->tau_gait[5 * l + k] = 0;
     t->gain_scale[l] = 1;
   }
   /* Weight on each foot from where the CoM is between them (lateral). */
-  const double dy = c->meas.foot[0][1] - c->meas.foot[1][1];
-  double wl = fabs(dy) > 1e-3 ? (c->meas.com[1] - c->meas.foot[1][1]) / dy : 0.5;
+  const double dy = m->foot[0][1] - m->foot[1][1];
+  double wl = fabs(dy) > 1e-3 ? (m->com[1] - m->foot[1][1]) / dy : 0.5;
   wl = wl < 0 ? 0 : (wl > 1 ? 1 : wl);
   t->support_w[0] = wl;
   t->support_w[1] = 1 - wl;

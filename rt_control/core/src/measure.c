@@ -59,5 +59,5 @@ void rtc_measure(rtc_controller *c, const rtc_sensors *s) {
      * would delay every stance switch by 5 ms; a foot at 40 N still slides. */
     c->meas.contact[l] = c->meas.fz[l] > c->p.fz_touchdown;
   }
-  rtc_slope_update(c, s);
+  rtc_slope_update(c, &c->meas, s);
 }

@@ -170,7 +170,7 @@ static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
     /* Weight shift onto the first stance (left) foot before lifting the right one. */
     c->shift_t += c->p.dt;
     double x = c->shift_t / c->p.shift_time;
-    rtc_stand_targets(c, c->p.shift_y * x * x * (3 - 2 * x), t);
+    rtc_stand_targets(c, &c->meas, c->p.shift_y * x * x * (3 - 2 * x), t);
     c->start_pending = 1; /* the first step starts after the shift */
     return;
   }
@@ -189,13 +189,13 @@ static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
     c->start_pending = 1;
     if (c->stop_requested) {
       set_mode(c, RTC_MODE_STAND);
-      rtc_stand_targets(c, 0, t);
+      rtc_stand_targets(c, &c->meas, 0, t);
       return;
     }
   }
-  rtc_walk_update(c, r, c->start_pending);
+  rtc_walk_update(c, &c->meas, r, c->start_pending);
   c->start_pending = 0;
-  rtc_walk_targets(c, r, t);
+  rtc_walk_targets(c, &c->meas, r, t);
   if (t->clamped) c->targets_clamped++;
   if (t->slope_rejected) c->gait_slope_rejected++;
 }
@@ -227,9 +227,9 @@ void rtc_step(rtc_controller *c, const rtc_request *r, const rtc_sensors *s, int
     return;
   }
   rtc_targets t;
-  if (c->mode == RTC_MODE_STAND) rtc_stand_targets(c, 0, &t);
+  if (c->mode == RTC_MODE_STAND) rtc_stand_targets(c, &c->meas, 0, &t);
   else walk_tick(c, r, &t);
-  const int sat = rtc_torques(c, s, &t, o);
+  const int sat = rtc_torques(c, &c->meas, s, &t, o);
   c->torque_sat_count = sat ? c->torque_sat_count + 1 : 0;
   if (c->torque_sat_count >= c->p.torque_sat_ticks) c->faults |= RTC_FAULT_TORQUE_LIMIT;
   fill_status(c, o);

@@ -6,8 +6,8 @@
 
 #include "slope_internal.h"
 
-double rtc_sole_pitch(const rtc_controller *c, int leg) {
-  const double *R = c->meas.tree.R[c->robot->sole[leg].body];
+double rtc_sole_pitch(const rtc_controller *c, const rtc_measurement *m, int leg) {
+  const double *R = m->tree.R[c->robot->sole[leg].body];
   /* The sole's x axis (first column) in the heading frame: its rise over its run. */
   return atan2(R[6], R[0]);
 }
@@ -24,14 +24,15 @@ static double cop_x(const rtc_robot_params *rp, const rtc_sensors *s, int leg, d
 /* Sole pitch of the feet that are loaded and flat, weighted by load and by how near the
  * CoP is to the sole centre (the soft contact turns the sole by the torque about its
  * centre). Returns the weighted mean pitch, rad; *w is the weight, N (0: no such foot). */
-static double flat_feet_pitch(rtc_controller *c, const rtc_sensors *s, double *w) {
+static double flat_feet_pitch(rtc_controller *c, const rtc_measurement *m, const rtc_sensors *s,
+                              double *w) {
   const rtc_robot_params *rp = c->robot;
   const double min_load = RTC_SLOPE_MIN_LOAD * rp->total_mass * rp->gravity;
   double w_sum = 0, s_sum = 0;
   for (int l = 0; l < 2; ++l) {
-    c->slope.cop_x[l] = c->meas.fz[l] > 0 ? cop_x(c->robot, s, l, c->meas.fz[l]) : 0;
+    c->slope.cop_x[l] = m->fz[l] > 0 ? cop_x(c->robot, s, l, m->fz[l]) : 0;
     const double off = fabs(c->slope.cop_x[l]) / RTC_SLOPE_COP_BAND;
-    if (!(c->meas.fz[l] > min_load && off < 1)) continue;
+    if (!(m->fz[l] > min_load && off < 1)) continue;
     /* Walking: the stance foot in mid stance only. A foot that has just landed (heel
      * first, at the gait's sole pitch) or is about to lift still rolls while its CoP
      * crosses the centre; those samples pulled the estimate 0.6 deg under a 5 deg slope
@@ -39,9 +40,9 @@ static double flat_feet_pitch(rtc_controller *c, const rtc_sensors *s, double *w
     if (c->mode == RTC_MODE_WALK && c->gg.steps > 0 &&
         (l != c->gg.stance || c->gg.phase < RTC_SLOPE_PHASE_MIN || c->gg.phase > RTC_SLOPE_PHASE_MAX))
       continue;
-    const double wl = c->meas.fz[l] * (1 - off) * (1 - off);
+    const double wl = m->fz[l] * (1 - off) * (1 - off);
     w_sum += wl;
-    s_sum += wl * rtc_sole_pitch(c, l);
+    s_sum += wl * rtc_sole_pitch(c, m, l);
   }
   *w = w_sum;
   return w_sum > 0 ? s_sum / w_sum : 0;
@@ -51,22 +52,22 @@ static double clamp_slope(double m) {
   return m > RTC_SLOPE_MAX ? RTC_SLOPE_MAX : (m < -RTC_SLOPE_MAX ? -RTC_SLOPE_MAX : m);
 }
 
-void rtc_slope_update(rtc_controller *c, const rtc_sensors *s) {
+void rtc_slope_update(rtc_controller *c, const rtc_measurement *m, const rtc_sensors *s) {
   const rtc_robot_params *rp = c->robot;
   double w;
-  const double m = flat_feet_pitch(c, s, &w);
+  const double pitch = flat_feet_pitch(c, m, s, &w);
   if (!c->slope.valid) { /* first tick: the robot starts with its soles on the ground */
-    const double m0 = 0.5 * (rtc_sole_pitch(c, 0) + rtc_sole_pitch(c, 1));
+    const double m0 = 0.5 * (rtc_sole_pitch(c, m, 0) + rtc_sole_pitch(c, m, 1));
     if (!isfinite(m0)) return;
     c->slope.est = clamp_slope(m0);
     c->slope.valid = 1;
-  } else if (w > 0 && isfinite(m)) { /* else keep the last estimate (a RESET tick may
+  } else if (w > 0 && isfinite(pitch)) { /* else keep the last estimate (a RESET tick may
                                        carry bad sensors: the state stays finite) */
     /* Full weight (the robot's weight on flat feet with centred CoPs) gives the time
      * constant RTC_SLOPE_TC; less trusted samples move the estimate less. */
     double trust = w / (rp->total_mass * rp->gravity);
     trust = trust > 1 ? 1 : trust;
-    c->slope.est += trust * c->p.dt / (RTC_SLOPE_TC + c->p.dt) * (clamp_slope(m) - c->slope.est);
+    c->slope.est += trust * c->p.dt / (RTC_SLOPE_TC + c->p.dt) * (clamp_slope(pitch) - c->slope.est);
   }
   c->slope.tan = tan(c->slope.est);
 }

@@ -5,10 +5,10 @@
 
 /* Sole pitch along the heading x (rad, + = toe up) of a foot, from the heading-frame FK
  * in c->meas.tree (measured roll and pitch, measured joints). */
-double rtc_sole_pitch(const rtc_controller *c, int leg);
+double rtc_sole_pitch(const rtc_controller *c, const rtc_measurement *m, int leg);
 /* Updates c->slope from the feet that are loaded and flat (CoP near the sole centre);
  * call after the kinematics and c->meas.fz of a tick. */
-void rtc_slope_update(rtc_controller *c, const rtc_sensors *s);
+void rtc_slope_update(rtc_controller *c, const rtc_measurement *m, const rtc_sensors *s);
 /* Shears a foot target (heading frame, relative to the torso origin, m) onto the slope:
  * a foot x ahead of the torso sits x * tan(slope) higher, so the level gait's heights
  * above the ground are kept along the slope. */

@@ -5,37 +5,39 @@
 
 /* tau_G: the tree's joint gravity torques, minus what the legs must push to carry the
  * body: each foot carries support_w * m g at its sole. */
-static void gravity_comp(const rtc_controller *c, const double support_w[2], double tg[RTC_NJ]) {
+static void gravity_comp(const rtc_controller *c, const rtc_measurement *m,
+                         const double support_w[2], double tg[RTC_NJ]) {
   const rtc_robot_params *rp = c->robot;
-  rtc_tree_gravity(rp, &c->meas.tree, tg);
+  rtc_tree_gravity(rp, &m->tree, tg);
   for (int l = 0; l < 2; ++l) {
     if (!(support_w[l] > 0)) continue;
     const double f[3] = {0, 0, -support_w[l] * rp->total_mass * rp->gravity};
-    rtc_tree_add_point_force(rp, &c->meas.tree, rp->sole[l].body, c->meas.foot[l], f, tg);
+    rtc_tree_add_point_force(rp, &m->tree, rp->sole[l].body, m->foot[l], f, tg);
   }
 }
 
 /* Posture Control, eq. (29), with Psi_d = (0, gait pitch, yaw_ref): applied at the stance hip's
  * roll, pitch and yaw joints. The joint torque acts on the torso with the opposite sign,
  * so +K * error at the joint turns the torso back. */
-static void posture(const rtc_controller *c, const rtc_targets *t, double tp[RTC_NJ]) {
-  const double e[3] = {c->meas.rpy[0], c->meas.rpy[1] - t->pitch_ref,
-                       atan2(sin(c->meas.rpy[2] - c->yaw_ref), cos(c->meas.rpy[2] - c->yaw_ref))};
+static void posture(const rtc_controller *c, const rtc_measurement *m, const rtc_targets *t,
+                    double tp[RTC_NJ]) {
+  const double e[3] = {m->rpy[0], m->rpy[1] - t->pitch_ref,
+                       atan2(sin(m->rpy[2] - c->yaw_ref), cos(m->rpy[2] - c->yaw_ref))};
   static const int joint_of_axis[3] = {0, 2, 1}; /* roll, pitch, yaw -> leg joint */
   for (int j = 0; j < RTC_NJ; ++j) tp[j] = 0;
   for (int l = 0; l < 2; ++l)
     for (int a = 0; a < 3; ++a)
       tp[5 * l + joint_of_axis[a]] +=
-          t->posture_w[l] * (c->p.kp_att[a] * e[a] + c->p.kd_att[a] * c->meas.rpy_rate[a]);
+          t->posture_w[l] * (c->p.kp_att[a] * e[a] + c->p.kd_att[a] * m->rpy_rate[a]);
 }
 
-int rtc_torques(const rtc_controller *c, const rtc_sensors *s, const rtc_targets *t,
-                rtc_output *o) {
+int rtc_torques(const rtc_controller *c, const rtc_measurement *m, const rtc_sensors *s,
+                const rtc_targets *t, rtc_output *o) {
   const rtc_robot_params *rp = c->robot;
   const double lim = rp->tau_max;
   double tg[RTC_NJ], tp[RTC_NJ];
-  gravity_comp(c, t->support_w, tg);
-  posture(c, t, tp);
+  gravity_comp(c, m, t->support_w, tg);
+  posture(c, m, t, tp);
   int sat = 0;
   for (int j = 0; j < RTC_NJ; ++j) {
     const int k = j % 5, leg = j / 5;

@@ -19,12 +19,13 @@ static double clampd(double x, double lo, double hi) { return x < lo ? lo : (x >
  * lands. LIP step-width rule: predict the CoM at the end of this step, then place the
  * foot so that the next step ends with the CoM step_width inside the new stance foot,
  * the symmetric orbit of stepping in place (deadbeat for the linear pendulum). */
-static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
+static double swing_y(const rtc_controller *c, const rtc_measurement *m, const rtc_request *req,
+                      int st) {
   const double side = st == RTC_LEFT ? -1.0 : 1.0; /* the swing foot's side */
-  const double h = c->meas.com[2] - c->meas.foot[st][2];
+  const double h = m->com[2] - m->foot[st][2];
   const double w = sqrt(c->robot->gravity / (h > 0.2 ? h : 0.2));
   const double T = c->gg.step_time, rem = (1 - c->gg.phase) * T;
-  const double y = c->meas.com[1] - c->meas.foot[st][1], v = c->meas.v_now[1];
+  const double y = m->com[1] - m->foot[st][1], v = m->v_now[1];
   const double ch = cosh(w * rem), sh = sinh(w * rem);
   const double yT = y * ch + v / w * sh, vT = y * w * sh + v * ch;
   const double y0 = (-side * c->p.step_width - c->p.k_lat_v * vT / w * sinh(w * T)) / cosh(w * T);
@@ -32,12 +33,12 @@ static double swing_y(const rtc_controller *c, const rtc_request *req, int st) {
   /* Position feedback, bounded: after a push y is off by decimetres, and the full term
    * would widen or narrow the recovery steps toward their limits. */
   const double dy = clampd(c->p.k_lat_y * (c->y_est - req->y_target), -c->p.lat_y_max, c->p.lat_y_max);
-  double p = c->meas.foot[st][1] + yT - y0 + dy;
-  const double d = side * (p - c->meas.foot[st][1]); /* width from the stance foot */
-  if (d < 0.10) p = c->meas.foot[st][1] + side * 0.10; /* the soles must not touch */
+  double p = m->foot[st][1] + yT - y0 + dy;
+  const double d = side * (p - m->foot[st][1]); /* width from the stance foot */
+  if (d < 0.10) p = m->foot[st][1] + side * 0.10; /* the soles must not touch */
   /* 0.60, not 0.40: with 0.40, after a 7.5-10 N s sideways push the steps alternate between
    * the two limits while the robot walks sideways faster and faster until it falls. */
-  if (d > 0.60) p = c->meas.foot[st][1] + side * 0.60;
+  if (d > 0.60) p = m->foot[st][1] + side * 0.60;
   return p;
 }
 
@@ -77,8 +78,8 @@ static void update_trust(rtc_controller *c) {
   c->gait_trust_pose = clampd(target, c->gait_trust_pose - pdown, c->gait_trust_pose + up);
 }
 
-static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_gait_sample *g,
-                    double pst[3], double psw[3]) {
+static void nominal(const rtc_controller *c, const rtc_measurement *m, const rtc_request *req,
+                    const rtc_gait_sample *g, double pst[3], double psw[3]) {
   const int st = c->gg.stance;
   const double bz = body_height(c, g, 0);
   const double omega = sqrt(c->robot->gravity / g->body_z);
@@ -86,12 +87,12 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
    * speed error, with an integral term that removes the gait's steady speed error. */
   const double dx = c->p.k_fp_v * (c->v_filt[0] - c->v_cmd - c->v_int) / omega;
   pst[0] = -g->body_x;
-  pst[1] = c->meas.foot[st][1];
+  pst[1] = m->foot[st][1];
   pst[2] = -bz;
   /* The gait's swing foot relative to its CoM, placed relative to the measured CoM, so a
    * torso pitch error does not bias the foothold. */
-  psw[0] = c->meas.com[0] + g->swing_x - g->com_x + dx;
-  psw[1] = swing_y(c, req, st);
+  psw[0] = m->com[0] + g->swing_x - g->com_x + dx;
+  psw[1] = swing_y(c, m, req, st);
   psw[2] = g->swing_z - bz;
   rtc_slope_shear_rest(c, g->slope_tan, pst);
   rtc_slope_shear_rest(c, g->slope_tan, psw);
@@ -100,7 +101,7 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
    * height, so that the torso's height error carries into the sole; at 1 m/s the torso
    * rides 5-6 mm low, the heel met the ground at phase 0.93 and every step was ~20 ms
    * short of the gait's (README "The swing sole's height"). */
-  const double *fst = c->meas.foot[st];
+  const double *fst = m->foot[st];
   const double above = g->swing_z - g->swing_x * g->slope_tan;
   const double zg = fst[2] + (psw[0] - fst[0]) * c->slope.tan + above;
   psw[2] += c->p.k_swing_ground * c->gait_trust * (zg - psw[2]);
@@ -108,15 +109,16 @@ static void nominal(const rtc_controller *c, const rtc_request *req, const rtc_g
 
 /* At the start of a step: how far each foot is from the gait's start (off, per leg), the
  * offset the targets fade out over the step so that they do not jump. */
-static void start_offsets(const rtc_controller *c, const rtc_request *req, double off[2][3]) {
+static void start_offsets(const rtc_controller *c, const rtc_measurement *m,
+                          const rtc_request *req, double off[2][3]) {
   rtc_gait_sample g0;
   double pst[3], psw[3];
   rtc_gait_sample_pick(c->lib, &c->gg.pick, 0, &g0); /* this tick's selection (rtc_gait_generation_step) */
-  nominal(c, req, &g0, pst, psw);
+  nominal(c, m, req, &g0, pst, psw);
   const int st = c->gg.stance, sw = 1 - st;
   for (int i = 0; i < 3; ++i) {
-    off[st][i] = c->meas.foot[st][i] - pst[i];
-    off[sw][i] = c->meas.foot[sw][i] - psw[i];
+    off[st][i] = m->foot[st][i] - pst[i];
+    off[sw][i] = m->foot[sw][i] - psw[i];
   }
 }
 
@@ -124,37 +126,40 @@ static void start_offsets(const rtc_controller *c, const rtc_request *req, doubl
  * measured normal load on the stance foot: the gait's stance torque carries the whole body
  * on that foot, so it takes over from tau_G as the load arrives there (at the start of a
  * step MuJoCo's soft contact still has the weight on the other foot). */
-static double feed_forward(const rtc_controller *c, const rtc_gait_sample *g, rtc_targets *t) {
+static double feed_forward(const rtc_controller *c, const rtc_measurement *m,
+                           const rtc_gait_sample *g, rtc_targets *t) {
   const int st = c->gg.stance, sw = 1 - st;
   for (int k = 0; k < 5; ++k) {
-    const double m = (st == RTC_RIGHT && k < 2) ? -1.0 : 1.0; /* roll, yaw mirror */
-    t->tau_gait[5 * st + k] = m * g->tau[k];
-    t->tau_gait[5 * sw + k] = m * g->tau[5 + k];
+    const double mir = (st == RTC_RIGHT && k < 2) ? -1.0 : 1.0; /* roll, yaw mirror */
+    t->tau_gait[5 * st + k] = mir * g->tau[k];
+    t->tau_gait[5 * sw + k] = mir * g->tau[5 + k];
   }
   /* Below the touchdown threshold a sole's reading is the swinging foot's own inertia
    * (+-30 N at 1 m/s), not support: counted as load, it fed the swing leg a share of the
    * body's weight through tau_G and the leg rang at ~70 Hz. */
   const double f0 = c->p.fz_touchdown;
-  const double fst = c->meas.fz[st] > f0 ? c->meas.fz[st] - f0 : 0;
-  const double fsw = c->meas.fz[sw] > f0 ? c->meas.fz[sw] - f0 : 0;
+  const double fst = m->fz[st] > f0 ? m->fz[st] - f0 : 0;
+  const double fsw = m->fz[sw] > f0 ? m->fz[sw] - f0 : 0;
   const double share = fst + fsw > 1.0 ? fst / (fst + fsw) : 1.0;
   t->gait_w = c->p.use_gait_tau_ff ? share * c->gait_trust : 0;
   return share;
 }
 
-void rtc_walk_update(rtc_controller *c, const rtc_request *req, int step_start) {
-  if (step_start) start_offsets(c, req, c->start_off);
+void rtc_walk_update(rtc_controller *c, const rtc_measurement *m, const rtc_request *req,
+                     int step_start) {
+  if (step_start) start_offsets(c, m, req, c->start_off);
   update_trust(c);
 }
 
-void rtc_walk_targets(const rtc_controller *c, const rtc_request *req, rtc_targets *t) {
+void rtc_walk_targets(const rtc_controller *c, const rtc_measurement *m, const rtc_request *req,
+                      rtc_targets *t) {
   const int st = c->gg.stance, sw = 1 - st;
   rtc_gait_sample g;
   rtc_gait_sample_pick(c->lib, &c->gg.pick, c->gg.phase, &g);
   /* walking uphill on the level family and the shear */
   t->slope_rejected = c->gg.pick_status == RTC_GAIT_SLOPE_REJECTED && c->gg.slope > 0;
   double pst[3], psw[3];
-  nominal(c, req, &g, pst, psw);
+  nominal(c, m, req, &g, pst, psw);
   const double fade = 1 - smooth01(c->gg.phase / c->p.blend_time);
   for (int i = 0; i < 3; ++i) {
     if (i != 1) pst[i] += fade * c->start_off[st][i];
@@ -172,22 +177,22 @@ void rtc_walk_targets(const rtc_controller *c, const rtc_request *req, rtc_targe
   /* Stance: the torso assumed at the gait's pitch, so the stance leg's PD holds it there;
    * the sole pitch set in the world with the measured pitch (k_sole_level). */
   rtc_pitch_matrix(pitch, Rst);
-  const double fst = fp0 - pitch - c->p.k_sole_level * (c->meas.rpy[1] - pitch);
+  const double fst = fp0 - pitch - c->p.k_sole_level * (m->rpy[1] - pitch);
   rtc_leg_ik_at(c, st, Rst, pst, vst, fst, q5, qd5);
   int clamped = rtc_clamp_targets(c, st, q5, qd5);
   for (int k = 0; k < 5; ++k) t->q[5 * st + k] = q5[k], t->qd[5 * st + k] = qd5[k];
   /* Swing: placed in the heading frame with the measured attitude, the sole at the gait's
    * pitch in the world. */
-  for (int i = 0; i < 9; ++i) Rsw[i] = c->meas.tree.R[0][i];
-  rtc_leg_ik_at(c, sw, Rsw, psw, vsw, fp0 + sole - c->meas.rpy[1], q5, qd5);
+  for (int i = 0; i < 9; ++i) Rsw[i] = m->tree.R[0][i];
+  rtc_leg_ik_at(c, sw, Rsw, psw, vsw, fp0 + sole - m->rpy[1], q5, qd5);
   clamped += rtc_clamp_targets(c, sw, q5, qd5);
   t->clamped = clamped > 0;
-  double yaw_err = atan2(sin(c->meas.rpy[2] - c->yaw_ref), cos(c->meas.rpy[2] - c->yaw_ref));
+  double yaw_err = atan2(sin(m->rpy[2] - c->yaw_ref), cos(m->rpy[2] - c->yaw_ref));
   q5[1] = clampd(-yaw_err, -0.3, 0.3); /* swing toe along the held heading */
   for (int k = 0; k < 5; ++k) t->q[5 * sw + k] = q5[k], t->qd[5 * sw + k] = qd5[k];
   /* The legs' share of the weight: the measured load while the gait's torque plays, else
    * a blend over support_blend_time after the switch. */
-  const double share = feed_forward(c, &g, t);
+  const double share = feed_forward(c, m, &g, t);
   const double w = smooth01(c->since_switch / c->p.support_blend_time);
   t->support_w[st] = c->p.use_gait_tau_ff ? share : (c->gg.steps == 0 ? 1.0 : w);
   t->support_w[sw] = 1 - t->support_w[st];

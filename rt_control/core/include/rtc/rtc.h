@@ -250,7 +250,8 @@ typedef enum {
 /* Inverse Kinematics block: joint targets putting leg's sole at p (heading frame,
  * relative to the torso origin, m) with velocity v (m/s), clamped q_target_margin inside
  * the joint range. */
-void rtc_leg_targets(const rtc_controller *c, int leg, const double p[3], const double v[3],
+void rtc_leg_targets(const rtc_controller *c, const rtc_measurement *m, int leg,
+                     const double p[3], const double v[3],
                      rtc_leg_frame frame, double q[5], double qd[5]);
 
 #ifdef __cplusplus
