@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   std::string csv, trace;
   bool use_est = false, shadow = false, case1 = false, walk05 = false, digest = false;
   double push[3] = {0, 0, 0};  // N for 0.1 s, push_at s into stepping in place
-  double push_at = 5.0;
+  double push_at = -1;  // unset: 5 s into stepping in place; with --walk05 10 s of scenario time
   double mass_scale = 1.0;     // the simulated robot's masses vs the controller's model
   double slope_deg = 0;        // floor tilt about y, + = uphill along +x (as sim_bridge --slope)
   double solref_tc = 0;        // > 0: every geom's contact time constant, s (damping ratio 1)
@@ -96,7 +96,13 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--solref") && has) solref_tc = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--timestep") && has) timestep = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--push-y") && has) push[1] = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--push-at") && has) push_at = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--push-at") && has) {
+      push_at = std::atof(argv[++i]);
+      if (!(push_at >= 0 && push_at < 1e3)) {
+        std::fprintf(stderr, "rtc_sim_loop: --push-at must be a time in [0, 1000) s\n");
+        return 2;
+      }
+    }
     else if (!std::strcmp(argv[i], "--estimator-shadow")) shadow = true;
     else if (!std::strcmp(argv[i], "--digest")) digest = true;
     else if (!std::strcmp(argv[i], "--set") && has && set_param(&p, argv[i + 1])) ++i;
@@ -105,6 +111,8 @@ int main(int argc, char** argv) {
                 "  [--estimator-shadow] [--case1] [--push-x N] [--push-y N] [--push-at S] [--mass-scale K]\n"
                 "  [--slope DEG] [--solref TC] [--timestep S] [--set NAME=VALUE] [--digest] [--trace FILE]\n"
                 "  (rtc_core + MuJoCo in one process, lockstep)\n"
+                "  --push-at: seconds into stepping in place (default 5); with --walk05, seconds of\n"
+                "    scenario time (default 10, after the 1 s stand)\n"
                 "  --digest: also print a hash of every tick's command (bit-exact run comparison)\n"
                 "  --trace: every walking tick against the gait sample the controller played (CSV)");
       return 0;
@@ -145,7 +153,7 @@ int main(int argc, char** argv) {
   h.verbose = true;
   std::vector<rtc_test::Phase> ph = {{RTC_MODE_STAND, stand, 0}, {RTC_MODE_WALK, step, 0}};
   for (int i = 0; i < 3; ++i) ph[1].push[i] = push[i];
-  ph[1].push_at = push_at;
+  ph[1].push_at = push_at < 0 ? 5.0 : push_at;
   ph[1].push_for = 0.1;
   if (walk > 0) ph.push_back({RTC_MODE_WALK, walk, v});
   if (case1) {  // scenarios/level_walk.json: stand 1 s, then its profile for 19 s
@@ -156,7 +164,7 @@ int main(int argc, char** argv) {
     ph = {{RTC_MODE_STAND, 1.0, 0}, {RTC_MODE_WALK, 14.0, 0}};
     ph[1].profile = {{0, 0}, {2, 0}, {4, 0.5}, {14, 0.5}};
     for (int i = 0; i < 3; ++i) ph[1].push[i] = push[i];
-    ph[1].push_at = 9.0;
+    ph[1].push_at = (push_at < 0 ? 10.0 : push_at) - 1.0;
     ph[1].push_for = 0.1;
   }
   std::vector<rtc_test::TickRecord> rec;

@@ -57,6 +57,7 @@ for args, what in ((["--out", res], "no library"),
                    (["--exe", f"a={exe}", "--set", "a:k_swing_ground", "--out", res], "--set without a value"), (["--exe", "a=/no/such", "--out", res], "missing exe"),
                    (["--lib", "a=/no/such/cosmos_gaitlib.h", "--work", out, "--out", res], "missing header"),
                    (["--lib", f"a={exe}", "--work", out, "--out", res], "header not named cosmos_gaitlib.h"),
+                   (["--exe", f"a={exe}", "--push-times", "0", "--out", res], "--push-times 0"),
                    (["--no-such-flag-x"], "unknown flag")):
     r = subprocess.run(["/usr/bin/python3", tool] + args, capture_output=True, text=True, timeout=60)
     lines = [l for l in r.stderr.splitlines() if l.strip()]
@@ -65,6 +66,11 @@ for args, what in ((["--out", res], "no library"),
 fake = {"fallen": {"case1": {"fell": True, "compared": False}, "slope": {"fell": True, "vx_mean_mps": None},
                    "push_x": {"largest_survived_ns": 0.0, "fractions_survived": None},
                    "push_y": {"largest_survived_ns": 4.0, "fractions_survived": False}}}
+# --push-times K: K push times over one 0.6 s stride from 10 s; the table says which.
+expect(library_closed_loop.push_times(1) == [10.0] and library_closed_loop.push_times(4) == [10.0, 10.15, 10.3, 10.45],
+       f"push times {library_closed_loop.push_times(4)}")
+fake["fallen"]["push_x"]["push_times_s"] = library_closed_loop.push_times(4)
+expect("at half or more of 4 push times" in library_closed_loop.table(fake)[0], "the table names the push times")
 row = library_closed_loop.table(fake)[-1]
 expect("| fallen | falls |" in row and "4.0 (a smaller one falls)" in row, f"table row of a falling library: {row}")
 print(f"test_library_closed_loop: {len(failures)} failed")

@@ -35,6 +35,8 @@ import push_sweep  # noqa: E402
 
 TOP = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 PUSH_S = 0.1  # rtc_sim_loop's push duration: --push-x N is N newtons for 0.1 s
+PUSH_T0 = 10.0  # s of scenario time (walk05_base.json's push)
+STRIDE_S = 0.6  # two 0.3 s steps of the 0.5 m/s gait
 
 
 def fail(msg):
@@ -103,21 +105,42 @@ def slope(cmd):
     return {"fell": "FELL" in walk or not walk, "vx_mean_mps": num(r"vx_mean=([-+0-9.]+)", walk)}
 
 
-def survives(cmd, axis, impulse):
-    out = run(cmd, ["--walk05", "--estimator", f"--push-{axis}", f"{impulse / PUSH_S:.4f}"])
-    return "FELL" not in out
+def push_times(k):
+    """k push times (scenario s): 10 s alone, or k spread over one stride at 0.5 m/s (two
+    steps, 0.6 s), so that the push lands at every phase of both steps."""
+    return [PUSH_T0] if k == 1 else [round(PUSH_T0 + i * STRIDE_S / k, 4) for i in range(k)]
 
 
-def largest_push(cmd, axis, hi, iters):
-    """Bisection on [0, hi] N s: the largest impulse survived, and the bracket."""
-    if survives(cmd, axis, hi):
-        return {"largest_survived_ns": hi, "bracket_ns": [hi, None], "runs": 1}
-    # Survival need not be monotonic in the impulse (the push lands at one phase of one
-    # step): push_sweep's bisection also re-checks 25, 50 and 75 % of the result.
-    lo, hi, trials, check = push_sweep.bisect_largest(lambda x, _tag: survives(cmd, axis, x), hi, iters)
+def survived_share(cmd, axis, impulse, times):
+    """Share of the push times at which the walk survives the impulse."""
+    ok = 0
+    for t in times:
+        out = run(cmd, ["--walk05", "--estimator", f"--push-{axis}", f"{impulse / PUSH_S:.4f}",
+                        "--push-at", f"{t}"])
+        ok += "FELL" not in out
+    return ok / len(times)
+
+
+def largest_push(cmd, axis, hi, iters, times):
+    """Bisection on [0, hi] N s for the largest impulse survived at half the push times or
+    more (at all of them when there is one), and the bracket."""
+    shares = {}
+
+    def survives(x):
+        shares[x] = survived_share(cmd, axis, x, times)
+        return shares[x] >= 0.5 if len(times) > 1 else shares[x] == 1.0
+
+    n = len(times)
+    if survives(hi):
+        return {"largest_survived_ns": hi, "bracket_ns": [hi, None], "runs": n, "push_times_s": times,
+                "share_survived": {f"{hi:g}": shares[hi]}}
+    # Survival need not be monotonic in the impulse: push_sweep's bisection also re-checks
+    # 25, 50 and 75 % of the result.
+    lo, hi, trials, check = push_sweep.bisect_largest(lambda x, _tag: survives(x), hi, iters)
     mono = all(ok for _, ok in check) if lo > 0 else None
-    return {"largest_survived_ns": lo, "bracket_ns": [lo, hi], "runs": 1 + len(trials) + len(check),
-            "fractions_survived": mono}
+    return {"largest_survived_ns": lo, "bracket_ns": [lo, hi], "runs": n * (1 + len(trials) + len(check)),
+            "fractions_survived": mono, "push_times_s": times,
+            "share_survived": {f"{x:g}": s for x, s in sorted(shares.items())}}
 
 
 def fmt(v, spec=".3f"):
@@ -125,9 +148,11 @@ def fmt(v, spec=".3f"):
 
 
 def table(results):
+    k = max((len(r.get("push_x", {}).get("push_times_s", [0])) for r in results.values()), default=1)
+    when = "at 10 s" if k == 1 else f"at half or more of {k} push times over a stride"
     L = ["| library | Case 1 | plateau error (m/s) | rms sim − gait: CoG vx (m/s), CoG z (m), knee q̇ "
          "(rad/s), knee τ (N·m) | steps L / R vs gait (s) | 5° slope at 0.2 m/s | largest push "
-         "survived at 0.5 m/s, forward / sideways (N·s) |", "|---|---|---|---|---|---|---|"]
+         f"survived at 0.5 m/s {when}, forward / sideways (N·s) |", "|---|---|---|---|---|---|---|"]
     for name, r in results.items():
         c, s, px, py = r["case1"], r["slope"], r["push_x"], r["push_y"]
         if c["compared"]:
@@ -163,6 +188,9 @@ def main():
     ap.add_argument("--out", required=True, help="result JSON (FILE.md beside it: the table)")
     ap.add_argument("--iters", type=int, default=6, help="bisection steps per push axis")
     ap.add_argument("--max-impulse", type=float, default=30.0, help="bisection's upper end, N s")
+    ap.add_argument("--push-times", type=int, default=1,
+                    help="push times per impulse: 1 = at 10 s; K > 1 = K spread over a stride from "
+                         "10 s, an impulse counting as survived at half of them or more")
     ap.add_argument("--jobs", type=int, default=2)
     a = ap.parse_args()
     libs = []  # (name, header or None, exe or None)
@@ -182,8 +210,8 @@ def main():
         fail("--lib needs --work DIR for its build trees")
     if len({n for n, _, _ in libs}) != len(libs):
         fail("library names must differ")
-    if not (1 <= a.iters <= 20) or not (a.max_impulse > 0):
-        fail("--iters must be in 1..20 and --max-impulse positive")
+    if not (1 <= a.iters <= 20) or not (a.max_impulse > 0) or not (1 <= a.push_times <= 32):
+        fail("--iters must be in 1..20, --max-impulse positive and --push-times in 1..32")
     sets = {n: [] for n, _, _ in libs}
     for e in a.sets:
         name, sep, kv = e.partition(":")
@@ -204,7 +232,7 @@ def main():
              "case1": case1(cmd), "slope": slope(cmd)}
         for axis in ("x", "y"):
             progress(f"[{i + 1}/{len(libs)} {name}] push bisection along {axis}")
-            r[f"push_{axis}"] = largest_push(cmd, axis, a.max_impulse, a.iters)
+            r[f"push_{axis}"] = largest_push(cmd, axis, a.max_impulse, a.iters, push_times(a.push_times))
         results[name] = r
         progress(f"[{i + 1}/{len(libs)} {name}] done: " + table({name: r})[-1])
     doc = {"tool": "tools/scenario/library_closed_loop.py",
@@ -213,10 +241,13 @@ def main():
                         "compared plateau steps - 1 m/s|; rms_* over 4 plateau steps against the "
                         "gait the controller looks up (gait_compare.hpp)",
                "slope": "rtc_sim_loop --stand 1 --step 2 --walk 17 --v 0.2 --slope 5 --estimator",
-               "push": "rtc_sim_loop --walk05 --estimator --push-x/-y F for 0.1 s at 10 s of "
-                       "scenario time; impulse = 0.1 F; bisection on [0, max_impulse]; "
-                       "fractions_survived: 25, 50 and 75 % of the result survived too"},
-           "iters": a.iters, "max_impulse_ns": a.max_impulse, "libraries": results}
+               "push": "rtc_sim_loop --walk05 --estimator --push-x/-y F for 0.1 s at each of "
+                       "push_times_s (scenario time); impulse = 0.1 F; survived: at half the push "
+                       "times or more (all, with one); bisection on [0, max_impulse]; "
+                       "fractions_survived: 25, 50 and 75 % of the result survived too; "
+                       "share_survived: per impulse tried, the share of push times survived"},
+           "iters": a.iters, "max_impulse_ns": a.max_impulse, "push_times": a.push_times,
+           "libraries": results}
     for path, text in ((a.out, json.dumps(doc, indent=1) + "\n"),
                        (os.path.splitext(a.out)[0] + ".md", "\n".join(table(results)) + "\n")):
         os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Re-runs every scenario reported in docs/results.md and regenerates it.
 #   nice -n 10 tools/scenario/reproduce.sh [BUILD_DIR]
-# About 50-65 min on the shared 2 cores (the push sweeps are 26 runs, the optimiser's solves
+# About 60-80 min on the shared 2 cores (the push sweeps are 26 runs, the optimiser's solves
 # 1-5 min); the two paper cases render video. The real-time runs put sim_bridge, rt_control
 # and the logger under SCHED_FIFO (the runner does it; nice does not apply to them) and take
 # their duration in wall time.
 set -uo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
-  echo "usage: tools/scenario/reproduce.sh [BUILD_DIR]   (re-runs docs/results.md's scenarios and solves, ~50-65 min)"
+  echo "usage: tools/scenario/reproduce.sh [BUILD_DIR]   (re-runs docs/results.md's scenarios and solves, ~60-80 min)"
   exit 0
 fi
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -58,8 +58,10 @@ for n in ablation_b ablation_c trackable; do
 done
 h="$top/out/library_trackable/cosmos_gaitlib.h"
 [ -f "$h" ] && libs+=(--lib "trackable_ground=$h" --set trackable_ground:k_swing_ground=1)
+# Pushes at 8 times over a stride: survival at one push time is all or nothing with the phase
+# the push lands at (committed library, 15 N s sideways: 6 of 8 times fall).
 /usr/bin/python3 tools/scenario/library_closed_loop.py "${libs[@]}" --work out/library_closed_loop/build \
-  --out out/library_closed_loop/result.json
+  --out out/library_closed_loop/result.json --push-times 8
 /usr/bin/python3 tools/scenario/results_md.py --level out/level_walk --slope out/slope_walk \
   --extra ci_level_short=out/ci_level_short "${extra[@]}" "${rt[@]}" \
   --push out/push05/push_x.json --push out/push05/push_y.json \
