@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
     ph = {{RTC_MODE_STAND, 1.0, 0}, {RTC_MODE_WALK, 14.0, 0}};
     ph[1].profile = {{0, 0}, {2, 0}, {4, 0.5}, {14, 0.5}};
     for (int i = 0; i < 3; ++i) ph[1].push[i] = push[i];
-    ph[1].push_at = (push_at < 0 ? 10.0 : push_at) - 1.0;
+    ph[1].push_at = (push_at < 0 ? 10.0 : push_at) - ph[0].duration;  // into the walk
     ph[1].push_for = 0.1;
   }
   std::vector<rtc_test::TickRecord> rec;

@@ -217,7 +217,7 @@ def main():
         name, sep, kv = e.partition(":")
         if not sep or name not in sets or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*=[-+0-9.eE]+", kv):
             fail(f"--set wants NAME:PARAM=NUMBER with NAME a library named by --lib or --exe: '{e}'")
-        sets[name] += ["--set", kv]
+        sets[name].append(kv)
     results, built = {}, {}
     for i, (name, hdr, exe) in enumerate(libs):
         if hdr and os.path.abspath(hdr) in built:
@@ -226,9 +226,9 @@ def main():
             progress(f"[{i + 1}/{len(libs)} {name}] building rtc_sim_loop against {hdr}")
             exe = built[os.path.abspath(hdr)] = build_tree(name, hdr, a.work, a.jobs)
         progress(f"[{i + 1}/{len(libs)} {name}] Case 1, 5 deg slope")
-        cmd = [exe] + sets[name]
+        cmd = [exe] + [arg for kv in sets[name] for arg in ("--set", kv)]
         r = {"header": os.path.abspath(hdr) if hdr else None, "exe": os.path.abspath(exe),
-             "set": [kv for kv in sets[name] if kv != "--set"],
+             "set": sets[name],
              "case1": case1(cmd), "slope": slope(cmd)}
         for axis in ("x", "y"):
             progress(f"[{i + 1}/{len(libs)} {name}] push bisection along {axis}")

@@ -58,8 +58,8 @@ for n in ablation_b ablation_c trackable; do
 done
 h="$top/out/library_trackable/cosmos_gaitlib.h"
 [ -f "$h" ] && libs+=(--lib "trackable_ground=$h" --set trackable_ground:k_swing_ground=1)
-# Pushes at 8 times over a stride: survival at one push time is all or nothing with the phase
-# the push lands at (committed library, 15 N s sideways: 6 of 8 times fall).
+# Pushes at 8 times over a stride: survival depends on the phase the push lands at
+# (committed library, 15 N s sideways: 6 of 8 push times fall).
 /usr/bin/python3 tools/scenario/library_closed_loop.py "${libs[@]}" --work out/library_closed_loop/build \
   --out out/library_closed_loop/result.json --push-times 8
 /usr/bin/python3 tools/scenario/results_md.py --level out/level_walk --slope out/slope_walk \

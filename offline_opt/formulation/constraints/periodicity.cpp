@@ -43,7 +43,7 @@ void GaitProblem::add_periodicity() {
 namespace {
 int mirror_of(int j, double* sign) {
   *sign = 1.0;
-  if (j == dyn::kBaseYaw || j == dyn::kBaseRoll) *sign = -1.0;
+  if (j == dyn::kBaseY || j == dyn::kBaseYaw || j == dyn::kBaseRoll) *sign = -1.0;
   if (j < dyn::kLegOffset) return j;
   const int leg = (j - dyn::kLegOffset) / 5, k = (j - dyn::kLegOffset) % 5;
   if (k < 2) *sign = -1.0;  // hip roll, hip yaw
@@ -66,7 +66,7 @@ void GaitProblem::add_mirror_steps() {
       } else if (j != dyn::kBaseX && j != dyn::kBaseY) {
         mir->add_row({{a.q + j, 1.0}, {b.q + m, -sg}}, 0, 0, 0.1);
       }
-      mir->add_row({{a.qd + j, 1.0}, {b.qd + m, j == dyn::kBaseY ? 1.0 : -sg}}, 0, 0, 0.1);
+      mir->add_row({{a.qd + j, 1.0}, {b.qd + m, -sg}}, 0, 0, 0.1);
     }
   }
   p_.add_constraint(std::move(mir));
