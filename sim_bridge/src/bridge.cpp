@@ -275,10 +275,16 @@ int Bridge::run_realtime() {
   while (!g_stop) {
     if (opt_.duration > 0 && world_->time() >= opt_.duration - 1e-9) break;
     publish_state();
+    const double t_pub = mono_now();
     publish_truth();
     t_next += period;
     sleep_until(t_next);
-    if (mono_now() > t_next + period) ++sum_.c.late_wakeups;
+    const double t_wake = mono_now();
+    if (t_wake > t_next + period) ++sum_.c.late_wakeups;
+    // A period caught up behind a late one gives the controller almost no time to answer
+    // its STATE: its answer comes after the next STATE and is stale. Counted, so that a
+    // test can tell answers lost to the machine's timing from answers lost to the bridge.
+    if (t_wake - t_pub < 0.5 * period) ++sum_.c.short_windows;
     while (lcm_handle_timeout(lcm_, 0) > 0) {
     }
     const bool fresh =

@@ -58,7 +58,7 @@ std::string write_summary_json(const std::string& path, const Summary& s) {
                "  \"rejected_time\": %lld,\n  \"mujoco_warnings\": %lld,\n"
                "  \"mujoco_warning\": [%lld, %lld, %lld, %lld, %lld, %lld, %lld, %lld],\n"
                "  \"damping_fallbacks\": %lld,\n  \"cmd_timeouts\": %lld,\n"
-               "  \"state_resends\": %lld,\n  \"late_wakeups\": %lld,\n"
+               "  \"state_resends\": %lld,\n  \"late_wakeups\": %lld,\n  \"short_windows\": %lld,\n"
                "  \"vel_limit_clips\": %lld,\n"
                "  \"video_frames\": %lld,\n  \"torso_z0\": %.6f,\n  \"min_torso_z\": %.6f,\n"
                "  \"max_torso_z\": %.6f,\n  \"final_torso_z\": %.6f\n}\n",
@@ -68,7 +68,8 @@ std::string write_summary_json(const std::string& path, const Summary& s) {
                c.rejected_implausible, c.rejected_duplicate, c.rejected_time, c.mujoco_warnings,
                c.mujoco_warning[0], c.mujoco_warning[1], c.mujoco_warning[2], c.mujoco_warning[3],
                c.mujoco_warning[4], c.mujoco_warning[5], c.mujoco_warning[6], c.mujoco_warning[7],
-               c.damping_fallbacks, c.cmd_timeouts, c.state_resends, c.late_wakeups, c.vel_limit_clips,
+               c.damping_fallbacks, c.cmd_timeouts, c.state_resends, c.late_wakeups, c.short_windows,
+               c.vel_limit_clips,
                c.video_frames, s.torso_z0, s.min_torso_z, s.max_torso_z, s.final_torso_z);
   if (text.empty()) return "cannot format the summary for '" + path + "'";
   return cosmos::write_file_atomic(path, text);

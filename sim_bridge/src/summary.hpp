@@ -17,6 +17,7 @@ struct Counters {
   long long cmd_timeouts = 0;       // real time: periods without a fresh command
   long long state_resends = 0;      // lockstep: STATE published again while waiting
   long long late_wakeups = 0;       // real time: woke more than one period after the deadline
+  long long short_windows = 0;      // real time: under half a period from STATE to taking CMDs
   long long vel_limit_clips = 0;    // joint torques cut at the velocity limit
   long long video_frames = 0;
   long long mujoco_warnings = 0;    // mjData.warning[].number summed

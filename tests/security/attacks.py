@@ -186,7 +186,7 @@ class Run:
         self.ctl_counters = dict(zip(keys, map(int, m.groups()))) if m else {}
         f = re.search(r"faults 0x([0-9a-f]+), mode (\d+)", log)
         self.ctl_faults, self.ctl_mode = (int(f.group(1), 16), int(f.group(2))) if f else (None, None)
-        print(f"attacks: sim_bridge rc {rc}: {json.dumps({k: v for k, v in self.sim_summary.items() if k.startswith(('rejected', 'cmds', 'damping', 'min_torso', 'mujoco_warnings', 'result'))})}")
+        print(f"attacks: sim_bridge rc {rc}: {json.dumps({k: v for k, v in self.sim_summary.items() if k.startswith(('rejected', 'cmds', 'damping', 'min_torso', 'mujoco_warnings', 'result', 'late', 'short', 'steps'))})}")
         print(f"attacks: rt_control: {self.ctl_counters} faults 0x{self.ctl_faults or 0:x} mode {self.ctl_mode}")
         check(rc == 0, f"sim_bridge exit 0 (got {rc})")
         return self
@@ -330,20 +330,41 @@ def huge_torque_race_realtime(port):
     every forged command dropped as implausible; the real answers keep the robot up and
     most answer their period's STATE (rt_control's tick grid follows the STATE's
     clock). (rt_control's stale fault after the simulator stops is the absence of data, not
-    asserted.)"""
-    r = Run(port, "hr", duration=3.0, walk=False, realtime=True)
-    n = race_huge_torque(r)
-    r.finish()
-    z = r.sim_summary["min_torso_z"]
-    check(z > 0.45, f"no fall: min torso z {z:.3f} m > 0.45 m")
-    c = r.sim_summary
-    check(n == 300, f"300 forged commands sent ({n})")
-    check(c["rejected_implausible"] >= 250, f"rejected_implausible {c['rejected_implausible']} >= 250 "
-          "(real time: some are lost to the socket, never applied)")
-    # Most periods, not nearly all: 2,951-3,000 of 3,000 alone, but 2,079 in a CI run with a
-    # build's worth of load beside it; a tick grid one period behind STATE answers almost none.
-    check(c["cmds_ok"] >= 0.5 * c["steps"],
-          f"the real answers are accepted: {c['cmds_ok']} of {c['steps']} periods >= 50 %")
+    asserted.)
+
+    The last two need the machine on time. A virtual machine whose host takes its CPUs
+    misses deadlines even under SCHED_FIFO (a bare 1 kHz sleep loop missed 2-20 % here), and
+    then the answers come late and the simulator damps: the robot can fall with no attack
+    at all. So they are judged only in a run with late_wakeups at most 1 % of the periods,
+    by the simulator's own count; a late run is tried again, up to 3 times, then they are
+    skipped loudly with the counts. The forged commands' fate is checked in every run."""
+    late_runs = []
+    for attempt in range(1, 4):
+        r = Run(port, f"hr{attempt}", duration=3.0, walk=False, realtime=True)
+        n = race_huge_torque(r)
+        r.finish()
+        c = r.sim_summary
+        check(n == 300, f"300 forged commands sent ({n})")
+        check(c["rejected_implausible"] >= 250, f"rejected_implausible {c['rejected_implausible']} >= 250 "
+              "(real time: some are lost to the socket, never applied)")
+        if c["late_wakeups"] > 0.01 * c["steps"]:
+            print(f"attacks: try {attempt}: not on time ({c['late_wakeups']} of {c['steps']} periods "
+                  "woke late): timing checks not judged")
+            late_runs.append(c["late_wakeups"])
+            continue
+        z = c["min_torso_z"]
+        check(z > 0.45, f"no fall: min torso z {z:.3f} m > 0.45 m")
+        # Most periods, not nearly all: 2,951-3,000 of 3,000 alone, but 2,079 in a CI run with
+        # a build's worth of load beside it; a tick grid one period behind STATE answers
+        # almost none.
+        check(c["cmds_ok"] >= 0.5 * c["steps"],
+              f"the real answers are accepted: {c['cmds_ok']} of {c['steps']} periods >= 50 %")
+        return
+    if not FAILS:
+        print(f"attacks: SKIPPED LOUDLY: the machine did not run 1 kHz on time: late wakeups "
+              f"{', '.join(map(str, late_runs))} of 3000 periods in 3 tries (the no-fall and "
+              "answers-accepted checks need at most 30)")
+        sys.exit(77)
 
 
 def nan_and_stale_cmd(port):
