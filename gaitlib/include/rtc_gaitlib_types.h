@@ -58,6 +58,8 @@ typedef struct {
   double body_x[RTC_GAIT_NPHASE], body_z[RTC_GAIT_NPHASE], body_pitch[RTC_GAIT_NPHASE];
   double swing_x[RTC_GAIT_NPHASE], swing_z[RTC_GAIT_NPHASE], swing_pitch[RTC_GAIT_NPHASE];
   double com_x[RTC_GAIT_NPHASE], com_z[RTC_GAIT_NPHASE];
+  /* Lateral (y left), relative to the stance sole site: the swing sole site, the CoG. */
+  double swing_y[RTC_GAIT_NPHASE], com_y[RTC_GAIT_NPHASE];
   double q[RTC_GAIT_NPHASE][RTC_NJ];   /* rad, index 0..4 = stance (left) leg */
   double qd[RTC_GAIT_NPHASE][RTC_NJ];  /* rad/s */
   double tau[RTC_GAIT_NPHASE][RTC_NJ]; /* N m, feed-forward */

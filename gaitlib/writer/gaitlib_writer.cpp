@@ -173,7 +173,8 @@ std::string check_gait(const GaitData& g) {
   size_t n = g.body_x.size();
   const std::vector<const std::vector<double>*> all = {&g.body_x,  &g.body_z,  &g.body_pitch,
                                                        &g.swing_x, &g.swing_z, &g.swing_pitch,
-                                                       &g.com_x,   &g.com_z};
+                                                       &g.com_x,   &g.com_z,
+                                                       &g.swing_y, &g.com_y};
   if (n < 2) return "gait '" + g.name + "' has fewer than 2 samples";
   for (auto* v : all)
     if (v->size() != n) return "gait '" + g.name + "': trajectories differ in length";
@@ -193,7 +194,8 @@ std::string gait_entry(const GaitData& g) {
     << num(g.step_time_s) << ",\n    " << series(g.body_x) << ",\n    " << series(g.body_z)
     << ",\n    " << series(g.body_pitch) << ",\n    " << series(g.swing_x) << ",\n    "
     << series(g.swing_z) << ",\n    " << series(g.swing_pitch) << ",\n    " << series(g.com_x)
-    << ",\n    " << series(g.com_z) << ",\n    " << joint_series(g.q) << ",\n    "
+    << ",\n    " << series(g.com_z) << ",\n    " << series(g.swing_y) << ",\n    "
+    << series(g.com_y) << ",\n    " << joint_series(g.q) << ",\n    "
     << joint_series(g.qd) << ",\n    " << joint_series(g.tau) << "\n  }";
   return o.str();
 }

@@ -33,6 +33,8 @@ struct GaitData {
   std::vector<double> body_x, body_z, body_pitch;     // torso frame origin, torso pitch
   std::vector<double> swing_x, swing_z, swing_pitch;  // swing sole site, sole pitch
   std::vector<double> com_x, com_z;                   // whole-body CoM
+  // Lateral (y left) relative to the stance sole, m:
+  std::vector<double> swing_y, com_y;                 // swing sole site, whole-body CoM
   // Joint trajectories in docs/CONVENTIONS.md order (index 0..4 = stance leg here):
   std::vector<std::array<double, 10>> q, qd, tau;     // rad, rad/s, N m
 };

@@ -63,6 +63,8 @@ cosmos::GaitData gait_data(const GaitProblem& gp, const GaitOutcome& o, int samp
     g.swing_pitch.push_back(pitch_of(dyn::site_rotation(m, q, dyn::kRSole)));
     g.com_x.push_back(com.x());
     g.com_z.push_back(com.z());
+    g.swing_y.push_back(sw.y());
+    g.com_y.push_back(com.y());
     std::array<double, 10> a{}, b{}, c{};
     for (int j = 0; j < 10; ++j)
       a[j] = q(dyn::kLegOffset + j), b[j] = qd(dyn::kLegOffset + j), c[j] = u(j);

@@ -121,6 +121,8 @@ void expect_same(const cosmos::GaitData& a, const cosmos::GaitData& b) {
   EXPECT_LE(max_diff(a.swing_x, b.swing_x, n), kTol.pos_m);
   EXPECT_LE(max_diff(a.swing_z, b.swing_z, n), kTol.pos_m);
   EXPECT_LE(max_diff(a.com_x, b.com_x, n), kTol.pos_m);
+  EXPECT_LE(max_diff(a.swing_y, b.swing_y, n), kTol.pos_m);
+  EXPECT_LE(max_diff(a.com_y, b.com_y, n), kTol.pos_m);
   EXPECT_LE(max_diff(a.body_pitch, b.body_pitch, n), kTol.angle_rad);
   EXPECT_LE(max_diff(a.swing_pitch, b.swing_pitch, n), kTol.angle_rad);
   EXPECT_LE(max_diff_joints(a.q, b.q, n), kTol.angle_rad);
@@ -168,6 +170,8 @@ TEST(GaitlibRegenTest, RegeneratedGaitMatchesTheCommittedHeader) {
   c.swing_z.assign(h.swing_z, h.swing_z + n);
   c.swing_pitch.assign(h.swing_pitch, h.swing_pitch + n);
   c.com_x.assign(h.com_x, h.com_x + n);
+  c.swing_y.assign(h.swing_y, h.swing_y + n);
+  c.com_y.assign(h.com_y, h.com_y + n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < 10; ++j) c.q[i][j] = h.q[i][j], c.qd[i][j] = h.qd[i][j], c.tau[i][j] = h.tau[i][j];
   expect_same(r.regen, c);

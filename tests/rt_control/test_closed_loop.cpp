@@ -107,9 +107,11 @@ TEST(ClosedLoopTest, WalksForwardAtTheTargetSpeed) {
   EXPECT_LT(st[2].vx_mean, 0.25);
 }
 
-// The velocity feedback's integral removes the gait's steady speed error (paper 5.2.1).
-// Estimated velocity, as in the daemon. Tried (2026-12-20): with k_v_int = 0 this test fails
-// (the robot falls before the last 3 s).
+// The velocity feedback removes the gait's steady speed error (paper 5.2.1). Estimated
+// velocity, as in the daemon. Measured (2026-12-22), the mean over the last 3 s: 1.005 m/s
+// with the defaults, 1.005 with k_v_int 0 (the lookup term alone removes it within the
+// plateau), 1.039 with k_v_gait 0 or 0.2 (the integral alone has not removed it yet),
+// 1.050 with both 0: this test fails when the lookup term is removed or weakened.
 TEST(ClosedLoopTest, WalksOneMetrePerSecondWithoutSteadySpeedError) {
   rtc_params p;
   rtc_params_default(&p);
@@ -142,19 +144,18 @@ rtc_test::GaitCompare case1_plateau(int use_ff, bool* fell) {
   return rtc_test::compare_to_gait(rec, 8.0, 12.0, 1.0);
 }
 
-// The controller plays the looked-up gait: its torso height (no cap: with the former 0.56 m
-// cap the torso ran 0.029 m rms below body_z), and its torques as feed-forward. Measured
-// (2026-12-20, estimator velocity): torso height - body_z rms 0.0092 m, CoG z 0.0090 m,
-// knee torque 10.2 N m; without the feed-forward (use_gait_tau_ff 0: tau_G only) Case 1
-// falls at 10.8 s
-// (joint-limit fault at the start of the plateau).
+// The controller plays the looked-up gait: its torso height and its torques as
+// feed-forward. Measured (2026-12-22, estimator velocity, rtc_sim_loop --case1 --estimator):
+// rms sim - gait CoG vx 0.017 m/s, CoG z 0.0027 m, knee torque 4.45 N m, steps 0.348 /
+// 0.348 s. The CoG targets are issue 14's for Figs. 13-14 (<= 0.03 m/s, <= 0.005 m).
 TEST(ClosedLoopTest, PlaysTheGaitsHeightAndTorqueAtOneMetrePerSecond) {
   bool fell = true, fell_noff = true;
   const rtc_test::GaitCompare ff = case1_plateau(1, &fell);
   ASSERT_FALSE(fell);
   ASSERT_TRUE(ff.ok);
   EXPECT_LT(ff.rms_height, 0.015) << "torso height above the stance sole - gait body_z, rms, m";
-  EXPECT_LT(ff.rms_cog_z, 0.015) << "CoG z - gait com_z, rms, m";
+  EXPECT_LT(ff.rms_cog_z, 0.005) << "CoG z - gait com_z, rms, m";
+  EXPECT_LT(ff.rms_cog_vx, 0.03) << "CoG vx - gait CoG vx, rms, m/s";
   EXPECT_LT(std::fabs(ff.step_time_left - ff.step_time_right), 0.005) << "left and right steps alike";
   // Fig. 14's knee torque: a ringing swing leg (the gait's rates sampled as a staircase,
   // or the swinging foot's own inertia counted as support) puts it above 9 N m.

@@ -28,7 +28,7 @@ def expect(cond, what):
 exe = os.path.join(build, "sim_bridge", "inproc", "rtc_sim_loop")
 res = os.path.join(out, "result.json")
 r = subprocess.run(["/usr/bin/python3", tool, "--exe", f"committed={exe}", "--out", res,
-                    "--iters", "2"], capture_output=True, text=True, timeout=600)
+                    "--iters", "2", "--push-times", "4"], capture_output=True, text=True, timeout=600)
 expect(r.returncode == 0, f"runs on the committed library (exit {r.returncode}: {r.stderr.strip()[-200:]})")
 if r.returncode == 0:
     lib = json.load(open(res))["libraries"]["committed"]
@@ -36,7 +36,9 @@ if r.returncode == 0:
     expect(c["compared"] and not c["fell"], "Case 1 walks and its plateau is compared")
     expect(c.get("plateau_error_mps", 1) <= 0.03, f"plateau error {c.get('plateau_error_mps')} <= 0.03 m/s")
     expect(not lib["slope"]["fell"], "walks up the 5 deg slope")
-    # 2 bisection steps on [0, 30]: 15 N s is survived (measured 20.6 with 6 steps).
+    # 2 bisection steps on [0, 30], survived at half or more of 4 push times over a stride:
+    # 15 N s is (measured 18.8 with 5 steps and 8 push times). At one push time survival is
+    # all or nothing with the phase the push lands at (15 N s falls at 10 s).
     expect(lib["push_x"]["largest_survived_ns"] >= 15.0, f"forward push {lib['push_x']}")
     expect(os.path.exists(os.path.splitext(res)[0] + ".md"), "the table is written beside the JSON")
 

@@ -63,7 +63,7 @@ TEST(OpenLoop, Node0StateMapsExactlyIntoTheFreeJointModel) {
 
 TEST(OpenLoop, WithTheOptimisersWrenchOnlyEulerDriftRemains) {
   // Contact replaced by the optimiser's stance wrench: what is left is semi-implicit
-  // Euler's position lag g h t / 2 (0.74 mm over the 0.3 s step at h = 0.5 ms). A wrong
+  // Euler's position lag g h t / 2 (0.8 mm over the 0.33 s step at h = 0.5 ms). A wrong
   // velocity mapping (e.g. the free joint's body-frame angular velocity) shows as cm.
   ol::Solution sol;
   std::string err;
@@ -72,7 +72,7 @@ TEST(OpenLoop, WithTheOptimisersWrenchOnlyEulerDriftRemains) {
   o.wrench = true;
   ol::Result r;
   ASSERT_TRUE(ol::replay(sol, o, &r, &err)) << err;
-  EXPECT_NEAR(r.step_end_t, 0.3, 1e-6);
+  EXPECT_NEAR(r.step_end_t, sol.steps[0].t1() - sol.steps[0].t0(), 1e-6);
   EXPECT_LT(r.at_step_end.com_err, 1.5e-3);
   EXPECT_GT(r.at_step_end.com_err, 0.2e-3);  // Euler's lag is there: the step really ran
   EXPECT_LT(std::abs(r.at_step_end.pitch_err), 0.01);

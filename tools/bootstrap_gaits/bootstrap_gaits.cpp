@@ -34,7 +34,7 @@ bool leg_ik(const rtc_leg_geom& g, double sole_x, double sole_z, double* q3) {
 struct Sim {
   const mjModel* m;
   std::unique_ptr<mjData, void (*)(mjData*)> d{nullptr, mj_deleteData};
-  int sole_l;
+  int sole_l, sole_r;
 };
 
 // Poses the model: left sole at the origin, torso at (bx, hip_y, bz) upright.
@@ -71,6 +71,8 @@ std::string one_sample(Sim& s, const rtc_leg_geom& g, const Sample& x, GaitData*
   gd->swing_pitch.push_back(0);
   gd->com_x.push_back(d->subtree_com[3] - sole[0]);
   gd->com_z.push_back(d->subtree_com[5] - sole[2]);
+  gd->swing_y.push_back(d->site_xpos[3 * s.sole_r + 1] - sole[1]);
+  gd->com_y.push_back(d->subtree_com[4] - sole[1]);
   std::array<double, 10> qa;
   for (int j = 0; j < 10; ++j) qa[j] = q[j];
   gd->q.push_back(qa);
@@ -142,7 +144,8 @@ std::string make_bootstrap_gaits(const mjModel_* mm, const BootstrapOptions& o,
   Sim s{m};
   s.d.reset(mj_makeData(m));
   s.sole_l = mj_name2id(m, mjOBJ_SITE, "l_sole");
-  if (s.sole_l < 0 || m->nq != 17) return "model is not cosmos.xml (free joint + 10 hinges)";
+  s.sole_r = mj_name2id(m, mjOBJ_SITE, "r_sole");
+  if (s.sole_l < 0 || s.sole_r < 0 || m->nq != 17) return "model is not cosmos.xml (free joint + 10 hinges)";
   if (o.samples < 2 || !(o.step_time_s > 0)) return "bad bootstrap options";
   // The writer's own parameter export is the single source of the leg geometry: build
   // the same rtc_leg_geom from the model directly.

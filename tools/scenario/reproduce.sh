@@ -44,20 +44,18 @@ done
 # the Figs. 3-5 rows read the stored library, offline_opt/results/library).
 COSMOS_BUILD="$build" offline_opt/scripts/paper_figures.sh out/paper_figures
 # Does the energy criterion buy stability the robot can measure? Ablations (b) and (c)
-# solved as whole libraries (~5-10 min each), walked beside the committed library (this
-# build's loop) by the same controller, in process. With them the trackable library
-# (library_trackable.json: the torso band and mirrored steps), with the swing sole placed
-# from the torso's target (k_swing_ground 0, the default) and above the measured ground (1).
+# solved as whole libraries (~5-10 min each; the committed library's torso band and
+# mirrored steps), walked beside the committed library (this build's loop) by the same
+# controller, in process; the committed library also with the gait's own lateral foothold
+# (k_lat_gait 1).
 loop="$build/sim_bridge/inproc/rtc_sim_loop"
-libs=(--exe "committed=$loop" --exe "committed_ground=$loop" --set committed_ground:k_swing_ground=1)
-for n in ablation_b ablation_c trackable; do
+libs=(--exe "committed=$loop" --exe "committed_lateral=$loop" --set committed_lateral:k_lat_gait=1)
+for n in ablation_b ablation_c; do
   (cd offline_opt/configs && "$build/offline_opt/app/offline_opt" "library_$n.json" \
     --out "$top/out/library_$n/solutions")
   h="$top/out/library_$n/cosmos_gaitlib.h"
   if [ -f "$h" ]; then libs+=(--lib "$n=$h"); else echo "reproduce: library $n not solved" >&2; fi
 done
-h="$top/out/library_trackable/cosmos_gaitlib.h"
-[ -f "$h" ] && libs+=(--lib "trackable_ground=$h" --set trackable_ground:k_swing_ground=1)
 # Pushes at 8 times over a stride: survival depends on the phase the push lands at
 # (committed library, 15 N s sideways: 6 of 8 push times fall).
 /usr/bin/python3 tools/scenario/library_closed_loop.py "${libs[@]}" --work out/library_closed_loop/build \

@@ -534,13 +534,12 @@ def closed_loop_section(path):
     with open(path) as fh:
         r = json.load(fh)
     L += ["Each library is solved over the committed library's 16 speeds and slopes (configs "
-          "`library.json`, `library_ablation_b.json`, `library_ablation_c.json`, and "
-          "`library_trackable.json`: the committed formulation with the torso below 0.56 m and "
-          "mirrored steps, offline_opt/README.md \"Trackable gaits\") and walked in "
+          "`library.json`, `library_ablation_b.json`, `library_ablation_c.json`, all with the "
+          "torso band [0.48, 0.56] m and mirrored steps, offline_opt/README.md) and walked in "
           "process by `tools/scenario/library_closed_loop.py` (rtc_core and MuJoCo in lockstep, "
           "InEKF velocity; definitions in its JSON). A setting in brackets is a controller "
-          "parameter of that row (`k_swing_ground`: rt_control/README.md \"The swing sole's "
-          "height\"). The controller's gains were tuned on the committed library.", ""]
+          "parameter of that row (`k_lat_gait`: rt_control/README.md, the parameter table). "
+          "The controller's gains were tuned on the committed library.", ""]
     return L + library_closed_loop.table(r["libraries"])
 
 

@@ -128,6 +128,9 @@ static void sample_one(const rtc_gait *g, double s, rtc_gait_sample *o) {
   o->swing_pitch = hermite_series(g->swing_pitch, k, f, 0);
   o->com_x = hermite_series(g->com_x, k, f, 0);
   o->com_z = hermite_series(g->com_z, k, f, 0);
+  o->swing_y = hermite_series(g->swing_y, k, f, 0);
+  o->com_y = hermite_series(g->com_y, k, f, &d);
+  o->com_vy = d * rate;
   o->step_time = g->step_time;
   for (int j = 0; j < RTC_NJ; ++j) o->tau[j] = g->tau[k][j] * (1 - f) + g->tau[k + 1][j] * f;
 }
@@ -136,6 +139,7 @@ static void mix(rtc_gait_sample *a, const rtc_gait_sample *b, double w) {
 #define RTC_MIX(f) a->f = a->f * (1 - w) + b->f * w
   RTC_MIX(body_x); RTC_MIX(body_z); RTC_MIX(body_pitch);
   RTC_MIX(swing_x); RTC_MIX(swing_z); RTC_MIX(swing_pitch); RTC_MIX(com_x); RTC_MIX(com_z);
+  RTC_MIX(swing_y); RTC_MIX(com_y); RTC_MIX(com_vy);
   RTC_MIX(body_vx); RTC_MIX(body_vz); RTC_MIX(swing_vx); RTC_MIX(swing_vz);
   RTC_MIX(step_time);
   for (int j = 0; j < RTC_NJ; ++j) RTC_MIX(tau[j]);

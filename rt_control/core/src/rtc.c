@@ -18,7 +18,8 @@ void rtc_params_default(rtc_params *p) {
   for (int k = 0; k < 5; ++k) p->kp[k] = kp[k], p->kd[k] = kd[k];
   p->kp_swing_scale = 1.0;
   p->k_sole_level = 1.0;
-  p->k_swing_ground = 0.0;
+  p->k_swing_ground = 1.0;
+  p->k_lat_gait = 0.0;
   p->kp_att[0] = 150; p->kp_att[1] = 600; p->kp_att[2] = 50;
   p->kd_att[0] = 10; p->kd_att[1] = 20; p->kd_att[2] = 5;
   p->stand_height = 0.575; /* the gaits walk at 0.575-0.585 m */
@@ -36,7 +37,7 @@ void rtc_params_default(rtc_params *p) {
   p->k_lat_y = 0.2;
   p->lat_y_max = 0.03;
   p->k_fp_v = 1.5;
-  p->k_v_gait = 0.2;
+  p->k_v_gait = 1.0;
   p->k_v_int = 0.3;
   p->v_accel_max = 0.2;
   p->v_filter_tc = 0.05;
@@ -180,7 +181,12 @@ static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
   c->v_cmd += e > dv ? dv : (e < -dv ? -dv : e);
   c->v_int += c->p.k_v_int * (c->v_cmd - c->v_filt[0]) * c->p.dt;
   c->v_int = c->v_int > 0.3 ? 0.3 : (c->v_int < -0.3 ? -0.3 : c->v_int);
-  const double v_lookup = c->v_cmd + c->p.k_v_gait * (c->v_cmd - c->v_filt[0]);
+  /* A slower gait when faster than commanded removes the few per cent the simulated robot
+   * walks faster than its gait, within a step. Scaled by gait_trust, so that after a push
+   * (the speed far from the gait's) the lookup stays at the command: unscaled, k_v_gait 1
+   * looked up a slow gait after a forward push, and the recovery steps were too short
+   * (9.4 N s survived against 18.8). */
+  const double v_lookup = c->v_cmd + c->gait_trust * c->p.k_v_gait * (c->v_cmd - c->v_filt[0]);
   const int swing = 1 - c->gg.stance;
   c->since_switch += c->p.dt;
   if (rtc_gait_generation_step(&c->gg, c->lib, &c->p, v_lookup, c->slope.est,

@@ -20,7 +20,7 @@ static double clampd(double x, double lo, double hi) { return x < lo ? lo : (x >
  * foot so that the next step ends with the CoM step_width inside the new stance foot,
  * the symmetric orbit of stepping in place (deadbeat for the linear pendulum). */
 static double swing_y(const rtc_controller *c, const rtc_measurement *m, const rtc_request *req,
-                      int st) {
+                      const rtc_gait_sample *g, int st) {
   const double side = st == RTC_LEFT ? -1.0 : 1.0; /* the swing foot's side */
   const double h = m->com[2] - m->foot[st][2];
   const double w = sqrt(c->robot->gravity / (h > 0.2 ? h : 0.2));
@@ -34,6 +34,21 @@ static double swing_y(const rtc_controller *c, const rtc_measurement *m, const r
    * would widen or narrow the recovery steps toward their limits. */
   const double dy = clampd(c->p.k_lat_y * (c->y_est - req->y_target), -c->p.lat_y_max, c->p.lat_y_max);
   double p = m->foot[st][1] + yT - y0 + dy;
+  /* The gait's own foothold (mirrored for right stance), moved by the same LIP law applied
+   * to the CoM's lateral state minus the gait's at this phase: on the gait the foot lands
+   * where the optimiser put it (CoM 0.072-0.074 m inside it, 0.147-0.149 m from the stance
+   * sole, a 1 cm sway), off it the deadbeat correction is the rule's. */
+  const double a = c->p.k_lat_gait * c->gait_trust;
+  if (a > 0) {
+    rtc_gait_sample g1;
+    rtc_gait_sample_pick(c->lib, &c->gg.pick, 1.0, &g1);
+    const double mir = st == RTC_LEFT ? 1.0 : -1.0;
+    const double ey = y - mir * g->com_y, ev = v - mir * g->com_vy;
+    const double eyT = ey * ch + ev / w * sh, evT = ey * w * sh + ev * ch;
+    const double pg = m->foot[st][1] + mir * g1.swing_y + eyT +
+                      c->p.k_lat_v * evT / w * tanh(w * T) + dy;
+    p = a * pg + (1 - a) * p;
+  }
   const double d = side * (p - m->foot[st][1]); /* width from the stance foot */
   if (d < 0.10) p = m->foot[st][1] + side * 0.10; /* the soles must not touch */
   /* 0.60, not 0.40: with 0.40, after a 7.5-10 N s sideways push the steps alternate between
@@ -92,7 +107,7 @@ static void nominal(const rtc_controller *c, const rtc_measurement *m, const rtc
   /* The gait's swing foot relative to its CoM, placed relative to the measured CoM, so a
    * torso pitch error does not bias the foothold. */
   psw[0] = m->com[0] + g->swing_x - g->com_x + dx;
-  psw[1] = swing_y(c, m, req, st);
+  psw[1] = swing_y(c, m, req, g, st);
   psw[2] = g->swing_z - bz;
   rtc_slope_shear_rest(c, g->slope_tan, pst);
   rtc_slope_shear_rest(c, g->slope_tan, psw);

@@ -68,6 +68,9 @@ typedef struct {
   double kp_att[3], kd_att[3];  /* eq. (29) roll, pitch, yaw: N m / rad, N m s / rad */
   double k_sole_level;          /* walking stance sole pitch set in the world (1) or against
                                  * the torso (0) */
+  double k_lat_gait;            /* swing sole y: the gait's foothold with LIP feedback on the
+                                 * CoM's lateral state against the gait's (1, scaled by
+                                 * gait_trust), or the LIP step-width rule alone (0) */
   double k_swing_ground;        /* swing sole height above the measured ground (1) or below
                                  * the torso's target height (0) */
   double stand_height;          /* torso origin above the soles when standing, m */
@@ -87,7 +90,7 @@ typedef struct {
   double k_lat_y;               /* foot offset per metre of (y - y_target) */
   double lat_y_max;             /* that offset's bound, m (a push moves y by decimetres) */
   double k_fp_v;                /* sagittal foot placement gain on (v - v_cmd - v_int) / omega */
-  double k_v_gait;              /* gait lookup: v_lookup = v_t + k (v_t - v_meas) */
+  double k_v_gait;              /* gait lookup: v_lookup = v_t + k gait_trust (v_t - v_meas) */
   double k_v_int;               /* integral speed correction, 1/s */
   double v_accel_max;           /* Tasks: speed command slew limit, m/s^2 */
   double v_filter_tc;           /* measured-velocity filter time constant, s */
@@ -138,6 +141,8 @@ typedef struct {
 /* Gait sample at one phase, LEFT-stance convention, relative to the stance sole. */
 typedef struct {
   double body_x, body_z, body_pitch, swing_x, swing_z, swing_pitch, com_x, com_z;
+  double swing_y, com_y; /* lateral, y left of the stance sole, m */
+  double com_vy;         /* m/s */
   double body_vx, body_vz, swing_vx, swing_vz; /* m/s */
   double step_time;
   double tau[RTC_NJ]; /* the gait's joint torque (the optimiser's), LEFT stance, N m */

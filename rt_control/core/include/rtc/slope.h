@@ -14,8 +14,10 @@
  * little: walking 0.2 m/s up 5 deg the estimate crept down 0.02 deg/s with a 6 mm band
  * (4.65 deg after 17 s), 0.01 deg/s with 3 mm. */
 #define RTC_SLOPE_COP_BAND 0.003
-/* Walking: the stance foot counts between these step phases (mid stance) */
-#define RTC_SLOPE_PHASE_MIN 0.2
+/* Walking: the stance foot counts between these step phases (mid stance). From 0.3: the
+ * gaits land heel first at their sole pitch, and the foot still rolled flat until then
+ * (from 0.2, 4.69 deg measured under 5 deg at 0.4 m/s after 15 s; from 0.3, 4.98). */
+#define RTC_SLOPE_PHASE_MIN 0.3
 #define RTC_SLOPE_PHASE_MAX 0.7
 
 typedef struct {
