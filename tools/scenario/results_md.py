@@ -407,7 +407,9 @@ def ovs_rows(ovs):
               f"{f3(e.get('steps'))} plateau steps (mean RMS difference lag 1 {f3(e.get('lag1_rms'), ' J')}, "
               f"lag 2 {f3(e.get('lag2_rms'), ' J')}); from the step work: {f3(g(s, 'energy_period_steps'))}; "
               f"energy change per step in the window {f3(o.get('sim_energy_step_change_j'), ' J')}, "
-              f"optimiser {f3(g(o, 'optimiser', 'energy_step_change_j'), ' J')}",
+              f"optimiser {f3(g(o, 'optimiser', 'energy_step_change_j'), ' J')}; the window's "
+              f"simulated step times {f3(o.get('sim_step_times_s'), ' s')} (the library's steps "
+              f"are mirror images, so a period of two is the simulation's own alternation)",
               period_verdict(per, g(s, "energy_period_steps"))))
     return r
 
