@@ -71,6 +71,8 @@ fake = {"fallen": {"case1": {"fell": True, "compared": False}, "slope": {"fell":
 # --push-times K: K push times over one 0.6 s stride from 10 s; the table says which.
 expect(library_closed_loop.push_times(1) == [10.0] and library_closed_loop.push_times(4) == [10.0, 10.15, 10.3, 10.45],
        f"push times {library_closed_loop.push_times(4)}")
+# push_sweep.py --push-times K --t T spreads them from its own push time.
+expect(library_closed_loop.push_times(2, 9.0) == [9.0, 9.3], f"push times from 9 s {library_closed_loop.push_times(2, 9.0)}")
 fake["fallen"]["push_x"]["push_times_s"] = library_closed_loop.push_times(4)
 expect("at half or more of 4 push times" in library_closed_loop.table(fake)[0], "the table names the push times")
 row = library_closed_loop.table(fake)[-1]

@@ -105,10 +105,10 @@ def slope(cmd):
     return {"fell": "FELL" in walk or not walk, "vx_mean_mps": num(r"vx_mean=([-+0-9.]+)", walk)}
 
 
-def push_times(k):
-    """k push times (scenario s): 10 s alone, or k spread over one stride at 0.5 m/s (two
-    steps, 0.6 s), so that the push lands at every phase of both steps."""
-    return [PUSH_T0] if k == 1 else [round(PUSH_T0 + i * STRIDE_S / k, 4) for i in range(k)]
+def push_times(k, t0=PUSH_T0):
+    """k push times (scenario s): t0 alone, or k spread over one stride at 0.5 m/s (two
+    steps, 0.6 s) from t0, so that the push lands at every phase of both steps."""
+    return [t0] if k == 1 else [round(t0 + i * STRIDE_S / k, 4) for i in range(k)]
 
 
 def survived_share(cmd, axis, impulse, times):

@@ -3,10 +3,13 @@
 scenario run through the runner (lockstep, no video).
 
 usage: tools/scenario/push_sweep.py BASE.json --axis x|y --out DIR [--t 10] [--dur 0.1]
-       [--max-n 400] [--iters 6] [--build DIR]
+       [--max-n 400] [--iters 6] [--push-times K] [--build DIR]
 Writes DIR/push_<axis>.json: trials and the largest survived impulse (N*s). The base
 scenario must not fall without a push (checked first); after the bisection, pushes of 25, 50
 and 75 % of the limit are run too (bisection assumes survival is monotonic in the force).
+--push-times K > 1 pushes at K times spread over one 0.5 m/s stride from --t, and a force
+counts as survived at half of them or more: at one time survival is all or nothing with the
+phase of the gait the push lands in.
 """
 import argparse
 import json
@@ -17,15 +20,27 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import atomic_file  # noqa: E402
+import library_closed_loop  # noqa: E402
 import scenario as scen  # noqa: E402
 
 
 def trial(base, axis, force, a, tag):
+    """Survived at half or more of the push times (all of them for the unpushed run)."""
+    times = library_closed_loop.push_times(a.push_times, a.t)
+    if not force or len(times) == 1:
+        return trial_at(base, axis, force, a, tag, a.t)
+    ok = sum(trial_at(base, axis, force, a, f"{tag}_t{i}", t) for i, t in enumerate(times))
+    print(f"push_sweep: {axis} {force * a.dur:6.2f} N*s survived at {ok} of {len(times)} push times",
+          flush=True)
+    return 2 * ok >= len(times)
+
+
+def trial_at(base, axis, force, a, tag, t):
     s = json.loads(json.dumps(base))
     f = [0.0, 0.0, 0.0]
     f[0 if axis == "x" else 1] = force
     if force:
-        s["pushes"] = [{"t_s": a.t, "force_n": f, "duration_s": a.dur}]
+        s["pushes"] = [{"t_s": t, "force_n": f, "duration_s": a.dur}]
     s["name"] = f"{base.get('name', 'push')}_{axis}{force:g}"
     s["pass"] = {"no_fall": True}
     d = os.path.join(a.out, f"{axis}_{tag}")
@@ -40,7 +55,7 @@ def trial(base, axis, force, a, tag):
         raise SystemExit(f"push_sweep: run broke: {r.stderr.strip().splitlines()[-1]}")
     with open(os.path.join(d, "summary.json")) as fh:
         summ = json.load(fh)
-    print(f"push_sweep: {axis} {force:7.1f} N x {a.dur} s = {force * a.dur:6.2f} N*s: "
+    print(f"push_sweep: {axis} {force:7.1f} N x {a.dur} s = {force * a.dur:6.2f} N*s at {t:g} s: "
           f"{'FELL' if summ['fell'] else 'survived'}", flush=True)
     return not summ["fell"]
 
@@ -72,8 +87,11 @@ def main():
     ap.add_argument("--dur", type=float, default=0.1)
     ap.add_argument("--max-n", type=float, default=400.0)
     ap.add_argument("--iters", type=int, default=6)
+    ap.add_argument("--push-times", type=int, default=1)
     ap.add_argument("--build", default=os.path.join(os.getcwd(), "build"))
     a = ap.parse_args()
+    if a.push_times < 1:
+        ap.error("--push-times must be >= 1")
     try:
         scen.load(a.base)
     except scen.ScenarioError as e:
@@ -87,6 +105,7 @@ def main():
     trials, check = ([{"force_n": f, "impulse_ns": f * a.dur, "survived": ok} for f, ok in x]
                      for x in (tr, ck))
     res = {"base": os.path.abspath(a.base), "axis": a.axis, "t_s": a.t, "duration_s": a.dur,
+           "push_times_s": library_closed_loop.push_times(a.push_times, a.t),
            "trials": trials, "monotonic_check": check,
            "monotonic": all(c["survived"] for c in check), "largest_survived_force_n": lo,
            "largest_survived_impulse_ns": lo * a.dur,

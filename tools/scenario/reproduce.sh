@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Re-runs every scenario reported in docs/results.md and regenerates it.
 #   nice -n 10 tools/scenario/reproduce.sh [BUILD_DIR]
-# About 60-80 min on the shared 2 cores (the push sweeps are 26 runs, the optimiser's solves
+# About 80-100 min on the shared 2 cores (the push sweeps are ~150 runs, the optimiser's solves
 # 1-5 min); the two paper cases render video. The real-time runs put sim_bridge, rt_control
 # and the logger under SCHED_FIFO (the runner does it; nice does not apply to them) and take
 # their duration in wall time.
 set -uo pipefail
 if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then
-  echo "usage: tools/scenario/reproduce.sh [BUILD_DIR]   (re-runs docs/results.md's scenarios and solves, ~60-80 min)"
+  echo "usage: tools/scenario/reproduce.sh [BUILD_DIR]   (re-runs docs/results.md's scenarios and solves, ~80-100 min)"
   exit 0
 fi
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -35,10 +35,13 @@ run scenarios/level_walk.json --out out/rt/level_walk_fifo_stale50 --realtime
 for n in walk05_fifo_stale50 walk05_fifo_stale5 walk05_other_stale50 level_walk_fifo_stale50; do
   rt+=(--rt "$n=out/rt/$n")
 done
-# Largest push survived while walking at 0.5 m/s (the issue's "beyond the paper").
+# Largest push survived while walking at 0.5 m/s (the issue's "beyond the paper"), at 8
+# push times over a stride from 10 s (survived at half or more; at one time survival is all
+# or nothing with the phase the push lands in).
 for ax in x y; do
   /usr/bin/python3 tools/scenario/push_sweep.py scenarios/variants/walk05_base.json --axis $ax \
-    --out out/push05 --t 10 --iters 6 --max-n $([ $ax = x ] && echo 200 || echo 150) --build "$build"
+    --out out/push05 --t 10 --iters 6 --push-times 8 --max-n $([ $ax = x ] && echo 200 || echo 150) \
+    --build "$build"
 done
 # Sec. 5.1: the 1 m/s gait and the three Fig. 6 ablations, solved cold (the Fig. 6 rows;
 # the Figs. 3-5 rows read the stored library, offline_opt/results/library).

@@ -608,7 +608,10 @@ def main():
                 continue
             with open(pth) as fh:
                 r = json.load(fh)
-            L.append(f"| {r['axis']} | `{os.path.relpath(r['base'], os.getcwd())}` | {r['t_s']} | {r['duration_s']} | "
+            times = r.get("push_times_s") or [r["t_s"]]
+            at = (f"{times[0]:g}" if len(times) == 1 else
+                  f"{len(times)} times over {times[0]:g}-{times[-1]:g} (survived at half or more)")
+            L.append(f"| {r['axis']} | `{os.path.relpath(r['base'], os.getcwd())}` | {at} | {r['duration_s']} | "
                      f"{r['largest_survived_impulse_ns']:.2f} | [{r['bracket_impulse_ns'][0]:.2f}, "
                      f"{r['bracket_impulse_ns'][1]:.2f}] | {r.get('monotonic', 'not checked')} |")
     if a.closed_loop:
