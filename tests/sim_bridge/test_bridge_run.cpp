@@ -229,27 +229,32 @@ TEST(SimBridgeRun, RealtimeFallsBackToDampingWithoutCommands) {
 // The counts below measure the bridge only when the run was on time, by its own count
 // (late_wakeups at most 1 % of the periods; the bridge's own work per period is printed:
 // about 0.06 ms on a quiet machine, docs/benchmarks.md "sim_bridge", and its instruction
-// count is benchmarked there). A late run is tried again, up to 3 times, then the timing checks are skipped loudly with the counts; what does not depend
-// on timing (the garbage counted, each timeout running the safe command) is checked in
-// every run.
+// count is benchmarked there). A late run is tried again, up to 3 times, then the timing
+// checks are skipped loudly with the counts; what does not depend on timing (the garbage
+// counted, each timeout running the safe command) is checked in every run.
 struct Rt20Run {
   std::string js;
   std::map<long long, cosmos_robot_state_t> st;
 };
 
+// The calling thread under SCHED_FIFO 21 (threads it starts inherit it) or back to
+// SCHED_OTHER; sched_setscheduler's result.
+static int set_fifo(bool on) {
+  sched_param sp{};
+  sp.sched_priority = on ? 21 : 0;
+  return sched_setscheduler(0, on ? SCHED_FIFO : SCHED_OTHER, &sp);
+}
+
 static Rt20Run run_rt20(const std::string& url, const std::string& pre, const std::string& sum,
                         long long from, long long to) {
   Rt20Run r;
-  sched_param fifo{};
-  fifo.sched_priority = 21;
-  sched_setscheduler(0, SCHED_FIFO, &fifo);
+  set_fifo(true);
   Commander cmd(url, pre, [from, to](long long seq, const std::vector<uint8_t>& good) {
     std::vector<std::vector<uint8_t>> out;
     if (seq >= from && seq < to) out.push_back(std::vector<uint8_t>(good.size() - 3, 0xA5));
     return out;  // empty: the good answer
   });
-  sched_param other{};
-  sched_setscheduler(0, SCHED_OTHER, &other);  // only the commander's threads keep it
+  set_fifo(false);  // only the commander's threads keep it
   Proc sim({CHRT_EXE, "-f", "20", SIM_BRIDGE_EXE, "--lcm-url", url, "--prefix", pre, "--realtime",
             "--duration", "0.6", "--summary", sum, "--quiet"});
   if (sim.wait(30) != 0) return r;
@@ -262,14 +267,9 @@ TEST(SimBridgeRun, RealtimeHoldsAGoodCommandFor20msThenDamps) {
   const std::string url = url_for(7716), pre = prefix_for("rt20");
   const std::string sum = tmp_path("rt20.json");
   constexpr long long kFrom = 300, kTo = 400;  // the periods with no good command
-  {
-    sched_param fifo{};
-    fifo.sched_priority = 21;
-    if (sched_setscheduler(0, SCHED_FIFO, &fifo) != 0)
-      GTEST_SKIP() << "SCHED_FIFO not permitted (" << std::strerror(errno) << "): needs root";
-    sched_param other{};
-    sched_setscheduler(0, SCHED_OTHER, &other);
-  }
+  if (set_fifo(true) != 0)
+    GTEST_SKIP() << "SCHED_FIFO not permitted (" << std::strerror(errno) << "): needs root";
+  set_fifo(false);
   constexpr int kTries = 3;
   std::string late_counts;
   for (int attempt = 1; attempt <= kTries; ++attempt) {

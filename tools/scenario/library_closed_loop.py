@@ -35,8 +35,7 @@ import push_sweep  # noqa: E402
 
 TOP = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 PUSH_S = 0.1  # rtc_sim_loop's push duration: --push-x N is N newtons for 0.1 s
-PUSH_T0 = 10.0  # s of scenario time (walk05_base.json's push)
-STRIDE_S = 0.6  # two 0.3 s steps of the 0.5 m/s gait
+push_times = push_sweep.push_times
 
 
 def fail(msg):
@@ -103,12 +102,6 @@ def slope(cmd):
                     "--estimator"])
     walk = next((l for l in out.splitlines() if l.startswith("walk")), "")
     return {"fell": "FELL" in walk or not walk, "vx_mean_mps": num(r"vx_mean=([-+0-9.]+)", walk)}
-
-
-def push_times(k, t0=PUSH_T0):
-    """k push times (scenario s): t0 alone, or k spread over one stride at 0.5 m/s (two
-    steps, 0.6 s) from t0, so that the push lands at every phase of both steps."""
-    return [t0] if k == 1 else [round(t0 + i * STRIDE_S / k, 4) for i in range(k)]
 
 
 def survived_share(cmd, axis, impulse, times):

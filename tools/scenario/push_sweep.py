@@ -20,13 +20,21 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import atomic_file  # noqa: E402
-import library_closed_loop  # noqa: E402
 import scenario as scen  # noqa: E402
+
+PUSH_T0 = 10.0  # s of scenario time (walk05_base.json's push)
+STRIDE_S = 0.6  # two 0.3 s steps of the 0.5 m/s gait
+
+
+def push_times(k, t0=PUSH_T0):
+    """k push times (scenario s): t0 alone, or k spread over one stride at 0.5 m/s (two
+    steps, 0.6 s) from t0, so that the push lands at every phase of both steps."""
+    return [t0] if k == 1 else [round(t0 + i * STRIDE_S / k, 4) for i in range(k)]
 
 
 def trial(base, axis, force, a, tag):
     """Survived at half or more of the push times (all of them for the unpushed run)."""
-    times = library_closed_loop.push_times(a.push_times, a.t)
+    times = push_times(a.push_times, a.t)
     if not force or len(times) == 1:
         return trial_at(base, axis, force, a, tag, a.t)
     ok = sum(trial_at(base, axis, force, a, f"{tag}_t{i}", t) for i, t in enumerate(times))
@@ -83,7 +91,7 @@ def main():
     ap.add_argument("base")
     ap.add_argument("--axis", choices=("x", "y"), required=True)
     ap.add_argument("--out", required=True)
-    ap.add_argument("--t", type=float, default=10.0)
+    ap.add_argument("--t", type=float, default=PUSH_T0)
     ap.add_argument("--dur", type=float, default=0.1)
     ap.add_argument("--max-n", type=float, default=400.0)
     ap.add_argument("--iters", type=int, default=6)
@@ -105,7 +113,7 @@ def main():
     trials, check = ([{"force_n": f, "impulse_ns": f * a.dur, "survived": ok} for f, ok in x]
                      for x in (tr, ck))
     res = {"base": os.path.abspath(a.base), "axis": a.axis, "t_s": a.t, "duration_s": a.dur,
-           "push_times_s": library_closed_loop.push_times(a.push_times, a.t),
+           "push_times_s": push_times(a.push_times, a.t),
            "trials": trials, "monotonic_check": check,
            "monotonic": all(c["survived"] for c in check), "largest_survived_force_n": lo,
            "largest_survived_impulse_ns": lo * a.dur,

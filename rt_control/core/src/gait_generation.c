@@ -182,17 +182,34 @@ void rtc_gait_generation_init(rtc_gait_generation *g, const rtc_gaitlib *lib) {
   g->just_switched = 0;
 }
 
-/* The step time of pick's mix, as rtc_gait_sample_pick mixes it (same order and
- * arithmetic), without sampling the rest of the gaits: the clock needs only this. */
-static double pick_step_time(const rtc_gaitlib *lib, const rtc_gait_pick *pick) {
-  double T = lib->gaits[pick->idx[0]].step_time, acc = pick->w[0];
+/* One field of pick's mix, as rtc_gait_sample_pick mixes it (same order and arithmetic),
+ * without sampling the rest of the gaits: the clock needs only the step time, the lateral
+ * foothold only the landing y. */
+static double pick_mix(const rtc_gaitlib *lib, const rtc_gait_pick *pick,
+                       double (*field)(const rtc_gait *)) {
+  double v = field(&lib->gaits[pick->idx[0]]), acc = pick->w[0];
   for (int k = 1; k < pick->n; ++k) {
     acc += pick->w[k];
     if (!(acc > 0)) continue;
     const double w = pick->w[k] / acc;
-    T = T * (1 - w) + lib->gaits[pick->idx[k]].step_time * w;
+    v = v * (1 - w) + field(&lib->gaits[pick->idx[k]]) * w;
   }
-  return T;
+  return v;
+}
+
+static double step_time_of(const rtc_gait *g) { return g->step_time; }
+
+/* sample_one's arithmetic at s = 1 (the last interval, f = 1). */
+static double landing_y_of(const rtc_gait *g) {
+  return hermite_series(g->swing_y, RTC_GAIT_NPHASE - 2, 1.0, 0);
+}
+
+static double pick_step_time(const rtc_gaitlib *lib, const rtc_gait_pick *pick) {
+  return pick_mix(lib, pick, step_time_of);
+}
+
+double rtc_gait_landing_y(const rtc_gaitlib *lib, const rtc_gait_pick *pick) {
+  return pick_mix(lib, pick, landing_y_of);
 }
 
 int rtc_gait_generation_step(rtc_gait_generation *g, const rtc_gaitlib *lib, const rtc_params *p,

@@ -40,12 +40,10 @@ static double swing_y(const rtc_controller *c, const rtc_measurement *m, const r
    * sole, a 1 cm sway), off it the deadbeat correction is the rule's. */
   const double a = c->p.k_lat_gait * c->gait_trust;
   if (a > 0) {
-    rtc_gait_sample g1;
-    rtc_gait_sample_pick(c->lib, &c->gg.pick, 1.0, &g1);
     const double mir = st == RTC_LEFT ? 1.0 : -1.0;
     const double ey = y - mir * g->com_y, ev = v - mir * g->com_vy;
     const double eyT = ey * ch + ev / w * sh, evT = ey * w * sh + ev * ch;
-    const double pg = m->foot[st][1] + mir * g1.swing_y + eyT +
+    const double pg = m->foot[st][1] + mir * rtc_gait_landing_y(c->lib, &c->gg.pick) + eyT +
                       c->p.k_lat_v * evT / w * tanh(w * T) + dy;
     p = a * pg + (1 - a) * p;
   }

@@ -228,6 +228,9 @@ int rtc_gait_select(const rtc_gait *lib, int n, double v, double slope, rtc_gait
  * mixed by pick's weights. */
 void rtc_gait_sample_pick(const rtc_gaitlib *lib, const rtc_gait_pick *pick, double s,
                           rtc_gait_sample *out);
+/* The swing sole's y at the end of the step (s = 1) of pick's mix, LEFT stance: what
+ * rtc_gait_sample_pick(lib, pick, 1, out) gives as out->swing_y. */
+double rtc_gait_landing_y(const rtc_gaitlib *lib, const rtc_gait_pick *pick);
 /* Gait library lookup at speed v (m/s), ground slope (rad) and phase s (0..1): the
  * selection above, then rtc_gait_sample_pick. Returns rtc_gait_select's status. */
 int rtc_gait_lookup(const rtc_gaitlib *lib, double v, double slope, double s,
