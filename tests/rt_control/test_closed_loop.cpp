@@ -107,24 +107,41 @@ TEST(ClosedLoopTest, WalksForwardAtTheTargetSpeed) {
   EXPECT_LT(st[2].vx_mean, 0.25);
 }
 
-// The velocity feedback removes the gait's steady speed error (paper 5.2.1). Estimated
-// velocity, as in the daemon. Measured (2026-12-22), the mean over the last 3 s: 1.005 m/s
-// with the defaults, 1.005 with k_v_int 0 (the lookup term alone removes it within the
-// plateau), 1.039 with k_v_gait 0 or 0.2 (the integral alone has not removed it yet),
-// 1.050 with both 0: this test fails when the lookup term is removed or weakened.
-TEST(ClosedLoopTest, WalksOneMetrePerSecondWithoutSteadySpeedError) {
+// The velocity feedback removes the gait's steady speed error (paper 5.2.1). It has two
+// terms: the lookup correction (k_v_gait, a slower gait when faster than commanded) and
+// the speed integral on the foothold (k_v_int). Each is tested alone, with the other off,
+// so the test fails when either is removed. Estimated velocity, as in the daemon; the mean
+// torso speed over the last 3 s. Measured (2026-12-25): defaults 0.993; the lookup alone
+// (k_v_int 0) 1.005; the integral alone (k_v_gait 0) 1.003 after 12 s at 1 m/s. With the
+// integral's update removed from rtc.c the third reads 1.060; with the lookup correction
+// removed the first two read 1.039 and 1.050.
+double one_metre_per_second_speed(double k_v_gait, double k_v_int, double plateau_s) {
   rtc_params p;
   rtc_params_default(&p);
+  p.k_v_gait = k_v_gait;
+  p.k_v_int = k_v_int;
   std::unique_ptr<rtc_test::Harness> h(make(p));
   h->use_estimator = true;
   std::vector<rtc_test::Stats> st;
-  h->run({{RTC_MODE_STAND, 1.0, 0.0}, {RTC_MODE_WALK, 2.0, 0.0}, {RTC_MODE_WALK, 7.0, 1.0},
+  h->run({{RTC_MODE_STAND, 1.0, 0.0}, {RTC_MODE_WALK, 2.0, 0.0}, {RTC_MODE_WALK, plateau_s, 1.0},
           {RTC_MODE_WALK, 3.0, 1.0}}, &st);
-  ASSERT_EQ(st.size(), 4u);
+  EXPECT_EQ(st.size(), 4u);
+  if (st.size() != 4u) return 0.0;
   EXPECT_FALSE(st[3].fell);
   EXPECT_EQ(st[3].faults, 0u);
   EXPECT_GT(st[3].z_min, 0.50);
-  EXPECT_NEAR(st[3].vx_mean, 1.0, 0.03) << "mean torso speed over the last 3 s";
+  return st[3].vx_mean;
+}
+
+TEST(ClosedLoopTest, WalksOneMetrePerSecondWithoutSteadySpeedError) {
+  rtc_params d;
+  rtc_params_default(&d);
+  EXPECT_NEAR(one_metre_per_second_speed(d.k_v_gait, d.k_v_int, 7.0), 1.0, 0.03)
+      << "defaults: mean torso speed over the last 3 s";
+  EXPECT_NEAR(one_metre_per_second_speed(d.k_v_gait, 0.0, 7.0), 1.0, 0.03)
+      << "the lookup correction alone (no speed integral)";
+  EXPECT_NEAR(one_metre_per_second_speed(0.0, d.k_v_int, 12.0), 1.0, 0.03)
+      << "the speed integral alone (no lookup correction), after 12 s at 1 m/s";
 }
 
 // Case 1's profile in process; the 1 m/s plateau against the looked-up gait (Fig. 13-14).
