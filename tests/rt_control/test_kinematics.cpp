@@ -140,11 +140,12 @@ TEST(LegIkTest, JointRatesMatchFiniteDifferences) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR((q2[i] - q[i]) / h, qd[i], 1e-5);
 }
 
-// A controller with an upright torso (identity attitude in its FK scratch).
-int init_upright(rtc_controller* c, const rtc_params& p) {
+// A controller and a measurement of an upright torso (identity attitude, level).
+int init_upright(rtc_controller* c, const rtc_params& p, rtc_measurement* m) {
   if (rtc_init(c, rtc_robot(), rtc_gaitlib_default(), &p) != 0) return -1;
+  *m = rtc_measurement{};
   const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  for (int i = 0; i < 9; ++i) c->meas.tree.R[0][i] = I[i];
+  for (int i = 0; i < 9; ++i) m->tree.R[0][i] = I[i];
   return 0;
 }
 
@@ -153,13 +154,14 @@ TEST_F(KinematicsVsMujoco, LegTargetsPlaceTheSoleWhereAskedInMujoco) {
   rtc_params p;
   rtc_params_default(&p);
   static rtc_controller c;
-  ASSERT_EQ(init_upright(&c, p), 0);
+  static rtc_measurement me;
+  ASSERT_EQ(init_upright(&c, p, &me), 0);
   const double targets[3][3] = {{0.05, 0.10, -0.50}, {-0.08, 0.02, -0.45}, {0.0, 0.16, -0.53}};
   const char* sole[2] = {"l_sole", "r_sole"};
   for (int leg = 0; leg < 2; ++leg)
     for (const auto& t0 : targets) {
       double t[3] = {t0[0], leg ? -t0[1] : t0[1], t0[2]}, v[3] = {0, 0, 0}, q5[5], qd5[5];
-      rtc_leg_targets(&c, &c.meas, leg, t, v, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
+      rtc_leg_targets(&c, &me, leg, t, v, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
       mj_resetData(m, d);
       for (int k = 0; k < 5; ++k) d->qpos[7 + 5 * leg + k] = q5[k];
       mj_kinematics(m, d);
@@ -175,11 +177,12 @@ TEST(LegTargetsTest, KeepsJointTargetsInsideTheRangeByTheMargin) {
   rtc_params p;
   rtc_params_default(&p);
   static rtc_controller c;
-  ASSERT_EQ(init_upright(&c, p), 0);
+  static rtc_measurement me;
+  ASSERT_EQ(init_upright(&c, p, &me), 0);
   const rtc_robot_params* rp = rtc_robot();
   const double t[3] = {-0.30, c.leg.hip_y[0], -0.32}, v[3] = {0.5, 0, 0.5};
   double q5[5], qd5[5];
-  rtc_leg_targets(&c, &c.meas, 0, t, v, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
+  rtc_leg_targets(&c, &me, 0, t, v, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
   for (int k = 0; k < 5; ++k) {
     EXPECT_GE(q5[k], rp->q_min[k] + p.q_target_margin - 1e-12) << k;
     EXPECT_LE(q5[k], rp->q_max[k] - p.q_target_margin + 1e-12) << k;
@@ -187,8 +190,8 @@ TEST(LegTargetsTest, KeepsJointTargetsInsideTheRangeByTheMargin) {
   EXPECT_DOUBLE_EQ(q5[4], rp->q_min[4] + p.q_target_margin) << "the ankle must be the clamped joint";
   EXPECT_EQ(qd5[4], 0.0);
   p.q_target_margin = -10;  // no clamp: the same target is beyond the ankle's range
-  ASSERT_EQ(init_upright(&c, p), 0);
-  rtc_leg_targets(&c, &c.meas, 0, t, v, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
+  ASSERT_EQ(init_upright(&c, p, &me), 0);
+  rtc_leg_targets(&c, &me, 0, t, v, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
   EXPECT_LT(q5[4], rp->q_min[4]);
 }
 

@@ -53,15 +53,15 @@ void rtc_params_default(rtc_params *p) {
 }
 
 /* CoM x relative to the torso origin at the nominal upright stand pose. */
-static void stand_com_offset(rtc_controller *c) {
-  const rtc_robot_params *rp = c->robot;
+static double stand_com_offset(const rtc_robot_params *rp) {
   double q[RTC_NJ] = {0}, com[3];
   const double zero[3] = {0, 0, 0}, quat[4] = {1, 0, 0, 0};
+  rtc_tree_state ts;
   for (int l = 0; l < 2; ++l)
     for (int k = 0; k < 3; ++k) q[5 * l + 2 + k] = rp->stand_sagittal[k];
-  rtc_tree_fk(rp, zero, quat, q, &c->meas.tree);
-  rtc_tree_com(rp, &c->meas.tree, com);
-  c->com_stand_x = com[0];
+  rtc_tree_fk(rp, zero, quat, q, &ts);
+  rtc_tree_com(rp, &ts, com);
+  return com[0];
 }
 
 int rtc_init(rtc_controller *c, const rtc_robot_params *robot, const rtc_gaitlib *lib,
@@ -72,7 +72,7 @@ int rtc_init(rtc_controller *c, const rtc_robot_params *robot, const rtc_gaitlib
   c->lib = lib;
   c->p = *p;
   rtc_leg_geom_from_robot(robot, &c->leg);
-  stand_com_offset(c);
+  c->com_stand_x = stand_com_offset(robot);
   rtc_reset(c);
   return 0;
 }
@@ -111,13 +111,14 @@ static uint32_t input_faults(const rtc_controller *c, const rtc_request *r, cons
   return f;
 }
 
-static uint32_t state_faults(rtc_controller *c, const rtc_sensors *s) {
+static uint32_t state_faults(const rtc_controller *c, const rtc_measurement *m,
+                             const rtc_sensors *s) {
   const rtc_robot_params *rp = c->robot;
   uint32_t f = 0;
   for (int j = 0; j < RTC_NJ; ++j)
     if (s->q[j] < rp->q_min[j] - c->p.q_limit_margin || s->q[j] > rp->q_max[j] + c->p.q_limit_margin)
       f |= RTC_FAULT_JOINT_LIMIT;
-  if (c->meas.tilt > c->p.tilt_estop) f |= RTC_FAULT_TILT;
+  if (m->tilt > c->p.tilt_estop) f |= RTC_FAULT_TILT;
   return f;
 }
 
@@ -128,7 +129,7 @@ static void set_mode(rtc_controller *c, rtc_mode m) {
 }
 
 /* Tasks input: requested mode, with e-stop and faults latched. */
-static void update_mode(rtc_controller *c, const rtc_request *r) {
+static void update_mode(rtc_controller *c, const rtc_measurement *m, const rtc_request *r) {
   if (r->mode == RTC_MODE_RESET) {
     c->faults = 0;
     rtc_reset(c);
@@ -149,7 +150,7 @@ static void update_mode(rtc_controller *c, const rtc_request *r) {
     rtc_gait_generation_init(&c->gg, c->lib);
     c->shift_t = 0;
     c->stop_requested = 0;
-    c->yaw_ref = c->meas.rpy[2];
+    c->yaw_ref = m->rpy[2];
     c->gait_trust = c->gait_trust_pose = 1;
     c->y_est = 0;
   }
@@ -166,12 +167,13 @@ static void damping(const rtc_controller *c, const rtc_sensors *s, rtc_output *o
   }
 }
 
-static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
+static void walk_tick(rtc_controller *c, const rtc_measurement *m, const rtc_request *r,
+                      rtc_targets *t) {
   if (c->gg.steps == 0 && c->shift_t < c->p.shift_time) {
     /* Weight shift onto the first stance (left) foot before lifting the right one. */
     c->shift_t += c->p.dt;
     double x = c->shift_t / c->p.shift_time;
-    rtc_stand_targets(c, &c->meas, c->p.shift_y * x * x * (3 - 2 * x), t);
+    rtc_stand_targets(c, m, c->p.shift_y * x * x * (3 - 2 * x), t);
     c->start_pending = 1; /* the first step starts after the shift */
     return;
   }
@@ -190,30 +192,30 @@ static void walk_tick(rtc_controller *c, const rtc_request *r, rtc_targets *t) {
   const int swing = 1 - c->gg.stance;
   c->since_switch += c->p.dt;
   if (rtc_gait_generation_step(&c->gg, c->lib, &c->p, v_lookup, c->slope.est,
-                               c->meas.contact[swing])) {
+                               m->contact[swing])) {
     c->since_switch = 0;
     c->start_pending = 1;
     if (c->stop_requested) {
       set_mode(c, RTC_MODE_STAND);
-      rtc_stand_targets(c, &c->meas, 0, t);
+      rtc_stand_targets(c, m, 0, t);
       return;
     }
   }
-  rtc_walk_update(c, &c->meas, r, c->start_pending);
+  rtc_walk_update(c, m, r, c->start_pending);
   c->start_pending = 0;
-  rtc_walk_targets(c, &c->meas, r, t);
+  rtc_walk_targets(c, m, r, t);
   if (t->clamped) c->targets_clamped++;
   if (t->slope_rejected) c->gait_slope_rejected++;
 }
 
-static void fill_status(const rtc_controller *c, rtc_output *o) {
+static void fill_status(const rtc_controller *c, const rtc_measurement *m, rtc_output *o) {
   o->mode = c->mode;
   o->faults = c->faults;
   o->stance = c->gg.stance;
   o->phase = c->gg.phase;
   o->step_time = c->gg.step_time;
-  o->contact[0] = c->meas.contact[0];
-  o->contact[1] = c->meas.contact[1];
+  o->contact[0] = m->contact[0];
+  o->contact[1] = m->contact[1];
 }
 
 void rtc_step(rtc_controller *c, const rtc_request *r, const rtc_sensors *s, int64_t now_us,
@@ -221,22 +223,25 @@ void rtc_step(rtc_controller *c, const rtc_request *r, const rtc_sensors *s, int
   c->ticks++;
   c->mode_time += c->p.dt;
   c->faults |= input_faults(c, r, s, now_us);
+  /* The measurement is kept in c: a tick whose sensors are unusable reports the last
+   * measured contacts. */
+  const rtc_measurement *m = &c->meas;
   if (!(c->faults & (RTC_FAULT_NONFINITE | RTC_FAULT_STALE_SENSOR)) || r->mode == RTC_MODE_RESET) {
-    rtc_measure(c, s);
+    rtc_measure(c, s, &c->meas);
     c->y_est += c->v_filt[1] * c->p.dt;
-    if (c->mode != RTC_MODE_IDLE || r->mode != RTC_MODE_IDLE) c->faults |= state_faults(c, s);
+    if (c->mode != RTC_MODE_IDLE || r->mode != RTC_MODE_IDLE) c->faults |= state_faults(c, m, s);
   }
-  update_mode(c, r);
-  fill_status(c, o);
+  update_mode(c, m, r);
+  fill_status(c, m, o);
   if (c->mode != RTC_MODE_STAND && c->mode != RTC_MODE_WALK) {
     damping(c, s, o);
     return;
   }
   rtc_targets t;
-  if (c->mode == RTC_MODE_STAND) rtc_stand_targets(c, &c->meas, 0, &t);
-  else walk_tick(c, r, &t);
-  const int sat = rtc_torques(c, &c->meas, s, &t, o);
+  if (c->mode == RTC_MODE_STAND) rtc_stand_targets(c, m, 0, &t);
+  else walk_tick(c, m, r, &t);
+  const int sat = rtc_torques(c, m, s, &t, o);
   c->torque_sat_count = sat ? c->torque_sat_count + 1 : 0;
   if (c->torque_sat_count >= c->p.torque_sat_ticks) c->faults |= RTC_FAULT_TORQUE_LIMIT;
-  fill_status(c, o);
+  fill_status(c, m, o);
 }

@@ -4,10 +4,10 @@
 #include "rtc/rtc.h"
 
 /* Sole pitch along the heading x (rad, + = toe up) of a foot, from the heading-frame FK
- * in c->meas.tree (measured roll and pitch, measured joints). */
+ * in m->tree (measured roll and pitch, measured joints). */
 double rtc_sole_pitch(const rtc_controller *c, const rtc_measurement *m, int leg);
 /* Updates c->slope from the feet that are loaded and flat (CoP near the sole centre);
- * call after the kinematics and c->meas.fz of a tick. */
+ * call once m's kinematics and fz hold this tick's. */
 void rtc_slope_update(rtc_controller *c, const rtc_measurement *m, const rtc_sensors *s);
 /* Shears a foot target (heading frame, relative to the torso origin, m) onto the slope:
  * a foot x ahead of the torso sits x * tan(slope) higher, so the level gait's heights

@@ -151,9 +151,9 @@ typedef struct {
 } rtc_gait_sample;
 
 
-/* One tick's measurements: rtc_measure's output, which the blocks after it read in the
- * same tick. Rewritten by every measured tick; the blocks never write it (rtc_init
- * uses its tree as scratch). */
+/* One tick's measurements: rtc_measure's output, which the blocks after it take as a
+ * const argument in the same tick. Rewritten by every measured tick; the blocks never
+ * write it. */
 typedef struct {
   rtc_tree_state tree;    /* FK in the heading frame, measured attitude and joints */
   double rpy[3], rpy_rate[3]; /* torso roll, pitch, yaw (ZYX) and their rates */
@@ -202,7 +202,7 @@ typedef struct {
                                   family was unusable (level gaits sheared instead) */
 
   /* Per tick. */
-  rtc_measurement meas;   /* this tick's rtc_measure output */
+  rtc_measurement meas;   /* this tick's rtc_measure output (the last measured tick's) */
 } rtc_controller;
 
 /* robot and lib are kept as pointers and must outlive c (rtc_robot() and
