@@ -55,7 +55,8 @@ static void add_speed_pair(const rtc_gait *lib, const int *idx, int m, double v,
   }
 }
 
-int rtc_gait_select(const rtc_gait *lib, int n, double v, double slope, rtc_gait_pick *pick) {
+rtc_gait_slope_status rtc_gait_select(const rtc_gait *lib, int n, double v, double slope,
+                                      rtc_gait_pick *pick) {
   int lv[RTC_GAIT_MAX], sl[RTC_GAIT_MAX];
   pick->n = 0;
   pick->slope_tan = 0;
@@ -71,7 +72,8 @@ int rtc_gait_select(const rtc_gait *lib, int n, double v, double slope, rtc_gait
     return RTC_GAIT_SLOPE_NONE;
   }
   const double s5 = uphill_slope(lib, n);
-  int status = RTC_GAIT_SLOPE_NONE, m_sl = 0;
+  rtc_gait_slope_status status = RTC_GAIT_SLOPE_NONE;
+  int m_sl = 0;
   if (s5 > 0) {
     m_sl = s5 <= RTC_SLOPE_MAX ? family(lib, n, s5, sl) : -1;
     status = m_sl >= 1 ? RTC_GAIT_SLOPE_OK : RTC_GAIT_SLOPE_REJECTED;
@@ -163,10 +165,10 @@ void rtc_gait_sample_pick(const rtc_gaitlib *lib, const rtc_gait_pick *pick, dou
   out->slope_tan = pick->slope_tan;
 }
 
-int rtc_gait_lookup(const rtc_gaitlib *lib, double v, double slope, double s,
-                    rtc_gait_sample *out) {
+rtc_gait_slope_status rtc_gait_lookup(const rtc_gaitlib *lib, double v, double slope, double s,
+                                      rtc_gait_sample *out) {
   rtc_gait_pick pick;
-  const int status = rtc_gait_select(lib->gaits, lib->count, v, slope, &pick);
+  const rtc_gait_slope_status status = rtc_gait_select(lib->gaits, lib->count, v, slope, &pick);
   rtc_gait_sample_pick(lib, &pick, s, out);
   return status;
 }

@@ -112,11 +112,12 @@ void rtc_params_default(rtc_params *p);
 #define RTC_GAIT_PICK_MAX 4 /* two speed neighbours in each of two slope families */
 /* Above the slope family's fastest gait its weight fades to 0 over this speed, m/s. */
 #define RTC_GAIT_SLOPE_FADE_V 0.1
-enum {
+/* What the selection could use of the uphill family. */
+typedef enum {
   RTC_GAIT_SLOPE_NONE = 0,     /* no uphill family in the library: level family only */
   RTC_GAIT_SLOPE_OK = 1,       /* uphill family usable */
   RTC_GAIT_SLOPE_REJECTED = -1 /* uphill family present but unusable: level only */
-};
+} rtc_gait_slope_status;
 typedef struct {
   int n;                       /* gaits used, 1..RTC_GAIT_PICK_MAX */
   int idx[RTC_GAIT_PICK_MAX];  /* library indices */
@@ -133,7 +134,7 @@ typedef struct {
   double v_lookup;     /* speed the gait was looked up at, m/s */
   double slope;        /* ground slope the gait was looked up at, rad (+ = uphill) */
   rtc_gait_pick pick;  /* the gaits selected for (v_lookup, slope): one selection per tick */
-  int pick_status;     /* its RTC_GAIT_SLOPE_* */
+  rtc_gait_slope_status pick_status; /* what pick could use of the uphill family */
   int steps;           /* steps taken since walking started */
   int just_switched;   /* 1 on the tick the stance leg changed */
 } rtc_gait_generation;
@@ -222,8 +223,8 @@ void rtc_step(rtc_controller *c, const rtc_request *req, const rtc_sensors *s, i
  * slope s5 in lib), each linear between its two speed neighbours (clamped at its ends),
  * mixed with the uphill family's weight clamp(slope / s5, 0, 1), faded out above its
  * fastest speed. An uphill family with speeds out of order, a bad step time or a slope
- * beyond RTC_SLOPE_MAX is not used (RTC_GAIT_SLOPE_REJECTED). Returns RTC_GAIT_SLOPE_*. */
-int rtc_gait_select(const rtc_gait *lib, int n, double v, double slope, rtc_gait_pick *pick);
+ * beyond RTC_SLOPE_MAX is not used (RTC_GAIT_SLOPE_REJECTED). */
+rtc_gait_slope_status rtc_gait_select(const rtc_gait *lib, int n, double v, double slope, rtc_gait_pick *pick);
 /* The gaits of pick (indices into lib) at phase s (0..1), linear between phase samples,
  * mixed by pick's weights. */
 void rtc_gait_sample_pick(const rtc_gaitlib *lib, const rtc_gait_pick *pick, double s,
@@ -233,8 +234,8 @@ void rtc_gait_sample_pick(const rtc_gaitlib *lib, const rtc_gait_pick *pick, dou
 double rtc_gait_landing_y(const rtc_gaitlib *lib, const rtc_gait_pick *pick);
 /* Gait library lookup at speed v (m/s), ground slope (rad) and phase s (0..1): the
  * selection above, then rtc_gait_sample_pick. Returns rtc_gait_select's status. */
-int rtc_gait_lookup(const rtc_gaitlib *lib, double v, double slope, double s,
-                    rtc_gait_sample *out);
+rtc_gait_slope_status rtc_gait_lookup(const rtc_gaitlib *lib, double v, double slope, double s,
+                                      rtc_gait_sample *out);
 void rtc_gait_generation_init(rtc_gait_generation *g, const rtc_gaitlib *lib);
 /* Selects the gaits for (v_lookup, slope) into g->pick, advances the phase; switches
  * stance at touchdown of the swing foot (after min_phase) or when the phase reaches 1.
