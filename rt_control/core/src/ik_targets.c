@@ -50,7 +50,7 @@ void rtc_pitch_matrix(double pitch, double R[9]) {
 void rtc_leg_targets(const rtc_controller *c, const rtc_measurement *m, int leg,
                      const double p[3], const double v[3],
                      rtc_leg_frame frame, double q[5], double qd[5]) {
-  double R[9], fp = rtc_slope_foot_pitch(c); /* soles parallel to the ground */
+  double R[9], fp = rtc_slope_foot_pitch(m); /* soles parallel to the ground */
   if (frame == RTC_LEG_WORLD_PLACED) {
     for (int i = 0; i < 9; ++i) R[i] = m->tree.R[0][i];
     fp -= m->rpy[1]; /* sole pitch set in the world, not the torso */
@@ -80,7 +80,7 @@ void rtc_stand_targets(const rtc_controller *c, const rtc_measurement *m, double
     /* CoM over the sole centres (offset measured at the upright stand pose). */
     double p[3] = {c->com_stand_x - c->p.stand_com_x, c->leg.hip_y[l] - shift,
                    -c->p.stand_height};
-    rtc_slope_shear(c, p);
+    rtc_slope_shear(m, p);
     double q5[5], qd5[5];
     rtc_leg_targets(c, m, l, p, zero, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
     copy_leg(l, q5, qd5, t);

@@ -44,6 +44,7 @@ static void velocity(rtc_controller *c, const rtc_sensors *s, rtc_measurement *m
   for (int i = 0; i < 3; ++i) {
     m->v_now[i] = vh[i];
     c->v_filt[i] += a * (vh[i] - c->v_filt[i]);
+    m->v_filt[i] = c->v_filt[i];
   }
 }
 
@@ -61,4 +62,6 @@ void rtc_measure(rtc_controller *c, const rtc_sensors *s, rtc_measurement *m) {
     m->contact[l] = m->fz[l] > c->p.fz_touchdown;
   }
   rtc_slope_update(c, m, s);
+  m->slope = c->slope.est;
+  m->slope_tan = c->slope.tan;
 }

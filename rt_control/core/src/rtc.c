@@ -181,17 +181,17 @@ static void walk_tick(rtc_controller *c, const rtc_measurement *m, const rtc_req
   const double dv = c->p.v_accel_max * c->p.dt;
   const double e = r->v_target - c->v_cmd;
   c->v_cmd += e > dv ? dv : (e < -dv ? -dv : e);
-  c->v_int += c->p.k_v_int * (c->v_cmd - c->v_filt[0]) * c->p.dt;
+  c->v_int += c->p.k_v_int * (c->v_cmd - m->v_filt[0]) * c->p.dt;
   c->v_int = c->v_int > 0.3 ? 0.3 : (c->v_int < -0.3 ? -0.3 : c->v_int);
   /* A slower gait when faster than commanded removes the few per cent the simulated robot
    * walks faster than its gait, within a step. Scaled by gait_trust, so that after a push
    * (the speed far from the gait's) the lookup stays at the command: unscaled, k_v_gait 1
    * looked up a slow gait after a forward push, and the recovery steps were too short
    * (9.4 N s survived against 18.8). */
-  const double v_lookup = c->v_cmd + c->gait_trust * c->p.k_v_gait * (c->v_cmd - c->v_filt[0]);
+  const double v_lookup = c->v_cmd + c->gait_trust * c->p.k_v_gait * (c->v_cmd - m->v_filt[0]);
   const int swing = 1 - c->gg.stance;
   c->since_switch += c->p.dt;
-  if (rtc_gait_generation_step(&c->gg, c->lib, &c->p, v_lookup, c->slope.est,
+  if (rtc_gait_generation_step(&c->gg, c->lib, &c->p, v_lookup, m->slope,
                                m->contact[swing])) {
     c->since_switch = 0;
     c->start_pending = 1;
@@ -228,7 +228,7 @@ void rtc_step(rtc_controller *c, const rtc_request *r, const rtc_sensors *s, int
   const rtc_measurement *m = &c->meas;
   if (!(c->faults & (RTC_FAULT_NONFINITE | RTC_FAULT_STALE_SENSOR)) || r->mode == RTC_MODE_RESET) {
     rtc_measure(c, s, &c->meas);
-    c->y_est += c->v_filt[1] * c->p.dt;
+    c->y_est += m->v_filt[1] * c->p.dt;
     if (c->mode != RTC_MODE_IDLE || r->mode != RTC_MODE_IDLE) c->faults |= state_faults(c, m, s);
   }
   update_mode(c, m, r);

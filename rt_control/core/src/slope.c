@@ -72,10 +72,10 @@ void rtc_slope_update(rtc_controller *c, const rtc_measurement *m, const rtc_sen
   c->slope.tan = tan(c->slope.est);
 }
 
-void rtc_slope_shear(const rtc_controller *c, double p[3]) { rtc_slope_shear_rest(c, 0, p); }
+void rtc_slope_shear(const rtc_measurement *m, double p[3]) { rtc_slope_shear_rest(m, 0, p); }
 
-void rtc_slope_shear_rest(const rtc_controller *c, double gait_tan, double p[3]) {
-  p[2] += p[0] * (c->slope.tan - gait_tan);
+void rtc_slope_shear_rest(const rtc_measurement *m, double gait_tan, double p[3]) {
+  p[2] += p[0] * (m->slope_tan - gait_tan);
 }
 
-double rtc_slope_foot_pitch(const rtc_controller *c) { return -c->slope.est; }
+double rtc_slope_foot_pitch(const rtc_measurement *m) { return -m->slope; }

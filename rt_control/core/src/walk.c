@@ -78,9 +78,9 @@ static double body_height(const rtc_controller *c, const rtc_gait_sample *g, dou
  * trust_drop_time (a step in the pitch target is itself a push) and comes back over
  * trust_recover_time. Sagittal: |v - v_cmd|; lateral: the speed
  * beyond the gait's own sway (about +-0.3 m/s at 0.5 m/s). */
-static void update_trust(rtc_controller *c) {
-  const double ex = fabs(c->v_filt[0] - c->v_cmd);
-  const double ey = fabs(c->v_filt[1]) - RTC_LATERAL_SWAY;
+static void update_trust(rtc_controller *c, const rtc_measurement *m) {
+  const double ex = fabs(m->v_filt[0] - c->v_cmd);
+  const double ey = fabs(m->v_filt[1]) - RTC_LATERAL_SWAY;
   const double e = ex > ey ? ex : ey;
   const double band = c->p.trust_v1 - c->p.trust_v0;
   const double target = band > 0 ? 1 - smooth01((e - c->p.trust_v0) / band) : (e < c->p.trust_v0);
@@ -98,7 +98,7 @@ static void nominal(const rtc_controller *c, const rtc_measurement *m, const rtc
   const double omega = sqrt(c->robot->gravity / g->body_z);
   /* Velocity feedback at joint level (Sec. 5.2.1): Raibert-style foot placement on the
    * speed error, with an integral term that removes the gait's steady speed error. */
-  const double dx = c->p.k_fp_v * (c->v_filt[0] - c->v_cmd - c->v_int) / omega;
+  const double dx = c->p.k_fp_v * (m->v_filt[0] - c->v_cmd - c->v_int) / omega;
   pst[0] = -g->body_x;
   pst[1] = m->foot[st][1];
   pst[2] = -bz;
@@ -107,8 +107,8 @@ static void nominal(const rtc_controller *c, const rtc_measurement *m, const rtc
   psw[0] = m->com[0] + g->swing_x - g->com_x + dx;
   psw[1] = swing_y(c, m, req, g, st);
   psw[2] = g->swing_z - bz;
-  rtc_slope_shear_rest(c, g->slope_tan, pst);
-  rtc_slope_shear_rest(c, g->slope_tan, psw);
+  rtc_slope_shear_rest(m, g->slope_tan, pst);
+  rtc_slope_shear_rest(m, g->slope_tan, psw);
   /* The gait's swing-sole height is above its ground: k_swing_ground 1 sets it above the
    * ground the stance sole stands on (measured), where 0 sets it below the torso's target
    * height, so that the torso's height error carries into the sole; at 1 m/s the torso
@@ -116,7 +116,7 @@ static void nominal(const rtc_controller *c, const rtc_measurement *m, const rtc
    * short of the gait's (README "The swing sole's height"). */
   const double *fst = m->foot[st];
   const double above = g->swing_z - g->swing_x * g->slope_tan;
-  const double zg = fst[2] + (psw[0] - fst[0]) * c->slope.tan + above;
+  const double zg = fst[2] + (psw[0] - fst[0]) * m->slope_tan + above;
   psw[2] += c->p.k_swing_ground * c->gait_trust * (zg - psw[2]);
 }
 
@@ -161,7 +161,7 @@ static double feed_forward(const rtc_controller *c, const rtc_measurement *m,
 void rtc_walk_update(rtc_controller *c, const rtc_measurement *m, const rtc_request *req,
                      int step_start) {
   if (step_start) start_offsets(c, m, req, c->start_off);
-  update_trust(c);
+  update_trust(c, m);
 }
 
 void rtc_walk_targets(const rtc_controller *c, const rtc_measurement *m, const rtc_request *req,
@@ -183,10 +183,10 @@ void rtc_walk_targets(const rtc_controller *c, const rtc_measurement *m, const r
   double vst[3] = {-g.body_vx, 0, -bvz};
   double vsw[3] = {g.swing_vx - g.body_vx, 0, g.swing_vz - bvz};
   const double pitch = c->gait_trust_pose * g.body_pitch, sole = c->gait_trust * g.swing_pitch;
-  rtc_slope_shear_rest(c, g.slope_tan, vst); /* linear: the rates shear with the positions */
-  rtc_slope_shear_rest(c, g.slope_tan, vsw);
+  rtc_slope_shear_rest(m, g.slope_tan, vst); /* linear: the rates shear with the positions */
+  rtc_slope_shear_rest(m, g.slope_tan, vsw);
   double q5[5], qd5[5], Rst[9], Rsw[9];
-  const double fp0 = rtc_slope_foot_pitch(c);
+  const double fp0 = rtc_slope_foot_pitch(m);
   /* Stance: the torso assumed at the gait's pitch, so the stance leg's PD holds it there;
    * the sole pitch set in the world with the measured pitch (k_sole_level). */
   rtc_pitch_matrix(pitch, Rst);

@@ -160,6 +160,11 @@ typedef struct {
   double rpy[3], rpy_rate[3]; /* torso roll, pitch, yaw (ZYX) and their rates */
   double tilt;            /* angle of the torso z axis from vertical, rad */
   double v_now[3];        /* measured velocity, heading frame, m/s */
+  double v_filt[3];       /* v_now low-passed (v_filter_tc): the filter state c->v_filt
+                             after this tick's update, m/s */
+  double slope;           /* ground slope estimate, rad (+ = uphill ahead): c->slope.est
+                             after this tick's update */
+  double slope_tan;       /* tan(slope) */
   double fz[2];           /* ankle normal load [left, right], N */
   double foot[2][3];      /* sole positions relative to the torso origin, heading frame */
   double com[3];          /* CoM relative to the torso origin, heading frame */
