@@ -87,7 +87,8 @@ void trace_ticks(Harness* h, FILE* f) {
   };
 }
 
-GaitCompare compare_to_gait(const std::vector<TickRecord>& r, double t0, double t1, double v) {
+GaitCompare compare_to_gait(const rtc_gaitlib* lib, const std::vector<TickRecord>& r, double t0,
+                            double t1, double v) {
   GaitCompare out;
   std::vector<std::pair<double, int>> sw;  // (time, new stance) of the walk-mode switches
   for (size_t k = 1; k < r.size(); ++k)
@@ -100,10 +101,10 @@ GaitCompare compare_to_gait(const std::vector<TickRecord>& r, double t0, double 
   out.steps = (int)steps.size();
   // The level gait at v as the controller mixes it.
   rtc_gait_pick pick;
-  rtc_gait_select(rtc_gait_at(0), rtc_gaitlib_count(), v, 0.0, &pick);
+  rtc_gait_select(lib->gaits, lib->count, v, 0.0, &pick);
   auto gait = [&](int k, auto field) {
     double s = 0;
-    for (int i = 0; i < pick.n; ++i) s += pick.w[i] * field(rtc_gait_at(pick.idx[i]), k);
+    for (int i = 0; i < pick.n; ++i) s += pick.w[i] * field(&lib->gaits[pick.idx[i]], k);
     return s;
   };
   const double T = gait(0, [](const rtc_gait* g, int) { return g->step_time; });

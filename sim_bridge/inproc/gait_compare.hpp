@@ -40,7 +40,9 @@ void record_ticks(Harness* h, std::vector<TickRecord>* rec);
 // the gait's own joint angles (both mirrored for right stance, as the controller plays
 // them). Chains any on_tick already attached.
 void trace_ticks(Harness* h, FILE* f);
-// The comparison over the plateau [t0, t1] (sim time, s) at speed v (level gaits).
-GaitCompare compare_to_gait(const std::vector<TickRecord>& rec, double t0, double t1, double v);
+// The comparison over the plateau [t0, t1] (sim time, s) at speed v against lib's level
+// gaits (the library the controller played: its rtc_controller.lib).
+GaitCompare compare_to_gait(const rtc_gaitlib* lib, const std::vector<TickRecord>& rec, double t0,
+                            double t1, double v);
 
 }  // namespace rtc_test

@@ -184,7 +184,8 @@ int main(int argc, char** argv) {
   const char* names[] = {"stand", case1 ? "case1" : "step", "walk"};
   for (size_t i = 0; i < st.size(); ++i) print(names[i], st[i]);
   if (case1) {  // the 1 m/s plateau: 7..11 s into walking, after the 1 s stand
-    const rtc_test::GaitCompare g = rtc_test::compare_to_gait(rec, 8.0, 12.0, 1.0);
+    const rtc_test::GaitCompare g =
+        rtc_test::compare_to_gait(h.controller()->lib, rec, 8.0, 12.0, 1.0);
     std::printf("plateau vs gait (%s, %d steps): rms sim-gait CoG vx %.4f m/s, CoG z %.4f m "
                 "(mean %+.4f), knee qd %.3f rad/s, knee tau %.2f N m; torso height - body_z rms "
                 "%.4f m; step time gait %.4f, left %.4f right %.4f s, max dev %.4f s; window",

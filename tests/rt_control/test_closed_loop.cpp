@@ -158,7 +158,7 @@ rtc_test::GaitCompare case1_plateau(int use_ff, bool* fell) {
   std::vector<rtc_test::Stats> st;
   h->run({{RTC_MODE_STAND, 1.0, 0.0}, walk}, &st);
   *fell = st[1].fell || st[1].faults != 0u;
-  return rtc_test::compare_to_gait(rec, 8.0, 12.0, 1.0);
+  return rtc_test::compare_to_gait(h->controller()->lib, rec, 8.0, 12.0, 1.0);
 }
 
 // The controller plays the looked-up gait: its torso height and its torques as
