@@ -9,7 +9,9 @@
 #define RTC_NBODY 11       /* torso + 5 links per leg; body 0 is the torso (root) */
 #define RTC_GAIT_NPHASE 51 /* samples per gait, uniform in phase s = 0..1 */
 
-enum { RTC_LEFT = 0, RTC_RIGHT = 1 };
+/* A side: a leg, or which foot is the stance foot; also the index of the [left, right]
+ * pairs. */
+typedef enum { RTC_LEFT = 0, RTC_RIGHT = 1 } rtc_side;
 
 /* One rigid body of the kinematic tree, all in MuJoCo's conventions. */
 typedef struct {

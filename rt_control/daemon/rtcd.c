@@ -320,7 +320,7 @@ void rtcd_tick(rtcd *d, int64_t wake_latency_ns) {
     const int64_t now_us = d->cfg.lockstep ? d->state.utime : t0 / 1000;
     if (d->cfg.profile) rtcd_profile_apply(d->cfg.profile, d->state.sim_time, &d->req);
     /* CAN: until every motor has answered once its q is unknown, so no control. */
-    const int prev_stance = d->out.stance;
+    const rtc_side prev_stance = d->out.stance;
     if (motors_ready) rtc_step(&d->ctl, &d->req, &d->sens, now_us, &d->out);
     else d->out.mode = RTC_MODE_IDLE;
     if (d->out.mode == RTC_MODE_WALK && d->out.stance != prev_stance) d->stance_switches++;

@@ -224,7 +224,7 @@ int rtc_gait_generation_step(rtc_gait_generation *g, const rtc_gaitlib *lib, con
   g->just_switched = 0;
   const int touchdown = swing_contact && g->phase >= p->min_phase_touchdown;
   if (!touchdown && g->phase < 1.0) return 0;
-  g->stance = 1 - g->stance;
+  g->stance = g->stance == RTC_LEFT ? RTC_RIGHT : RTC_LEFT;
   g->phase = 0;
   g->steps++;
   g->just_switched = 1;

@@ -38,7 +38,8 @@ static double flat_feet_pitch(rtc_controller *c, const rtc_measurement *m, const
      * crosses the centre; those samples pulled the estimate 0.6 deg under a 5 deg slope
      * in 15 s, and it follows them, since the stance sole is set to the estimate. */
     if (c->mode == RTC_MODE_WALK && c->gg.steps > 0 &&
-        (l != c->gg.stance || c->gg.phase < RTC_SLOPE_PHASE_MIN || c->gg.phase > RTC_SLOPE_PHASE_MAX))
+        ((rtc_side)l != c->gg.stance || c->gg.phase < RTC_SLOPE_PHASE_MIN ||
+         c->gg.phase > RTC_SLOPE_PHASE_MAX))
       continue;
     const double wl = m->fz[l] * (1 - off) * (1 - off);
     w_sum += wl;

@@ -52,7 +52,7 @@ typedef struct {
   double q_des[RTC_NJ], qd_des[RTC_NJ], kp[RTC_NJ], kd[RTC_NJ];
   rtc_mode mode;   /* actually running */
   uint32_t faults; /* latched RTC_FAULT_* bits */
-  int stance;      /* RTC_LEFT / RTC_RIGHT */
+  rtc_side stance; /* the stance foot */
   double phase;    /* 0..1 in the current step */
   double step_time;/* s */
   int contact[2];  /* touchdown detector [left, right] */
@@ -128,7 +128,7 @@ typedef struct {
 
 /* Gait Generation state. */
 typedef struct {
-  int stance;          /* RTC_LEFT / RTC_RIGHT */
+  rtc_side stance;     /* the stance foot */
   double phase;        /* 0..1 */
   double step_time;    /* s, of the current step */
   double v_lookup;     /* speed the gait was looked up at, m/s */
