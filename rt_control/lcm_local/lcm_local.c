@@ -8,6 +8,8 @@
 #include <errno.h>
 #include <ifaddrs.h>
 #include <linux/filter.h>
+#include <linux/if_packet.h>
+#include <net/if.h>
 #include <netinet/in.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,32 +18,54 @@
 
 #define MAX_ADDRS 48
 
-static int local_addrs(uint32_t *a, int cap) {
+/* This host's IPv4 addresses into a (host order), and the loopback device's index. */
+static int local_addrs(uint32_t *a, int cap, unsigned *lo_index) {
   struct ifaddrs *ifs = NULL, *i;
   int n = 0;
+  *lo_index = 0;
   if (getifaddrs(&ifs) != 0) return 0;
-  for (i = ifs; i && n < cap; i = i->ifa_next)
-    if (i->ifa_addr && i->ifa_addr->sa_family == AF_INET)
+  for (i = ifs; i; i = i->ifa_next) {
+    if ((i->ifa_flags & IFF_LOOPBACK) && !*lo_index) *lo_index = if_nametoindex(i->ifa_name);
+    if (n < cap && i->ifa_addr && i->ifa_addr->sa_family == AF_INET)
       a[n++] = ntohl(((const struct sockaddr_in *)i->ifa_addr)->sin_addr.s_addr);
+  }
   freeifaddrs(ifs);
   return n;
 }
 
-/* The filter: ld [net + 12] (IPv4 source, host order); jeq each local address -> accept;
- * and 0xff000000; jeq 127/8 -> accept; drop. */
-static struct sock_filter g_prog[MAX_ADDRS + 6];
+/* The filter accepts a datagram this host sent, known by where it arrived or by its source:
+ *   ld ifindex; jeq lo -> accept         arrived on the loopback device, which only this
+ *                                        network namespace's own traffic enters;
+ *   ld pkttype; jeq LOOPBACK -> accept   a multicast copy the IP stack looped back from a
+ *                                        real device;
+ *   ld [net + 12]; jeq each local address -> accept; and 0xff000000; jeq 127/8 -> accept;
+ *   drop.
+ * A host with no IPv4 address of link scope or wider (only lo's 127.0.0.1, host scope)
+ * sends multicast from 0.0.0.0: the kernel picks a multicast source of at most the route's
+ * link scope. The first two tests accept those datagrams; the source test alone drops
+ * them, and LCM's udpm self test fails. A datagram from outside arrives on a real device as host, broadcast or multicast
+ * packet type, and one claiming a local or loopback source is dropped by the kernel
+ * (martian). ifindex goes first: classic BPF starts with A = 0, and the kernel ends the
+ * program with A when a packet has no device. */
+static struct sock_filter g_prog[MAX_ADDRS + 10];
 static struct sock_fprog g_fprog;
 static volatile int g_armed;
 
 static void build_filter(void) {
   uint32_t addr[MAX_ADDRS];
-  const int na = local_addrs(addr, MAX_ADDRS);
+  unsigned lo_index;
+  const int na = local_addrs(addr, MAX_ADDRS, &lo_index);
+  const int n_ins = 4 + 1 + na + 4; /* 2 x (ld, jeq), ld, na x jeq, and, jeq, ret 0, ret -1 */
   int k = 0;
-  const int n_ins = 1 + na + 4; /* ld, na x jeq, and, jeq, ret 0, ret -1 */
+#define JEQ_ACCEPT(v) /* to the last instruction (accept) */ \
+  (g_prog[k] = (struct sock_filter)BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, (v), (uint8_t)(n_ins - 2 - k), 0), ++k)
+  g_prog[k++] = (struct sock_filter)BPF_STMT(BPF_LD | BPF_W | BPF_ABS, (uint32_t)SKF_AD_OFF + SKF_AD_IFINDEX);
+  JEQ_ACCEPT(lo_index);
+  g_prog[k++] = (struct sock_filter)BPF_STMT(BPF_LD | BPF_W | BPF_ABS, (uint32_t)SKF_AD_OFF + SKF_AD_PKTTYPE);
+  JEQ_ACCEPT(PACKET_LOOPBACK);
   g_prog[k++] = (struct sock_filter)BPF_STMT(BPF_LD | BPF_W | BPF_ABS, (uint32_t)SKF_NET_OFF + 12);
-  for (int i = 0; i < na; ++i) /* jump to the last instruction (accept) */
-    g_prog[k] = (struct sock_filter)BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, addr[i],
-                                             (uint8_t)(n_ins - 1 - k - 1), 0), ++k;
+  for (int i = 0; i < na; ++i) JEQ_ACCEPT(addr[i]);
+#undef JEQ_ACCEPT
   g_prog[k++] = (struct sock_filter)BPF_STMT(BPF_ALU | BPF_AND | BPF_K, 0xff000000u);
   g_prog[k++] = (struct sock_filter)BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, 0x7f000000u, 1, 0);
   g_prog[k++] = (struct sock_filter)BPF_STMT(BPF_RET | BPF_K, 0);

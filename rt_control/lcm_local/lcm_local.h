@@ -4,10 +4,14 @@
  * to the host's LAN address (or a multicast one routed to it) reaches them. lcm_local_lock()
  * attaches a classic BPF socket filter to every IPv4 UDP socket of the process (LCM's
  * receive and send sockets, found through /proc/self/fd) that accepts a datagram only if
- * its IPv4 source address is 127.0.0.0/8 or one of this host's own addresses (getifaddrs at
- * the call). The kernel drops a datagram arriving from outside that claims a local or
- * loopback source (martian source, unless net.ipv4.conf.*.accept_local=1), so what passes
- * was sent on this host. No privilege is needed.
+ * this host sent it: it arrived on the loopback device, or it is a multicast copy the IP
+ * stack looped back from a real device (packet type PACKET_LOOPBACK), or its IPv4 source
+ * address is 127.0.0.0/8 or one of this host's own addresses (getifaddrs at the call).
+ * Nothing from outside enters lo or is marked looped back, and the kernel drops a datagram
+ * arriving from outside that claims a local or loopback source (martian source, unless
+ * net.ipv4.conf.*.accept_local=1), so what passes was sent on this host. The first two
+ * cover a host whose only IPv4 address is lo's 127.0.0.1: its multicast carries source
+ * 0.0.0.0 (lcm_local.c). No privilege is needed.
  *
  * Use: lcm_local_arm() before lcm_create, so each LCM socket gets the filter before it is
  * bound (lcm_local.c interposes bind(); a datagram queued between bind and a later attach

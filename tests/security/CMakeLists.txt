@@ -1,7 +1,8 @@
 # Security tests (issue 15): the attack suite against real processes over real udpm LCM
 # (attacks.py, one test per attack, ports 7960-7979), the network-isolation test across
 # two network namespaces (netns_isolation.sh, root; skipped loudly with its reason if
-# `ip netns` is not permitted), and fuzz targets, each run for a bounded time: libFuzzer
+# `ip netns` is not permitted), the source filter's loopback cases (lcm_local_loopback.sh),
+# and fuzz targets, each run for a bounded time: libFuzzer
 # for the validation behind the LCM decoders of every message the daemons read and for
 # offline_opt's config loader, a mutation fuzzer for the scenario loader.
 set(_py /usr/bin/python3)
@@ -22,6 +23,16 @@ set_tests_properties(security.attack.huge_torque_race_realtime PROPERTIES RUN_SE
 add_test(NAME security.netns_isolation
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_isolation.sh ${CMAKE_BINARY_DIR} 7978)
 set_tests_properties(security.netns_isolation PROPERTIES LABELS "security" TIMEOUT 120
+                     SKIP_RETURN_CODE 77)
+# The source filter where looped multicast carries source 0.0.0.0 (no IPv4 address but lo's:
+# the CAN test VM, a fresh namespace), and 0.0.0.0 broadcasts from another namespace
+# (lcm_local_loopback.sh, root; skipped loudly if `ip netns` is not permitted).
+add_executable(lcm_local_check lcm_local_check.c)
+target_link_libraries(lcm_local_check PRIVATE lcm_local cosmos_lcm)
+target_compile_options(lcm_local_check PRIVATE -Wall -Wextra)
+add_test(NAME security.lcm_local_loopback
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_local_loopback.sh ${CMAKE_BINARY_DIR} 7980)
+set_tests_properties(security.lcm_local_loopback PROPERTIES LABELS "security" TIMEOUT 60
                      SKIP_RETURN_CODE 77)
 
 # The scenario loader (tools/scenario/scenario.py, Python): a mutation fuzzer run for a
