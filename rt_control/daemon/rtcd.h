@@ -52,8 +52,8 @@ typedef struct {
    * RTCD_FAULT_BAD_SENSOR), goes idle, and clears it. Motion then needs a new REQUEST.
    * NULL: no local reset. LCM can never reset. */
   volatile sig_atomic_t *local_reset;
-  int lcm_any_source;          /* 1: no source-address filter on the LCM sockets (a host
-                                  that is itself isolated, e.g. the CAN test VM) */
+  int lcm_any_source;          /* 1: no source filter on the LCM sockets (a host that is
+                                  itself isolated) */
 } rtcd_config;
 
 typedef struct {

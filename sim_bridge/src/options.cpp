@@ -99,8 +99,8 @@ std::string usage() {
          "  --safe-kd KD          damping gain of the safe command (default 2, <= 100)\n"
          "  --summary FILE        write the exit summary as JSON (atomically)\n"
          "  --quiet               no summary line on stdout\n"
-         "  --lcm-any-source      no source-address filter on the LCM sockets (only on a host\n"
-         "                        that is isolated itself, such as the CAN test VM)\n"
+         "  --lcm-any-source      no source filter on the LCM sockets (only on a host that is\n"
+         "                        isolated itself)\n"
          "  --motors lcm|can      joint commands from LCM CMD (default) or as MIT-mode CAN\n"
          "                        motors ids 1..10 (lockstep only; STATE still carries IMU, F/T)\n"
          "  --can-if LIST         CAN interfaces to answer on, e.g. vcan0,vcan1,vcan2,vcan3\n";

@@ -117,20 +117,19 @@ run_case busoff "" "--expect-safe --expect-off 4,5,6" -- --seconds 2 --warmup 48
 IFS4=vcan0,vcan1,vcan2,vcan3
 if [ -n "$SIM_BRIDGE" ]; then
   uptime_info robot
+  # LCM multicast stays on lo. lo's 127.0.0.1 is the guest's only IPv4 address, so the
+  # looped datagrams carry source 0.0.0.0; the daemons' source filter (rt_control/lcm_local)
+  # accepts them because they arrive on lo, and cases 5 and 6 run with it on.
   ip link set lo up; ip link set lo multicast on
   ip route add 224.0.0.0/4 dev lo || echo "VMTEST INFO route add failed"
   URL="udpm://239.255.76.67:7801?ttl=0"
-  # The VM is its own isolated host, and inside it the LCM source-address filter
-  # (rt_control/lcm_local) makes LCM's udpm self test fail (measured 2026-12-20, not yet
-  # explained): cases 5 and 6 test the CAN layer, so they run without it.
-  ANY="--lcm-any-source"
   $CANDUMP -L -r 8388608 vcan0,001:7FF vcan1,004:7FF > /tmp/dump_robot.log & d=$!
   $RT_CONTROL --lockstep --motors can --can-if $IFS4 --mode stand --walk-at 2 \
-    --lcm-url $URL $ANY --prefix VM_ --timeout-ms 60000 --telemetry-every 100 > /tmp/rtc.log 2>&1 & c=$!
+    --lcm-url $URL --prefix VM_ --timeout-ms 60000 --telemetry-every 100 > /tmp/rtc.log 2>&1 & c=$!
   sleep 1
   t0=$(date +%s)
   $SIM_BRIDGE --model /models/cosmos.xml --motors can --can-if $IFS4 --duration $ROBOT_SECONDS \
-    --lcm-url $URL $ANY --prefix VM_ --timeout-ms 60000 --gt-every 0 > /tmp/sim.log 2>&1; src=$?
+    --lcm-url $URL --prefix VM_ --timeout-ms 60000 --gt-every 0 > /tmp/sim.log 2>&1; src=$?
   t1=$(date +%s)
   sleep 1; kill $c; wait $c; crc=$?
   settle /tmp/dump_robot.log; kill $d; wait $d
@@ -171,7 +170,7 @@ if [ -n "$STATE_PUB" ]; then
   sleep 1
   $RT_CONTROL --realtime --priority 50 --motors can --can-if $IFS4 --mode stand --stale-ms 500 \
     --sensor-loss-exit-ms 2000 \
-    --lcm-url $URL6 $ANY --prefix VMRT_ --telemetry-every 100 > /tmp/rtd.log 2>&1 & c=$!
+    --lcm-url $URL6 --prefix VMRT_ --telemetry-every 100 > /tmp/rtd.log 2>&1 & c=$!
   sleep $DAEMON_SECONDS; kill $c; wait $c; crc=$?
   settle /tmp/dump_daemon.log
   kill $e0 $e1 $e2 $e3 $d; wait $e0 $e1 $e2 $e3 $d $p
