@@ -161,7 +161,7 @@ TEST_F(KinematicsVsMujoco, LegTargetsPlaceTheSoleWhereAskedInMujoco) {
   for (int leg = 0; leg < 2; ++leg)
     for (const auto& t0 : targets) {
       double t[3] = {t0[0], leg ? -t0[1] : t0[1], t0[2]}, v[3] = {0, 0, 0}, q5[5], qd5[5];
-      rtc_leg_targets(&c, &me, leg, t, v, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
+      rtc_leg_targets(&c, &me, leg, t, v, q5, qd5);
       mj_resetData(m, d);
       for (int k = 0; k < 5; ++k) d->qpos[7 + 5 * leg + k] = q5[k];
       mj_kinematics(m, d);
@@ -182,7 +182,7 @@ TEST(LegTargetsTest, KeepsJointTargetsInsideTheRangeByTheMargin) {
   const rtc_robot_params* rp = rtc_robot();
   const double t[3] = {-0.30, c.leg.hip_y[0], -0.32}, v[3] = {0.5, 0, 0.5};
   double q5[5], qd5[5];
-  rtc_leg_targets(&c, &me, 0, t, v, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
+  rtc_leg_targets(&c, &me, 0, t, v, q5, qd5);
   for (int k = 0; k < 5; ++k) {
     EXPECT_GE(q5[k], rp->q_min[k] + p.q_target_margin - 1e-12) << k;
     EXPECT_LE(q5[k], rp->q_max[k] - p.q_target_margin + 1e-12) << k;
@@ -191,7 +191,7 @@ TEST(LegTargetsTest, KeepsJointTargetsInsideTheRangeByTheMargin) {
   EXPECT_EQ(qd5[4], 0.0);
   p.q_target_margin = -10;  // no clamp: the same target is beyond the ankle's range
   ASSERT_EQ(init_upright(&c, p, &me), 0);
-  rtc_leg_targets(&c, &me, 0, t, v, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
+  rtc_leg_targets(&c, &me, 0, t, v, q5, qd5);
   EXPECT_LT(q5[4], rp->q_min[4]);
 }
 

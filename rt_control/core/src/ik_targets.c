@@ -48,21 +48,10 @@ void rtc_pitch_matrix(double pitch, double R[9]) {
 }
 
 void rtc_leg_targets(const rtc_controller *c, const rtc_measurement *m, int leg,
-                     const double p[3], const double v[3],
-                     rtc_leg_frame frame, double q[5], double qd[5]) {
-  double R[9], fp = rtc_slope_foot_pitch(m); /* soles parallel to the ground */
-  if (frame == RTC_LEG_WORLD_PLACED) {
-    for (int i = 0; i < 9; ++i) R[i] = m->tree.R[0][i];
-    fp -= m->rpy[1]; /* sole pitch set in the world, not the torso */
-  } else {
-    rtc_pitch_matrix(0, R);
-    /* Walking stance: the sole pitch target in the world, not the torso, as for the swing
-     * foot, scaled by k_sole_level: the torso pitches 0.1 rad at 1 m/s, and a sole set
-     * against the torso rides on its toe or heel edge. Only the ankle turns: the
-     * hip and knee still hold the torso upright. */
-    if (frame == RTC_LEG_TORSO_UPRIGHT_SOLE_LEVEL) fp -= c->p.k_sole_level * m->rpy[1];
-  }
-  rtc_leg_ik_at(c, leg, R, p, v, fp, q, qd);
+                     const double p[3], const double v[3], double q[5], double qd[5]) {
+  double R[9];
+  rtc_pitch_matrix(0, R);
+  rtc_leg_ik_at(c, leg, R, p, v, rtc_slope_foot_pitch(m), q, qd);
   rtc_clamp_targets(c, leg, q, qd);
 }
 
@@ -82,7 +71,7 @@ void rtc_stand_targets(const rtc_controller *c, const rtc_measurement *m, double
                    -c->p.stand_height};
     rtc_slope_shear(m, p);
     double q5[5], qd5[5];
-    rtc_leg_targets(c, m, l, p, zero, RTC_LEG_TORSO_UPRIGHT, q5, qd5);
+    rtc_leg_targets(c, m, l, p, zero, q5, qd5);
     copy_leg(l, q5, qd5, t);
     for (int k = 0; k < 5; ++k) t->tau_gait[5 * l + k] = 0;
     t->gain_scale[l] = 1;

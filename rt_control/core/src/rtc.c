@@ -9,6 +9,10 @@
 #include "measure.h"
 #include "internal.h"
 
+/* The speed integral's bound, m/s (anti-windup): after a push or a stumble it stays
+ * within what the foot placement can correct. */
+#define RTC_V_INT_MAX 0.3
+
 void rtc_params_default(rtc_params *p) {
   static const double kp[5] = {600, 150, 300, 300, 200}, kd[5] = {8, 4, 15, 15, 3};
   memset(p, 0, sizeof *p);
@@ -182,7 +186,7 @@ static void walk_tick(rtc_controller *c, const rtc_measurement *m, const rtc_req
   const double e = r->v_target - c->v_cmd;
   c->v_cmd += e > dv ? dv : (e < -dv ? -dv : e);
   c->v_int += c->p.k_v_int * (c->v_cmd - m->v_filt[0]) * c->p.dt;
-  c->v_int = c->v_int > 0.3 ? 0.3 : (c->v_int < -0.3 ? -0.3 : c->v_int);
+  c->v_int = c->v_int > RTC_V_INT_MAX ? RTC_V_INT_MAX : (c->v_int < -RTC_V_INT_MAX ? -RTC_V_INT_MAX : c->v_int);
   /* A slower gait when faster than commanded removes the few per cent the simulated robot
    * walks faster than its gait, within a step. Scaled by gait_trust, so that after a push
    * (the speed far from the gait's) the lookup stays at the command: unscaled, k_v_gait 1

@@ -13,6 +13,18 @@ static double smooth01(double x) {
 static double clampd(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
 #define RTC_LATERAL_SWAY 0.3 /* m/s: the gaits' lateral speed swings within this */
+/* The pendulum height's floor: a CoM measured near the sole (a fall) would make the LIP
+ * rate sqrt(g / h) diverge. */
+#define RTC_LIP_HEIGHT_MIN 0.2
+/* The swing sole's width from the stance sole, m: at least this, so the soles do not
+ * touch; at most this: with 0.40, after a 7.5-10 N s sideways push the steps alternated
+ * between the two limits while the robot walked sideways faster and faster until it
+ * fell. */
+#define RTC_SWING_WIDTH_MIN 0.10
+#define RTC_SWING_WIDTH_MAX 0.60
+/* The heading correction one swing applies through its hip yaw, rad: a large heading
+ * error is turned over several steps, inside the hip yaw range (+-0.6). */
+#define RTC_SWING_YAW_MAX 0.3
 
 /* Lateral Adjust: swing sole y (heading frame, relative to the torso origin). With the
  * hips 0.15 m apart and no ankle roll, lateral balance comes from where the swing foot
@@ -23,7 +35,7 @@ static double swing_y(const rtc_controller *c, const rtc_measurement *m, const r
                       const rtc_gait_sample *g, int st) {
   const double side = st == RTC_LEFT ? -1.0 : 1.0; /* the swing foot's side */
   const double h = m->com[2] - m->foot[st][2];
-  const double w = sqrt(c->robot->gravity / (h > 0.2 ? h : 0.2));
+  const double w = sqrt(c->robot->gravity / (h > RTC_LIP_HEIGHT_MIN ? h : RTC_LIP_HEIGHT_MIN));
   const double T = c->gg.step_time, rem = (1 - c->gg.phase) * T;
   const double y = m->com[1] - m->foot[st][1], v = m->v_now[1];
   const double ch = cosh(w * rem), sh = sinh(w * rem);
@@ -48,10 +60,8 @@ static double swing_y(const rtc_controller *c, const rtc_measurement *m, const r
     p = a * pg + (1 - a) * p;
   }
   const double d = side * (p - m->foot[st][1]); /* width from the stance foot */
-  if (d < 0.10) p = m->foot[st][1] + side * 0.10; /* the soles must not touch */
-  /* 0.60, not 0.40: with 0.40, after a 7.5-10 N s sideways push the steps alternate between
-   * the two limits while the robot walks sideways faster and faster until it falls. */
-  if (d > 0.60) p = m->foot[st][1] + side * 0.60;
+  if (d < RTC_SWING_WIDTH_MIN) p = m->foot[st][1] + side * RTC_SWING_WIDTH_MIN;
+  if (d > RTC_SWING_WIDTH_MAX) p = m->foot[st][1] + side * RTC_SWING_WIDTH_MAX;
   return p;
 }
 
@@ -201,7 +211,7 @@ void rtc_walk_targets(const rtc_controller *c, const rtc_measurement *m, const r
   clamped += rtc_clamp_targets(c, sw, q5, qd5);
   t->clamped = clamped > 0;
   double yaw_err = atan2(sin(m->rpy[2] - c->yaw_ref), cos(m->rpy[2] - c->yaw_ref));
-  q5[1] = clampd(-yaw_err, -0.3, 0.3); /* swing toe along the held heading */
+  q5[1] = clampd(-yaw_err, -RTC_SWING_YAW_MAX, RTC_SWING_YAW_MAX); /* toe along the heading */
   for (int k = 0; k < 5; ++k) t->q[5 * sw + k] = q5[k], t->qd[5 * sw + k] = qd5[k];
   /* The legs' share of the weight: the measured load while the gait's torque plays, else
    * a blend over support_blend_time after the switch. */

@@ -248,25 +248,12 @@ void rtc_gait_generation_init(rtc_gait_generation *g, const rtc_gaitlib *lib);
 int rtc_gait_generation_step(rtc_gait_generation *g, const rtc_gaitlib *lib, const rtc_params *p,
                              double v_lookup, double slope, int swing_contact);
 
-/* How rtc_leg_targets relates the foot target to the torso. */
-typedef enum {
-  /* The torso assumed upright and the sole parallel to the ground against it: the leg's PD
-   * then holds the torso upright (standing). */
-  RTC_LEG_TORSO_UPRIGHT = 0,
-  /* The foot placed in the heading frame with the measured attitude, the sole parallel to
-   * the ground in the world (a swing leg). */
-  RTC_LEG_WORLD_PLACED = 1,
-  /* The torso assumed upright as in RTC_LEG_TORSO_UPRIGHT, the sole pitch set in the
-   * world by k_sole_level: only the ankle turns with the measured torso pitch. */
-  RTC_LEG_TORSO_UPRIGHT_SOLE_LEVEL = 2
-} rtc_leg_frame;
-
 /* Inverse Kinematics block: joint targets putting leg's sole at p (heading frame,
- * relative to the torso origin, m) with velocity v (m/s), clamped q_target_margin inside
- * the joint range. */
+ * relative to the torso origin, m) with velocity v (m/s), the torso assumed upright and
+ * the sole parallel to the measured ground against it, so that the leg's PD holds the
+ * torso upright (standing); clamped q_target_margin inside the joint range. */
 void rtc_leg_targets(const rtc_controller *c, const rtc_measurement *m, int leg,
-                     const double p[3], const double v[3],
-                     rtc_leg_frame frame, double q[5], double qd[5]);
+                     const double p[3], const double v[3], double q[5], double qd[5]);
 
 #ifdef __cplusplus
 }
