@@ -93,8 +93,9 @@ class DynamicsSet : public BlockSet<64, 16, F, 32, 32> {
   // over that leg's part alone (dyn::inverse_dynamics_power; the torso's part rides in the
   // left pass), the two added where they share the torso's entries: the base position
   // and, by Galilean invariance, the base's linear velocity do not enter eq. (2) at all,
-  // and the legs meet only through the torso. Each pass used to evaluate the whole ID. Of
-  // -J^T λ one Dual2<8> pass (contact_fn), added into the same entries. q̈ and λ meet q only
+  // and the legs meet only through the torso, so a pass need not carry the other leg's
+  // derivatives through the whole ID. Of -J^T λ one Dual2<8> pass (contact_fn), added
+  // into the same entries. q̈ and λ meet q only
   // through D(q) q̈ and J(q)^T λ: mixed terms d/dq (D λ_dyn) and d/dq (J λ_dyn); u is
   // linear.
   bool hessian_structure(std::vector<Nz>* nz) const override {
