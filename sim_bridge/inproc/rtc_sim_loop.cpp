@@ -35,7 +35,7 @@ bool set_param(rtc_params* p, const char* kv) {
                      {"fz_td", &p->fz_touchdown}, {"min_phase_td", &p->min_phase_touchdown},
                      {"step_width", &p->step_width}, {"k_lat_v", &p->k_lat_v},
                      {"k_lat_y", &p->k_lat_y}, {"k_sole_level", &p->k_sole_level}, {"k_swing_ground", &p->k_swing_ground}, {"k_lat_gait", &p->k_lat_gait}, {"lat_y_max", &p->lat_y_max}, {"k_fp_v", &p->k_fp_v},
-                     {"k_v_gait", &p->k_v_gait}, {"k_v_int", &p->k_v_int},
+                     {"k_v_gait", &p->k_v_gait}, {"k_v_int", &p->k_v_int}, {"k_fp_v_off", &p->k_fp_v_off},
                      {"shift_time", &p->shift_time}, {"shift_y", &p->shift_y},
                      {"blend_time", &p->blend_time}, {"support_blend", &p->support_blend_time},
                      {"tilt_estop", &p->tilt_estop}, {"v_accel", &p->v_accel_max}, {"v_tc", &p->v_filter_tc},

@@ -83,6 +83,36 @@ TEST(ClosedLoopTest, RecoversFromPushesWhileSteppingInPlaceAtMostPhases) {
   }
 }
 
+// Walking at 0.5 m/s (scenarios/variants/walk05_base.json's profile), a 20 N s forward
+// push at each of 8 instants over a stride from 10 s. Measured (2026-12-25, estimator
+// velocity): survived at 8 of 8 with the defaults, 1 of 8 with the foothold gain held at
+// k_fp_v off the gait (k_fp_v_off = k_fp_v = 1.5). The test asks 7 of 8.
+int forward_pushes_survived(double k_fp_v_off) {
+  int survived = 0;
+  for (int i = 0; i < 8; ++i) {
+    rtc_params p;
+    rtc_params_default(&p);
+    p.k_fp_v_off = k_fp_v_off;
+    std::unique_ptr<rtc_test::Harness> h(make(p));
+    h->use_estimator = true;
+    rtc_test::Phase walk{RTC_MODE_WALK, 14.0, 0.0};
+    walk.profile = {{0, 0}, {2, 0}, {4, 0.5}, {14, 0.5}};
+    walk.push[0] = 200.0;
+    walk.push_at = 9.0 + 0.6 * i / 8;  // scenario time 10 s + i/8 of a stride, into the walk
+    walk.push_for = 0.1;
+    std::vector<rtc_test::Stats> st;
+    h->run({{RTC_MODE_STAND, 1.0, 0.0}, walk}, &st);
+    if (st.size() == 2u && !st[1].fell && st[1].faults == 0u) ++survived;
+  }
+  return survived;
+}
+
+TEST(ClosedLoopTest, RecoversFromAForwardPushWhileWalkingAtMostPhases) {
+  rtc_params d;
+  rtc_params_default(&d);
+  EXPECT_GE(forward_pushes_survived(d.k_fp_v_off), 7) << "20 N s forward at 0.5 m/s, of 8 push times";
+}
+
 TEST(ClosedLoopTest, StandRequestWhileSteppingStandsAtTheNextTouchdown) {
   rtc_params p;
   rtc_params_default(&p);
@@ -120,6 +150,10 @@ double one_metre_per_second_speed(double k_v_gait, double k_v_int, double platea
   rtc_params_default(&p);
   p.k_v_gait = k_v_gait;
   p.k_v_int = k_v_int;
+  // The foothold gain held at k_fp_v off the gait too, so that the two speed terms are
+  // what differs: with the integral alone the 0 -> 1 m/s ramp overshoots, gait_trust
+  // falls, and with k_fp_v_off's lower gain the torso tilts past the e-stop (measured).
+  p.k_fp_v_off = p.k_fp_v;
   std::unique_ptr<rtc_test::Harness> h(make(p));
   h->use_estimator = true;
   std::vector<rtc_test::Stats> st;

@@ -41,6 +41,7 @@ void rtc_params_default(rtc_params *p) {
   p->k_lat_y = 0.2;
   p->lat_y_max = 0.03;
   p->k_fp_v = 1.5;
+  p->k_fp_v_off = 0.7;
   p->k_v_gait = 1.0;
   p->k_v_int = 0.3;
   p->v_accel_max = 0.2;

@@ -107,8 +107,13 @@ static void nominal(const rtc_controller *c, const rtc_measurement *m, const rtc
   const double bz = body_height(c, g, 0);
   const double omega = sqrt(c->robot->gravity / g->body_z);
   /* Velocity feedback at joint level (Sec. 5.2.1): Raibert-style foot placement on the
-   * speed error, with an integral term that removes the gait's steady speed error. */
-  const double dx = c->p.k_fp_v * (m->v_filt[0] - c->v_cmd - c->v_int) / omega;
+   * speed error, with an integral term that removes the gait's steady speed error. Its
+   * gain falls to k_fp_v_off off the gait: after a push at 0.5 m/s the full gain placed
+   * the recovery steps too far (19.7 / 14.5 N s forward / sideways survived at 8 push
+   * times, against 30 / 16.4 with 0.7), while on the gait it holds the 5 deg walk's speed
+   * (0.7 there makes it swing 0.04-0.37 m/s; rt_control/README.md). */
+  const double kfp = c->p.k_fp_v_off + c->gait_trust * (c->p.k_fp_v - c->p.k_fp_v_off);
+  const double dx = kfp * (m->v_filt[0] - c->v_cmd - c->v_int) / omega;
   pst[0] = -g->body_x;
   pst[1] = m->foot[st][1];
   pst[2] = -bz;

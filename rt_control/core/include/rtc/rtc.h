@@ -90,6 +90,8 @@ typedef struct {
   double k_lat_y;               /* foot offset per metre of (y - y_target) */
   double lat_y_max;             /* that offset's bound, m (a push moves y by decimetres) */
   double k_fp_v;                /* sagittal foot placement gain on (v - v_cmd - v_int) / omega */
+  double k_fp_v_off;            /* the same gain off the gait (gait_trust 0, after a push);
+                                   it blends to k_fp_v as gait_trust comes back */
   double k_v_gait;              /* gait lookup: v_lookup = v_t + k gait_trust (v_t - v_meas) */
   double k_v_int;               /* integral speed correction, 1/s */
   double v_accel_max;           /* Tasks: speed command slew limit, m/s^2 */
