@@ -43,9 +43,9 @@ static int local_addrs(uint32_t *a, int cap, unsigned *lo_index) {
  * A host with no IPv4 address of link scope or wider (only lo's 127.0.0.1, host scope)
  * sends multicast from 0.0.0.0: the kernel picks a multicast source of at most the route's
  * link scope. The first two tests accept those datagrams; the source test alone drops
- * them, and LCM's udpm self test fails. A datagram from outside arrives on a real device as host, broadcast or multicast
- * packet type, and one claiming a local or loopback source is dropped by the kernel
- * (martian). ifindex goes first: classic BPF starts with A = 0, and the kernel ends the
+ * them, and LCM's udpm self test fails. A datagram from outside arrives on a real device
+ * as host, broadcast or multicast packet type, and one claiming a local or loopback source
+ * is dropped by the kernel (martian). ifindex goes first: classic BPF starts with A = 0, and the kernel ends the
  * program with A when a packet has no device. */
 static struct sock_filter g_prog[MAX_ADDRS + 10];
 static struct sock_fprog g_fprog;
